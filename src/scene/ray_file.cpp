@@ -1,4 +1,5 @@
 #include "scene/ray_file.h"
+#include <bit>
 #include <cstring>
 #include <fstream>
 #include <type_traits>
