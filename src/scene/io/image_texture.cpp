@@ -1,0 +1,73 @@
+#include "scene/io/image_texture.h"
+#include <array>
+#include <climits>
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <vector>
+#include <stb_image.h>
+
+namespace rs {
+
+namespace {
+
+std::array<float, 256> make_srgb_table() {
+  std::array<float, 256> t{};
+  for (int i = 0; i < 256; ++i) {
+    float c = float(i) / 255.0f;
+    t[size_t(i)] = c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+  }
+  return t;
+}
+
+}  // namespace
+
+float srgb8_to_linear(unsigned char v) {
+  static const std::array<float, 256> table = make_srgb_table();
+  return table[v];
+}
+
+bool decode_texture(const unsigned char* bytes, size_t size, Texture* out, std::string* error) {
+  if (size == 0 || size > size_t(INT_MAX)) {
+    *error = size == 0 ? "empty image data" : "image data too large";
+    return false;
+  }
+  // Read the header first so a hostile size never reaches the allocation.
+  int w = 0, h = 0, comp = 0;
+  if (!stbi_info_from_memory(bytes, int(size), &w, &h, &comp)) {
+    *error = std::string("cannot decode image (") + stbi_failure_reason() + ")";
+    return false;
+  }
+  if (w <= 0 || h <= 0 || size_t(w) * size_t(h) > max_texture_pixels) {
+    *error = "image too large (" + std::to_string(w) + "x" + std::to_string(h) + ")";
+    return false;
+  }
+  unsigned char* pixels = stbi_load_from_memory(bytes, int(size), &w, &h, &comp, 3);
+  if (!pixels) {
+    *error = std::string("cannot decode image (") + stbi_failure_reason() + ")";
+    return false;
+  }
+  const size_t n = size_t(w) * size_t(h) * 3;
+  out->width = w;
+  out->height = h;
+  out->rgb.resize(n);
+  for (size_t i = 0; i < n; ++i) out->rgb[i] = srgb8_to_linear(pixels[i]);
+  stbi_image_free(pixels);
+  return true;
+}
+
+bool load_texture_file(const std::string& path, Texture* out, std::string* error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *error = "cannot open image file";
+    return false;
+  }
+  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) {
+    *error = "cannot read image file";
+    return false;
+  }
+  return decode_texture(bytes.data(), bytes.size(), out, error);
+}
+
+}  // namespace rs

@@ -1,0 +1,24 @@
+// Image textures for the loaders: stb_image decoding and sRGB -> linear conversion.
+#pragma once
+#include <cstddef>
+#include <string>
+#include "scene/texture.h"
+
+namespace rs {
+
+/// Largest texture accepted, in pixels; bigger images are refused (a warning in the loaders)
+/// instead of allocating gigabytes for a hostile header.
+constexpr size_t max_texture_pixels = size_t(1) << 26;
+
+/// Decodes an 8-bit sRGB image (any format stb_image reads: PNG, JPEG, BMP, TGA, ...) held in
+/// memory into out (linear RGB, row 0 at the top; alpha is dropped). Returns false and sets
+/// *error (no file name) when the bytes are not a decodable image or it is too large.
+bool decode_texture(const unsigned char* bytes, size_t size, Texture* out, std::string* error);
+
+/// Reads and decodes an image file; false and *error (no file name) on failure.
+bool load_texture_file(const std::string& path, Texture* out, std::string* error);
+
+/// sRGB transfer function decode of one 8-bit channel value.
+float srgb8_to_linear(unsigned char v);
+
+}  // namespace rs
