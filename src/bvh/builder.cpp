@@ -1,0 +1,265 @@
+// Top-down BVH8 construction. Each inner node starts from one build record and splits its
+// largest-area child (binned SAH) until it has 8 children or none is worth splitting; this
+// is the binary SAH tree collapsed on the fly, as Embree's BVHBuilderBinnedSAH does.
+// Subtrees above spawn_threshold become TBB tasks writing into their own Segment; segments
+// are concatenated in depth-first order at the end, so the output is the same for any
+// thread count.
+#include "bvh/builder.h"
+#include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
+#include <memory>
+#include <string>
+#include <vector>
+#include "bvh/node_order.h"
+#include "bvh/object_split.h"
+#include "core/error.h"
+
+namespace rs {
+namespace {
+using namespace bvh_detail;
+
+constexpr size_t spawn_threshold = 4096;  // > 32 so a spawned subtree is never a leaf
+// Beyond this many BVH8 levels splits fall back to halving by index, which bounds the
+// remaining depth by log2(n) even for adversarial inputs (e.g. exponentially spaced
+// triangles that binned SAH would peel off one at a time).
+constexpr int sah_depth_limit = 48;
+constexpr size_t ref_chunk = 64 * 1024;
+
+/// Output of one task: nodes and blocks with segment-local references, plus the slots that
+/// point at child segments (filled in when segments are concatenated).
+struct Segment {
+  struct Link {
+    uint32_t node;
+    int slot;
+    std::unique_ptr<Segment> child;
+  };
+  aligned_vector<Bvh8Node> nodes;
+  aligned_vector<TriBlock4> blocks;
+  std::vector<Link> links;
+  size_t node_offset = 0, block_offset = 0;
+};
+
+struct Child {
+  PrimInfo info;
+  Split split;
+  bool decided = false;  ///< split and leaf are valid
+  bool leaf = false;
+};
+
+class Builder {
+ public:
+  Builder(const TriangleMesh& mesh, const BuildConfig& cfg, PrimRef* prims, PrimRef* tmp)
+      : mesh_(mesh), cfg_(cfg), prims_(prims), tmp_(tmp) {
+    cfg_.min_leaf_size = std::clamp(cfg_.min_leaf_size, 1, cfg_.max_leaf_size);
+  }
+
+  /// Builds the inner node for c (which the caller decided to split, or the root) into seg.
+  NodeRef build_node(Segment& seg, Child c, int depth) {
+    const uint32_t idx = uint32_t(seg.nodes.size());
+    seg.nodes.push_back(empty_bvh8_node());
+    Child ch[8];
+    ch[0] = c;
+    int n = 1;
+    // open the largest-area child until the node is full or nothing is worth splitting
+    while (n < 8) {
+      int best = -1;
+      double best_area = -1.0;
+      for (int i = 0; i < n; ++i) {
+        if (ch[i].leaf || ch[i].info.size() <= size_t(cfg_.min_leaf_size)) continue;
+        double a = half_area(ch[i].info.geom);
+        if (a > best_area) {
+          best_area = a;
+          best = i;
+        }
+      }
+      if (best < 0) break;
+      decide(ch[best], depth);
+      if (ch[best].leaf) continue;
+      PrimInfo l, r;
+      partition(prims_, tmp_, ch[best].info, ch[best].split, l, r);
+      ch[best] = Child{l, {}, false, false};
+      ch[n++] = Child{r, {}, false, false};
+    }
+    // create the children: leaves now, small subtrees recursively, large ones as tasks
+    for (int i = 0; i < n; ++i) {
+      decide(ch[i], depth + 1);
+      NodeRef ref;
+      if (ch[i].leaf) {
+        ref = make_leaf(seg, ch[i].info);
+      } else if (ch[i].info.size() > spawn_threshold) {
+        auto sub = std::make_unique<Segment>();
+        Segment* sp = sub.get();
+        seg.links.push_back({idx, i, std::move(sub)});
+        tasks_.run([this, sp, c = ch[i], depth] { build_node(*sp, c, depth + 1); });
+        ref = 0;  // placeholder, set when segments are concatenated
+      } else {
+        ref = build_node(seg, ch[i], depth + 1);
+      }
+      set_child(seg.nodes[idx], i, ref, ch[i].info.geom.to_bbox());
+    }
+    compute_child_order(seg.nodes[idx]);
+    return make_inner_ref(idx);
+  }
+
+  void wait() { tasks_.wait(); }
+
+ private:
+  Split find(const PrimInfo& info, int depth) const {
+    if (cfg_.median_split) return find_median(info);
+    if (depth > sah_depth_limit) return Split{};  // halve by index
+    if (cfg_.full_sweep_small && info.size() <= size_t(cfg_.sweep_threshold)) return find_sweep(prims_, info);
+    return find_binned(prims_, info, cfg_.max_bins);
+  }
+
+  /// Leaf if small enough and the SAH says a split does not pay (Embree's rule).
+  void decide(Child& c, int depth) const {
+    if (c.decided) return;
+    c.decided = true;
+    const size_t n = c.info.size();
+    if (n <= size_t(cfg_.min_leaf_size)) {
+      c.leaf = true;
+      return;
+    }
+    c.split = find(c.info, depth);
+    if (n > size_t(cfg_.max_leaf_size)) return;
+    if (cfg_.median_split || c.split.sah == std::numeric_limits<double>::infinity()) {
+      c.leaf = true;
+      return;
+    }
+    double a = half_area(c.info.geom);
+    double leaf_sah = cfg_.intersection_cost * a * sah_blocks(n);
+    double split_sah = cfg_.traversal_cost * a + cfg_.intersection_cost * c.split.sah;
+    c.leaf = leaf_sah <= split_sah;
+  }
+
+  NodeRef make_leaf(Segment& seg, const PrimInfo& info) const {
+    const size_t n = info.size(), nb = (n + 3) / 4, first = seg.blocks.size();
+    seg.blocks.resize(first + nb);  // value-initialised: unused slots get zero vertices
+    for (size_t k = 0; k < nb * 4; ++k) {
+      TriBlock4& b = seg.blocks[first + k / 4];
+      const size_t j = k % 4;
+      if (k >= n) {
+        b.prim[j] = invalid_prim;
+        continue;
+      }
+      const uint32_t prim = prims_[info.begin + k].prim();
+      const Vec3 v0 = mesh_.vertex(prim, 0), v1 = mesh_.vertex(prim, 1), v2 = mesh_.vertex(prim, 2);
+      b.v0x[j] = v0.x, b.v0y[j] = v0.y, b.v0z[j] = v0.z;
+      b.v1x[j] = v1.x, b.v1y[j] = v1.y, b.v1z[j] = v1.z;
+      b.v2x[j] = v2.x, b.v2y[j] = v2.y, b.v2z[j] = v2.z;
+      b.prim[j] = prim;
+    }
+    return make_leaf_ref(uint32_t(first), uint32_t(nb));
+  }
+
+  const TriangleMesh& mesh_;
+  BuildConfig cfg_;
+  PrimRef* prims_;
+  PrimRef* tmp_;
+  tbb::task_group tasks_;
+};
+
+bool usable(const TriangleMesh& m, size_t t) {
+  if (t < m.valid.size() && !m.valid[t]) return false;
+  return is_finite(m.vertex(t, 0)) && is_finite(m.vertex(t, 1)) && is_finite(m.vertex(t, 2));
+}
+
+/// One reference per usable triangle, in triangle order (chunked count + prefix + fill).
+PrimInfo make_prim_refs(const TriangleMesh& mesh, PrimRef* prims) {
+  const size_t ntri = mesh.indices.size() / 3, chunks = (ntri + ref_chunk - 1) / ref_chunk;
+  std::vector<size_t> count(chunks), offset(chunks);
+  tbb::parallel_for(size_t(0), chunks, [&](size_t c) {
+    size_t k = 0;
+    for (size_t t = c * ref_chunk, e = std::min(ntri, t + ref_chunk); t < e; ++t) k += usable(mesh, t);
+    count[c] = k;
+  });
+  size_t total = 0;
+  for (size_t c = 0; c < chunks; ++c) offset[c] = total, total += count[c];
+  std::vector<PrimInfo> info(chunks);
+  tbb::parallel_for(size_t(0), chunks, [&](size_t c) {
+    size_t o = offset[c];
+    for (size_t t = c * ref_chunk, e = std::min(ntri, t + ref_chunk); t < e; ++t) {
+      if (!usable(mesh, t)) continue;
+      Box4 b;
+      for (int k = 0; k < 3; ++k) {
+        Vec3 v = mesh.vertex(t, k);
+        b.extend(_mm_setr_ps(v.x, v.y, v.z, 0.0f));
+      }
+      prims[o] = make_prim_ref(b, uint32_t(t));
+      info[c].add(prims[o++]);
+    }
+  });
+  PrimInfo all;
+  for (const PrimInfo& i : info) all.merge(i);
+  all.begin = 0;
+  all.end = total;
+  return all;
+}
+
+void collect(Segment* s, std::vector<Segment*>& out, size_t& nodes, size_t& blocks) {
+  s->node_offset = nodes;
+  s->block_offset = blocks;
+  nodes += s->nodes.size();
+  blocks += s->blocks.size();
+  out.push_back(s);
+  for (auto& l : s->links) collect(l.child.get(), out, nodes, blocks);
+}
+
+/// Concatenates the segments depth-first, rebasing their references.
+void assemble(Segment& root, Bvh8& bvh) {
+  std::vector<Segment*> segs;
+  size_t nodes = 0, blocks = 0;
+  collect(&root, segs, nodes, blocks);
+  bvh.nodes.resize(nodes);
+  bvh.blocks.resize(blocks);
+  tbb::parallel_for(size_t(0), segs.size(), [&](size_t si) {
+    Segment& s = *segs[si];
+    for (size_t i = 0; i < s.nodes.size(); ++i) {
+      Bvh8Node n = s.nodes[i];
+      for (NodeRef& r : n.child) {
+        if (r == bvh8_empty) continue;
+        r = is_leaf(r) ? make_leaf_ref(uint32_t(leaf_first_block(r) + s.block_offset), leaf_block_count(r))
+                       : make_inner_ref(uint32_t(node_index(r) + s.node_offset));
+      }
+      bvh.nodes[s.node_offset + i] = n;
+    }
+    for (const auto& l : s.links)
+      bvh.nodes[s.node_offset + l.node].child[l.slot] = make_inner_ref(uint32_t(l.child->node_offset));
+    std::copy(s.blocks.begin(), s.blocks.end(), bvh.blocks.begin() + s.block_offset);
+    aligned_vector<Bvh8Node>().swap(s.nodes);
+    aligned_vector<TriBlock4>().swap(s.blocks);
+  });
+}
+
+}  // namespace
+
+Bvh8 build_bvh8(const TriangleMesh& mesh, const BuildConfig& cfg) {
+  if (cfg.max_leaf_size < 1 || cfg.max_leaf_size > 32)
+    throw InputError("bvh build: max_leaf_size must be in 1..32, got " + std::to_string(cfg.max_leaf_size));
+  if (cfg.max_bins < 2 || cfg.max_bins > 32)
+    throw InputError("bvh build: max_bins must be in 2..32, got " + std::to_string(cfg.max_bins));
+  if (!(cfg.traversal_cost >= 0) || !(cfg.intersection_cost > 0))
+    throw InputError("bvh build: traversal_cost must be >= 0 and intersection_cost > 0");
+  RS_CHECK(mesh.indices.size() % 3 == 0, "index count not a multiple of 3");
+  for (uint32_t i : mesh.indices) RS_CHECK(i < mesh.positions.size(), "vertex index out of range");
+
+  const size_t ntri = mesh.indices.size() / 3;
+  std::unique_ptr<PrimRef[]> prims(new PrimRef[std::max<size_t>(ntri, 1)]);
+  std::unique_ptr<PrimRef[]> tmp(new PrimRef[std::max<size_t>(ntri, 1)]);
+  PrimInfo root = make_prim_refs(mesh, prims.get());
+
+  Bvh8 bvh;
+  bvh.bounds = root.geom.to_bbox();
+  if (root.size() == 0) {
+    bvh.nodes.push_back(empty_bvh8_node());
+    return bvh;
+  }
+  Segment top;
+  Builder builder(mesh, cfg, prims.get(), tmp.get());
+  builder.build_node(top, Child{root, {}, false, false}, 0);
+  builder.wait();
+  assemble(top, bvh);
+  return bvh;
+}
+
+}  // namespace rs

@@ -1,0 +1,84 @@
+#include "bvh/validate.h"
+#include <gtest/gtest.h>
+#include "bvh/builder.h"
+#include "bvh/test_meshes.h"
+
+namespace rs {
+namespace {
+
+struct Fixture {
+  TriangleMesh mesh = test::random_soup(2000, 21);
+  Bvh8 bvh = build_bvh8(mesh);
+};
+
+int first_slot(const Bvh8Node& n, bool want_leaf) {
+  for (int i = 0; i < 8; ++i)
+    if (n.child[i] != bvh8_empty && is_leaf(n.child[i]) == want_leaf) return i;
+  return -1;
+}
+
+TEST(Bvh8Validate, AcceptsBuiltTree) {
+  Fixture f;
+  EXPECT_EQ(validate(f.bvh, f.mesh), "");
+}
+
+TEST(Bvh8Validate, DetectsShrunkChildBox) {
+  Fixture f;
+  f.bvh.nodes[0].hi_x[0] = f.bvh.nodes[0].lo_x[0];
+  EXPECT_NE(validate(f.bvh, f.mesh), "");
+}
+
+TEST(Bvh8Validate, DetectsLeafBoxMissingVertex) {
+  Fixture f;
+  for (Bvh8Node& n : f.bvh.nodes) {
+    int s = first_slot(n, true);
+    if (s < 0) continue;
+    n.lo_y[s] = 0.5f * (n.lo_y[s] + n.hi_y[s]);
+    break;
+  }
+  EXPECT_NE(validate(f.bvh, f.mesh).find("vertices"), std::string::npos);
+}
+
+TEST(Bvh8Validate, DetectsMissingAndDuplicatedTriangle) {
+  Fixture f;
+  f.bvh.blocks[1].prim[0] = f.bvh.blocks[0].prim[0];
+  EXPECT_NE(validate(f.bvh, f.mesh), "");
+  Fixture g;
+  g.bvh.blocks[0].prim[0] = invalid_prim;
+  EXPECT_NE(validate(g.bvh, g.mesh).find("not referenced"), std::string::npos);
+}
+
+TEST(Bvh8Validate, DetectsBrokenOrder) {
+  Fixture f;
+  f.bvh.nodes[0].order[3] = 0;
+  EXPECT_NE(validate(f.bvh, f.mesh).find("permutation"), std::string::npos);
+}
+
+TEST(Bvh8Validate, DetectsEmptyInnerNodeAndBadEmptySlot) {
+  Fixture f;
+  int s = first_slot(f.bvh.nodes[0], false);
+  ASSERT_GE(s, 0);
+  Bvh8Node& c = f.bvh.nodes[node_index(f.bvh.nodes[0].child[s])];
+  for (NodeRef& r : c.child) r = bvh8_empty;
+  EXPECT_NE(validate(f.bvh, f.mesh), "");
+  Fixture h;
+  h.mesh = test::random_soup(3, 1);
+  h.bvh = build_bvh8(h.mesh);
+  h.bvh.nodes[0].lo_x[7] = 0.0f;
+  EXPECT_NE(validate(h.bvh, h.mesh).find("empty slot"), std::string::npos);
+}
+
+TEST(Bvh8Validate, DetectsInvalidTriangleInLeaf) {
+  Fixture f;
+  f.mesh.valid[f.bvh.blocks[0].prim[0]] = 0;
+  EXPECT_NE(validate(f.bvh, f.mesh).find("not valid"), std::string::npos);
+}
+
+TEST(Bvh8Validate, DetectsWrongBlockVertices) {
+  Fixture f;
+  f.bvh.blocks[0].v1x[0] += 1.0f;
+  EXPECT_NE(validate(f.bvh, f.mesh), "");
+}
+
+}  // namespace
+}  // namespace rs
