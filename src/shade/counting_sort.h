@@ -1,0 +1,33 @@
+// Stable counting sort of ray ids by material id (histogram, exclusive prefix sum, scatter):
+// O(n + keys), the "very fast (and simple) ray sorting" of local ray streams (Áfra et al. 2016).
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace rs {
+
+/// Sorts the ids 0..n-1 by keys[id] (each < num_keys), stably: out_ids[offsets[k] ..
+/// offsets[k+1]) are the ids with key k in increasing order. out_ids holds n entries,
+/// offsets num_keys + 1. `counts` is scratch of num_keys entries (avoids allocation per call).
+void counting_sort(const uint32_t* keys, size_t n, uint32_t num_keys, uint32_t* out_ids, uint32_t* offsets,
+                   uint32_t* counts);
+
+/// Sorts a stream's rays by the material of their hit triangle; misses go to the last bucket
+/// (key = material_count). Reuses its buffers across calls; not thread-safe per object.
+class MaterialSorter {
+ public:
+  /// Sorts ray ids 0..n-1: key = material[prim[id]], or material_count for prim == invalid_prim.
+  void sort(const uint32_t* prim, size_t n, const uint32_t* material, uint32_t material_count);
+  /// Sorted ray ids (n entries).
+  const uint32_t* ids() const { return ids_.data(); }
+  /// Ray ids of material m (or the misses for m == material_count): [begin(m), end(m)) in ids().
+  uint32_t begin(uint32_t m) const { return offsets_[m]; }
+  uint32_t end(uint32_t m) const { return offsets_[m + 1]; }
+  uint32_t key_count() const { return uint32_t(offsets_.size() - 1); }
+
+ private:
+  std::vector<uint32_t> keys_, ids_, offsets_, counts_;
+};
+
+}  // namespace rs

@@ -1,0 +1,94 @@
+// Batch shading for the stream integrator (local ray streams sorted by material, shaded in
+// coherent SIMD batches; Eisenacher et al. 2013, Áfra et al. HPG 2016) and for packet / single-
+// ray modes. One kernel source (shade_kernel_impl.h) is compiled scalar (W = 1, baseline),
+// 8-wide (AVX2) and 16-wide (AVX-512); shade() dispatches by Isa.
+//
+// What one shade call does per ray (path vertex x at bounce b = paths.bounce[path]):
+//  1. Builds the surface point from the hit (interpolated position, normals, uv), evaluates
+//     the material's shader (textures, procedural patterns) and builds its BSDF.
+//  2. Emission: if the material emits toward -dir, adds throughput * Le * w to radiance[path]
+//     with w = 1 if prev_pdf == 0 (camera ray or delta bounce), otherwise the power heuristic
+//     between prev_pdf and the light-sampling pdf of x converted to solid angle.
+//  3. If b >= max_depth: the path finishes (step 2 is all that happens).
+//  4. Next-event estimation (skipped for all-delta BSDFs): picks a light by power and a point
+//     uniformly on it, and appends a shadow ray whose contrib = throughput * f*cos * Le * w / pdf
+//     (w = power heuristic against the BSDF pdf). The integrator adds contrib if unoccluded.
+//  5. Samples the BSDF; throughput *= f*cos/pdf; Russian roulette for b + 1 >= rr_start_bounce
+//     (survival probability min(1, max component of throughput), throughput divided by it);
+//     appends the extension ray, and updates bounce = b + 1 and prev_pdf in the path state.
+//     Lanes that fail (absorbed, rejected sample, roulette) are appended to `finished`.
+// So max_depth is the number of scattering events: max_depth = 1 gives direct lighting only.
+//
+// Random numbers: rng_bits(seed, pixel, sample, b, dim) with the dims below; dims 8..15 of
+// every bounce are left to the integrator (pixel jitter, lens, ...).
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include "shade/path_state.h"
+#include "shade/shading_data.h"
+#include "simd/isa.h"
+
+namespace rs {
+
+/// RNG dimensions used by shading at each bounce.
+namespace shade_dim {
+constexpr uint32_t light_select = 0, light_u = 1, light_v = 2, lobe = 3, bsdf_u = 4, bsdf_v = 5, roulette = 6;
+constexpr uint32_t first_free = 8;  ///< dims first_free..dims_per_bounce-1 are the integrator's
+}  // namespace shade_dim
+
+struct ShadeConfig {
+  uint32_t seed = 0;
+  uint32_t max_depth = 8;        ///< maximum number of scattering events
+  uint32_t rr_start_bounce = 3;  ///< Russian roulette from this bounce of the new ray on
+};
+
+/// SIMD utilization counters: executed = lanes of every SIMD batch run (W per batch),
+/// active = lanes holding a ray. utilization = active / executed.
+struct ShadeStats {
+  uint64_t batches = 0, lanes_executed = 0, lanes_active = 0;
+  double utilization() const { return lanes_executed ? double(lanes_active) / double(lanes_executed) : 0.0; }
+  ShadeStats& operator+=(const ShadeStats& o) {
+    batches += o.batches; lanes_executed += o.lanes_executed; lanes_active += o.lanes_active;
+    return *this;
+  }
+};
+
+/// Shades `count` rays that all hit material `material_id` (the stream mode: ray_ids is one
+/// range of the counting sort). Each ray id indexes `rays`; its path slot rays.path[id]
+/// indexes `paths`. Runs full W-wide batches, the last one masked. Thread-safe for disjoint
+/// paths and distinct outputs. Every ray must hit (prim != invalid_prim).
+void shade(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, uint32_t material_id,
+           const uint32_t* ray_ids, size_t count, const RayHitSoA& rays, const PathStateSoA& paths,
+           ShadeOutputs& out, ShadeStats& stats);
+
+/// Packet / unsorted mode: rays with mixed materials (all must hit). Each W-wide batch is
+/// shaded once per distinct material in it, masked to that material's lanes, so SIMD
+/// utilization drops with incoherence. Same effects as shade() per ray.
+void shade_mixed(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, const uint32_t* ray_ids,
+                 size_t count, const RayHitSoA& rays, const PathStateSoA& paths, ShadeOutputs& out,
+                 ShadeStats& stats);
+
+/// Misses: appends their paths to out.finished (the scenes have no environment light).
+void shade_misses(const uint32_t* ray_ids, size_t count, const RayHitSoA& rays, ShadeOutputs& out);
+
+// Per-ISA kernels behind shade() / shade_mixed(); scalar is the baseline W = 1 build.
+namespace scalar {
+void shade_material(const ShadingContext&, const ShadeConfig&, uint32_t, const uint32_t*, size_t, const RayHitSoA&,
+                    const PathStateSoA&, ShadeOutputs&, ShadeStats&);
+void shade_mixed_materials(const ShadingContext&, const ShadeConfig&, const uint32_t*, size_t, const RayHitSoA&,
+                           const PathStateSoA&, ShadeOutputs&, ShadeStats&);
+}  // namespace scalar
+namespace avx2 {
+void shade_material(const ShadingContext&, const ShadeConfig&, uint32_t, const uint32_t*, size_t, const RayHitSoA&,
+                    const PathStateSoA&, ShadeOutputs&, ShadeStats&);
+void shade_mixed_materials(const ShadingContext&, const ShadeConfig&, const uint32_t*, size_t, const RayHitSoA&,
+                           const PathStateSoA&, ShadeOutputs&, ShadeStats&);
+}  // namespace avx2
+namespace avx512 {
+void shade_material(const ShadingContext&, const ShadeConfig&, uint32_t, const uint32_t*, size_t, const RayHitSoA&,
+                    const PathStateSoA&, ShadeOutputs&, ShadeStats&);
+void shade_mixed_materials(const ShadingContext&, const ShadeConfig&, const uint32_t*, size_t, const RayHitSoA&,
+                           const PathStateSoA&, ShadeOutputs&, ShadeStats&);
+}  // namespace avx512
+
+}  // namespace rs

@@ -1,0 +1,172 @@
+// Material shaders: SurfacePoint<W> from hits, parameter evaluation (constants, bilinear image
+// textures, procedural solid patterns on world position) and the BSDF they build. The material
+// is uniform per call (stream mode); the packet mode calls once per distinct material, masked.
+#pragma once
+#include "shade/bsdf.h"
+#include "shade/noise.h"
+#include "shade/shading_data.h"
+
+namespace rs {
+
+template <int W>
+struct SurfacePoint {
+  Vec3v<W> p;    ///< world position
+  Vec3v<W> ng;   ///< unit geometric normal, on the side of ns
+  Vec3v<W> ngw;  ///< unit geometric normal by vertex winding (the emitting side of lights)
+  Vec3v<W> ns;   ///< unit shading normal (interpolated, or ng)
+  vfloat<W> u, v;  ///< texture coordinates (barycentrics when the mesh has none)
+  Vec3v<W> wo;   ///< unit direction toward the viewer (-ray dir)
+};
+
+/// Builds surface points for hits (prim, barycentrics b1, b2) seen along dir. Inactive lanes
+/// must still hold a valid prim (they are computed but ignored).
+template <int W>
+RS_INLINE SurfacePoint<W> surface_point(const GeometryView& g, vint<W> prim, vfloat<W> b1, vfloat<W> b2,
+                                        const Vec3v<W>& dir) {
+  using F = vfloat<W>;
+  using I = vint<W>;
+  I tri = prim * I(3);
+  I i0 = as_int(gather(g.indices, tri)), i1 = as_int(gather(g.indices + 1, tri)),
+    i2 = as_int(gather(g.indices + 2, tri));
+  F b0 = F(1.0f) - b1 - b2;
+  Vec3v<W> p0 = gather3<W>(g.positions, i0), p1 = gather3<W>(g.positions, i1), p2 = gather3<W>(g.positions, i2);
+  SurfacePoint<W> sp;
+  sp.p = p0 * b0 + p1 * b1 + p2 * b2;
+  sp.ng = normalize(cross(p1 - p0, p2 - p0));
+  sp.ngw = sp.ng;
+  if (g.normals) {
+    Vec3v<W> n = gather3<W>(g.normals, i0) * b0 + gather3<W>(g.normals, i1) * b1 + gather3<W>(g.normals, i2) * b2;
+    F l2 = dot(n, n);
+    sp.ns = select(l2 > F(1e-20f), n * rcp(vsqrt(vmax(l2, F(1e-20f)))), sp.ng);
+    sp.ng = select(dot(sp.ng, sp.ns) < F(0.0f), -sp.ng, sp.ng);
+  } else {
+    sp.ns = sp.ng;
+  }
+  if (g.uvs) {
+    I j0 = i0 * I(2), j1 = i1 * I(2), j2 = i2 * I(2);
+    sp.u = gather(g.uvs, j0) * b0 + gather(g.uvs, j1) * b1 + gather(g.uvs, j2) * b2;
+    sp.v = gather(g.uvs + 1, j0) * b0 + gather(g.uvs + 1, j1) * b1 + gather(g.uvs + 1, j2) * b2;
+  } else {
+    sp.u = b1;
+    sp.v = b2;
+  }
+  sp.wo = -normalize(dir);
+  return sp;
+}
+
+/// Bilinear lookup with wrapping (repeat) of a linear-RGB texture at (u, v); texel centres at
+/// half-integers, row 0 at v = 0.
+template <int W>
+RS_INLINE Vec3v<W> texture_bilinear(const TextureDesc& t, vfloat<W> u, vfloat<W> v) {
+  using F = vfloat<W>;
+  using I = vint<W>;
+  F x = fmsub(vfract<W>(u), F(float(t.width)), F(0.5f));
+  F y = fmsub(vfract<W>(v), F(float(t.height)), F(0.5f));
+  F fx = vfloor(x), fy = vfloor(y);
+  F ax = x - fx, ay = y - fy;
+  I x0 = to_int(fx), y0 = to_int(fy);
+  I w = I(t.width), h = I(t.height);
+  // wrap -1 -> w-1 and w -> 0 (x is in [-0.5, w - 0.5))
+  x0 = select(x0 < I(0), x0 + w, x0);
+  y0 = select(y0 < I(0), y0 + h, y0);
+  I x1 = x0 + I(1), y1 = y0 + I(1);
+  x1 = select(x1 >= w, x1 - w, x1);
+  y1 = select(y1 >= h, y1 - h, y1);
+  I r0 = y0 * w, r1 = y1 * w;
+  I o00 = (r0 + x0) * I(3), o10 = (r0 + x1) * I(3), o01 = (r1 + x0) * I(3), o11 = (r1 + x1) * I(3);
+  auto texel = [&](I o) { return Vec3v<W>(gather(t.rgb, o), gather(t.rgb + 1, o), gather(t.rgb + 2, o)); };
+  return lerp<W>(ay, lerp<W>(ax, texel(o00), texel(o10)), lerp<W>(ax, texel(o01), texel(o11)));
+}
+
+/// Procedural pattern value in [0, 1] that blends base colour (0) and color2 (1). Solid
+/// patterns on world position times pattern_scale; `octaves` sets the cost of noise patterns.
+template <int W>
+RS_INLINE vfloat<W> pattern_mix(const MaterialDesc& m, const SurfacePoint<W>& sp) {
+  using F = vfloat<W>;
+  const F one(1.0f), half(0.5f), zero(0.0f);
+  Vec3v<W> q = sp.p * F(m.pattern_scale);
+  switch (m.pattern) {
+    case Pattern::none: return zero;
+    case Pattern::checker: {
+      vint<W> s = to_int(vfloor(q.x)) + to_int(vfloor(q.y)) + to_int(vfloor(q.z));
+      return select((s & vint<W>(1)) == vint<W>(1), one, zero);
+    }
+    case Pattern::noise: return value_noise<W>(q);
+    case Pattern::fbm: return vclamp<W>(fmadd(fbm<W>(q, m.octaves), half, half), zero, one);
+    case Pattern::turbulence: return vclamp<W>(turbulence<W>(q, m.octaves), zero, one);
+    case Pattern::marble: {
+      F t = turbulence<W>(q, m.octaves);
+      F s = vsin<W>(fmadd(F(5.0f), t, q.x * F(2.0f * pi_f)));
+      return vpow<W>(fmadd(s, half, half), F(0.7f));
+    }
+    case Pattern::wood: {
+      F r = vsqrt(fmadd(q.x, q.x, q.z * q.z));
+      F rings = vfract<W>(fmadd(F(0.6f), fbm<W>(q * F(0.5f), m.octaves), r * F(4.0f)));
+      return vpow<W>(rings, F(3.0f));
+    }
+    case Pattern::brick: {
+      // bricks in the (x + z, y) plane: 2:1 bricks, every other row offset by half a brick
+      F bx = (q.x + q.z) * half, by = q.y;
+      F row = vfloor(by);
+      F odd = row - F(2.0f) * vfloor(row * half);
+      F cx = vfract<W>(fmadd(odd, half, bx)), cy = by - row;
+      F mortar = F(0.06f);
+      auto in_mortar = (cx < mortar) | (cy < F(2.0f) * mortar);
+      // per-brick tint variation
+      Vec3v<W> cell(vfloor(fmadd(odd, half, bx)), row, F(0.0f));
+      F var = value_noise<W>(cell * F(0.999f)) * F(0.3f);
+      return select(in_mortar, one, var);
+    }
+    case Pattern::layered: {
+      // three octave stacks blended: warped fBm base, turbulent veins, fine grain
+      F warp = fbm<W>(q * F(0.5f), m.octaves);
+      Vec3v<W> qw = q + Vec3v<W>(warp, warp * F(0.7f), warp * F(-0.4f));
+      F base = fmadd(fbm<W>(qw, m.octaves), half, half);
+      F veins = F(1.0f) - vabs(vsin<W>(fmadd(F(6.0f), turbulence<W>(qw * F(2.0f), m.octaves), qw.y * F(3.0f))));
+      F grain = value_noise<W>(q * F(16.0f));
+      F t = vlerp<W>(vsmoothstep<W>(F(0.6f), F(1.0f), veins), base, one);
+      return vclamp<W>(fmadd(grain, F(0.15f), t * F(0.85f)), zero, one);
+    }
+  }
+  return zero;
+}
+
+/// The material's shader at W surface points: evaluates its parameters and builds the BSDF.
+template <int W>
+RS_INLINE Bsdf<W> make_bsdf(const ShadingContext& ctx, const MaterialDesc& m, const SurfacePoint<W>& sp) {
+  using F = vfloat<W>;
+  Bsdf<W> b;
+  b.type = m.type;
+  b.smooth = m.smooth;
+  b.complex_ior = m.complex_ior;
+  b.ior = m.ior;
+  b.frame = Frame<W>(sp.ns);
+  b.ng = sp.ng;
+  Vec3v<W> color(m.base_color);
+  if (m.texture >= 0) color = color * texture_bilinear<W>(ctx.textures[m.texture], sp.u, sp.v);
+  b.alpha = F(m.alpha);
+  if (m.pattern != Pattern::none) {
+    F t = pattern_mix<W>(m, sp);
+    color = lerp<W>(t, color, Vec3v<W>(m.color2));
+    // layered patterns also vary the roughness: the veins are smoother
+    if (m.pattern == Pattern::layered && !m.smooth)
+      b.alpha = vmax(b.alpha * fnmadd(F(0.6f), t, F(1.0f)), F(min_alpha));
+  }
+  b.albedo = color;
+  b.f0 = m.type == MaterialType::plastic ? Vec3v<W>(m.specular) : color;
+  b.eta = Vec3v<W>(m.eta);
+  b.k = Vec3v<W>(m.k);
+  return b;
+}
+
+/// Emitted radiance toward sp.wo (front side of the geometric normal unless two-sided).
+template <int W>
+RS_INLINE Vec3v<W> emitted(const MaterialDesc& m, const SurfacePoint<W>& sp) {
+  using F = vfloat<W>;
+  if (m.light_pdf_area <= 0.0f) return Vec3v<W>(F(0.0f));
+  if (m.two_sided_emission) return Vec3v<W>(m.emission);
+  auto front = dot(sp.wo, sp.ngw) > F(0.0f);
+  return select(front, Vec3v<W>(m.emission), Vec3v<W>(F(0.0f)));
+}
+
+}  // namespace rs

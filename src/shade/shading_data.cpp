@@ -1,0 +1,116 @@
+#include "shade/shading_data.h"
+#include <algorithm>
+#include <cmath>
+#include "core/error.h"
+
+namespace rs {
+
+MaterialDesc make_material_desc(const Material& m) {
+  MaterialDesc d;
+  d.type = m.type;
+  d.pattern = m.pattern;
+  float rough = std::clamp(std::isfinite(m.roughness) ? m.roughness : 1.0f, 0.0f, 1.0f);
+  d.smooth = rough < smooth_roughness && m.type != MaterialType::diffuse;
+  d.alpha = std::max(rough * rough, min_alpha);
+  d.complex_ior = m.has_complex_ior;
+  d.two_sided_emission = m.two_sided_emission;
+  d.texture = m.base_color_texture;
+  d.octaves = std::clamp(m.octaves, 1, 16);
+  d.base_color = m.base_color;
+  d.color2 = m.color2;
+  d.eta = m.eta;
+  d.k = m.k;
+  d.specular = m.specular;
+  d.emission = m.emission;
+  // ior 1 would make a dielectric invisible and divide by zero in the rough lobe's Jacobian
+  d.ior = std::isfinite(m.ior) && std::fabs(m.ior - 1.0f) > 1e-3f && m.ior > 0.0f ? m.ior : 1.5f;
+  d.pattern_scale = m.pattern_scale;
+  return d;
+}
+
+// Vose's alias method: O(n) build, O(1) sampling with one gather per lane.
+static void build_alias(const std::vector<double>& w, std::vector<float>& prob, std::vector<uint32_t>& alias) {
+  const size_t n = w.size();
+  double sum = 0;
+  for (double x : w) sum += x;
+  prob.assign(n, 1.0f);
+  alias.resize(n);
+  std::vector<double> scaled(n);
+  std::vector<uint32_t> small, large;
+  for (size_t i = 0; i < n; ++i) {
+    alias[i] = uint32_t(i);
+    scaled[i] = w[i] * double(n) / sum;
+    (scaled[i] < 1.0 ? small : large).push_back(uint32_t(i));
+  }
+  while (!small.empty() && !large.empty()) {
+    uint32_t s = small.back(), l = large.back();
+    small.pop_back();
+    prob[s] = float(scaled[s]);
+    alias[s] = l;
+    scaled[l] -= 1.0 - scaled[s];
+    if (scaled[l] < 1.0) {
+      large.pop_back();
+      small.push_back(l);
+    }
+  }
+  // leftovers are 1 up to rounding
+  for (uint32_t i : small) prob[i] = 1.0f;
+  for (uint32_t i : large) prob[i] = 1.0f;
+}
+
+ShadingData::ShadingData(const Scene& scene) {
+  materials_.reserve(scene.materials.size());
+  for (const Material& m : scene.materials) materials_.push_back(make_material_desc(m));
+  for (const Texture& t : scene.textures) {
+    RS_CHECK(t.rgb.size() == size_t(t.width) * size_t(t.height) * 3, "texture size mismatch");
+    textures_.push_back({t.rgb.data(), t.width, t.height});
+  }
+  for (MaterialDesc& d : materials_)
+    if (d.texture >= int(textures_.size()) || (d.texture >= 0 && textures_[d.texture].width <= 0)) d.texture = -1;
+
+  // lights: power = average emission * area
+  std::vector<double> power;
+  double total = 0;
+  for (const AreaLight& l : scene.lights) {
+    double p = (double(l.emission.x) + l.emission.y + l.emission.z) / 3.0 * l.area;
+    if (!(p > 0.0) || !std::isfinite(p)) continue;
+    power.push_back(p);
+    total += p;
+    light_prim_.push_back(l.prim);
+    for (int c = 0; c < 3; ++c) light_emission_[c].push_back(l.emission[c]);
+    light_two_sided_.push_back(scene.materials[scene.mesh.material[l.prim]].two_sided_emission);
+  }
+  if (!power.empty()) {
+    build_alias(power, light_prob_, light_alias_);
+    for (size_t i = 0; i < power.size(); ++i) {
+      float avg = (light_emission_[0][i] + light_emission_[1][i] + light_emission_[2][i]) / 3.0f;
+      light_pdf_.push_back(float(avg / total));
+    }
+    for (size_t m = 0; m < materials_.size(); ++m) {
+      const Vec3 e = materials_[m].emission;
+      float avg = (e.x + e.y + e.z) / 3.0f;
+      if (avg > 0.0f) materials_[m].light_pdf_area = float(avg / total);
+    }
+  }
+
+  ctx_.materials = materials_.data();
+  ctx_.material_count = uint32_t(materials_.size());
+  ctx_.textures = textures_.data();
+  const TriangleMesh& mesh = scene.mesh;
+  static_assert(sizeof(Vec3) == 3 * sizeof(float) && sizeof(Vec2) == 2 * sizeof(float));
+  ctx_.geom.positions = &mesh.positions.data()->x;
+  ctx_.geom.normals = mesh.has_normals() ? &mesh.normals.data()->x : nullptr;
+  ctx_.geom.uvs = mesh.has_uvs() ? &mesh.uvs.data()->x : nullptr;
+  ctx_.geom.indices = mesh.indices.data();
+  ctx_.geom.material = mesh.material.data();
+  LightTable& lt = ctx_.lights;
+  lt.count = uint32_t(light_prim_.size());
+  lt.prob = light_prob_.data();
+  lt.alias = light_alias_.data();
+  lt.prim = light_prim_.data();
+  for (int c = 0; c < 3; ++c) lt.emission[c] = light_emission_[c].data();
+  lt.two_sided = light_two_sided_.data();
+  lt.pdf_area = light_pdf_.data();
+}
+
+}  // namespace rs
