@@ -84,7 +84,7 @@ Scene make_default_scene() {
   m.octaves = 6;
   s.materials.push_back(m);
   m = make("softbox", MaterialType::diffuse, Vec3(0.0f), 1.0f);
-  m.emission = {9.0f, 8.7f, 8.2f};
+  m.emission = {11.0f, 10.6f, 10.0f};
   s.materials.push_back(m);
   m = make("fill-light", MaterialType::diffuse, Vec3(0.0f), 1.0f);
   m.emission = {2.2f, 2.8f, 4.0f};  // cool rim light from the left
@@ -101,17 +101,17 @@ Scene make_default_scene() {
   mb.cylinder(Frame{}, 5.0f, deck, 128, 1);
 
   auto on_deck = [&](float x, float lift, float z) { return Vec3(x, deck + lift, z); };
-  mb.set_material(gold);
-  mb.sphere(Frame::rotate_y(on_deck(-2.2f, 0.8f, 1.4f), 0.0f), 0.8f, 128, 64);
+  // The globe turned so the texture's seam faces away from the camera.
+  mb.set_material(globe);
+  mb.sphere(Frame::rotate_y(on_deck(-2.0f, 0.8f, 1.4f), 0.5f * pi), 0.8f, 128, 64);
   mb.set_material(glass);
   mb.sphere(Frame::rotate_y(on_deck(0.0f, 0.8f, 1.9f), 0.0f), 0.8f, 128, 64);
   mb.set_material(marble);
-  mb.sphere(Frame::rotate_y(on_deck(2.2f, 0.8f, 1.4f), 0.0f), 0.8f, 128, 64);
-  // The globe turned so the texture's seam faces away from the camera.
-  mb.set_material(globe);
-  mb.sphere(Frame::rotate_y(on_deck(-3.0f, 0.9f, -1.3f), 0.5f * pi), 0.9f, 128, 64);
+  mb.sphere(Frame::rotate_y(on_deck(2.0f, 0.8f, 1.4f), 0.0f), 0.8f, 128, 64);
+  mb.set_material(gold);
+  mb.sphere(Frame::rotate_y(on_deck(-3.8f, 0.9f, -1.0f), 0.0f), 0.9f, 128, 64);
   mb.set_material(wood);
-  mb.box(Frame::rotate_y(on_deck(3.0f, 0.7f, -1.3f), 0.5f), Vec3(0.7f), 16);
+  mb.box(Frame::rotate_y(on_deck(3.6f, 0.7f, -1.0f), 0.5f), Vec3(0.7f), 16);
   // The knot stands upright (its plane facing the camera), floating behind the spheres.
   mb.set_material(copper);
   mb.torus_knot(Frame::with_up({0.0f, 2.7f, -2.2f}, {0, 0, 1}), 1.2f, 0.28f, 2, 3, 768, 40);

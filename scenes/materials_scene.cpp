@@ -3,6 +3,7 @@
 // shading coherence. Geometry, camera and lights never depend on N.
 #include <cmath>
 #include <string>
+#include <utility>
 #include "core/rng.h"
 #include "scenes/builtin_scenes.h"
 #include "scenes/mesh_builder.h"
@@ -130,9 +131,17 @@ Scene make_materials_scene(int n) {
   Material light;
   light.name = "light";
   light.base_color = Vec3(0.0f);
-  light.emission = {12.0f, 11.5f, 10.5f};
+  light.emission = {14.0f, 13.4f, 12.3f};
   s.materials.push_back(light);
   const uint32_t light_id = uint32_t(n);
+
+  // Objects take materials in a scrambled order (a fixed permutation of the 256 cells), so
+  // neighbours differ and the kinds do not line up in columns; with N <= 256 cells every
+  // material is used.
+  constexpr int cells = grid_cells * grid_cells;
+  uint32_t order[cells];
+  for (int i = 0; i < cells; ++i) order[i] = uint32_t(i);
+  for (int i = cells - 1; i > 0; --i) std::swap(order[i], order[hash32(uint32_t(i) * 0x85ebca6bu + 1u) % uint32_t(i + 1)]);
 
   MeshBuilder mb(s.mesh);
   const float extent = grid_cells * cell_size;
@@ -143,12 +152,17 @@ Scene make_materials_scene(int n) {
       Vec3 centre(-0.5f * extent + (float(col) + 0.5f) * cell_size, 0.0f,
                   -0.5f * extent + (float(row) + 0.5f) * cell_size);
 
-      // Ground tile: a different material from the object on it (offset in the cycle).
-      mb.set_material((cell * 7u + 3u) % uint32_t(n));
+      // Ground tile: another cell's material, skipping metal and glass (a glass tile would
+      // show the void under the ground) by taking the next material in the cycle, which is
+      // then opaque and non-metallic (kinds cycle with period 8, see materials_scene_material).
+      uint32_t tile = order[(cell + 128u) % cells] % uint32_t(n);
+      MaterialType tile_type = s.materials[tile].type;
+      if (tile_type == MaterialType::conductor || tile_type == MaterialType::dielectric) tile = (tile + 1u) % uint32_t(n);
+      mb.set_material(tile);
       Vec3 corner = centre - Vec3(0.5f * cell_size, 0.0f, -0.5f * cell_size);
       mb.quad(corner, {cell_size, 0, 0}, {0, 0, -cell_size}, 4, 4);
 
-      mb.set_material(cell % uint32_t(n));
+      mb.set_material(order[cell] % uint32_t(n));
       float size = 0.75f + 0.35f * r(1);
       Frame f = Frame::rotate_y(centre, 6.2831853f * r(2));
       switch (hash32(cell * 0x2545f491u + 7u) % 4) {
@@ -177,17 +191,18 @@ Scene make_materials_scene(int n) {
       }
     }
 
-  // Four area lights above the quadrants, facing down.
+  // Four area lights over the quadrants, facing down, above the camera so it never sees
+  // their unlit backs.
   mb.set_material(light_id);
-  const float light_size = 8.0f, height = 16.0f;
+  const float light_size = 10.0f, height = 20.0f;
   for (int q = 0; q < 4; ++q) {
     float cx = (q & 1 ? 1.0f : -1.0f) * 0.25f * extent, cz = (q & 2 ? 1.0f : -1.0f) * 0.25f * extent;
     Vec3 corner(cx - 0.5f * light_size, height, cz - 0.5f * light_size);
     mb.quad(corner, {light_size, 0, 0}, {0, 0, light_size});  // cross(x, z) = -y: faces down
   }
 
-  s.camera.eye = {0.0f, 20.0f, 40.0f};
-  s.camera.target = {0.0f, 0.0f, 3.0f};
+  s.camera.eye = {0.0f, 18.0f, 40.0f};
+  s.camera.target = {0.0f, 0.0f, 11.0f};
   s.camera.vfov_deg = 45.0f;
   s.has_camera = true;
   return s;

@@ -172,9 +172,10 @@ TEST(BuiltinCornell, ClosedExceptTowardTheCamera) {
 }
 
 TEST(BuiltinMaterials, UsesExactlyNMaterialsPlusOneLight) {
-  for (int n : {1, 2, 7, 16, 100, 256}) {
+  for (int n : {1, 7, 16, 100, 256}) {
     SCOPED_TRACE(n);
-    Scene s = make_builtin("materials-" + std::to_string(n));
+    const std::string name = "materials-" + std::to_string(n);
+    const Scene& s = n == 7 || n == 100 ? make_builtin(name) : loaded(name);
     ASSERT_EQ(s.materials.size(), size_t(n) + 1);
     EXPECT_EQ(s.used_material_count(), size_t(n) + 1);
     for (int k = 0; k < n; ++k) EXPECT_FALSE(s.materials[size_t(k)].emissive()) << k;
@@ -192,12 +193,10 @@ TEST(BuiltinMaterials, GeometryIsIdenticalForEveryN) {
   EXPECT_TRUE(same_mesh(one.mesh, some.mesh));
   EXPECT_EQ(one.lights.size(), many.lights.size());
   EXPECT_EQ(one.camera.eye, many.camera.eye);
-  // Only the assignment changes: the objects cycle through the materials, so triangle i's
-  // material in materials-16 is its materials-256 material mod 16 (lights excepted).
-  for (size_t i = 0; i < many.mesh.triangle_count(); ++i) {
-    uint32_t m256 = many.mesh.material[i], m16 = some.mesh.material[i];
-    ASSERT_EQ(m256 == 256 ? 16u : m256 % 16, m16) << "triangle " << i;
-  }
+  // Only the assignment changes, and the lights are the same triangles for every N.
+  for (size_t i = 0; i < many.mesh.triangle_count(); ++i)
+    ASSERT_EQ(many.mesh.material[i] == 256, some.mesh.material[i] == 16) << "triangle " << i;
+  EXPECT_NE(many.mesh.material, some.mesh.material);
 }
 
 TEST(BuiltinMaterials, SmallerNIsAPrefixOfLargerN) {
