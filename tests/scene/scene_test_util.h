@@ -135,9 +135,12 @@ class GltfBuilder {
     doc["materials"].push_back(m);
     return int(doc["materials"].size()) - 1;
   }
-  /// One unit triangle (z = 0) mesh; returns the mesh index.
+  /// One unit triangle (z = 0) mesh: POSITION accessor first, then the u16 indices; returns
+  /// the mesh index.
   int add_triangle_mesh(int material = -1) {
-    return add_mesh(add_floats({0, 0, 0, 1, 0, 0, 0, 1, 0}), add_u16({0, 1, 2}), -1, material);
+    const int pos = add_floats({0, 0, 0, 1, 0, 0, 0, 1, 0});
+    const int idx = add_u16({0, 1, 2});
+    return add_mesh(pos, idx, -1, material);
   }
 
   /// Writes .gltf with the buffer inline (base64) or as `bin_name` next to it.

@@ -1,6 +1,7 @@
 // glTF 2.0 loader: tinygltf parses, this file validates and flattens the default scene's node
 // hierarchy into one world-space triangle mesh (numbering: README "Triangle numbering").
 #include "scene/io/gltf_loader.h"
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstring>
@@ -22,9 +23,14 @@ namespace {
 
 // A DAG that instances a node through many paths grows exponentially without being
 // recursive; cap the walk so such a file fails quickly instead of hanging.
-constexpr size_t max_node_visits = size_t(1) << 22;
-constexpr size_t max_vertices = size_t(UINT32_MAX);
-constexpr size_t max_triangles = size_t(1) << 31;
+constexpr size_t max_node_visits = size_t(1) << 18;
+// Far above any real scene (the shared set peaks below 1M triangles); a file declaring more
+// (mostly through instancing) is refused before the flattened mesh is allocated.
+constexpr size_t max_vertices = size_t(1) << 28;
+constexpr size_t max_triangles = size_t(1) << 28;
+// tinygltf converts JSON values recursively; deeper nesting than any real file would overflow
+// the stack, so it is refused before parsing.
+constexpr int max_json_depth = 512;
 
 [[noreturn]] void fail(const std::string& path, const std::string& msg) { throw InputError(path + ": " + msg); }
 
@@ -46,6 +52,28 @@ std::vector<unsigned char> read_file(const std::string& path) {
   return bytes;
 }
 
+/// Deepest array/object nesting of JSON text (strings skipped).
+int json_depth(const unsigned char* p, size_t n) {
+  int depth = 0, deepest = 0;
+  bool in_string = false;
+  for (size_t i = 0; i < n; ++i) {
+    const unsigned char c = p[i];
+    if (in_string) {
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
 /// Parses the file with tinygltf (buffers and images loaded relative to its folder).
 tinygltf::Model parse(const std::string& path, std::vector<std::string>* warnings) {
   std::vector<unsigned char> bytes = read_file(path);
@@ -60,6 +88,16 @@ tinygltf::Model parse(const std::string& path, std::vector<std::string>* warning
   std::string err, warn;
   // Sniff the GLB magic rather than trust the extension.
   const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  const unsigned char* json = bytes.data();
+  size_t json_size = bytes.size();
+  if (binary) {  // the JSON chunk of a GLB; tinygltf rejects a bad header itself
+    uint32_t len = 0;
+    if (bytes.size() >= 20) std::memcpy(&len, bytes.data() + 12, 4);
+    json_size = bytes.size() >= 20 && len <= bytes.size() - 20 ? len : 0;
+    json = bytes.data() + 20;
+  }
+  if (json_depth(json, json_size) > max_json_depth)
+    fail(path, "JSON nested deeper than " + std::to_string(max_json_depth) + " levels");
   bool ok = false;
   try {
     if (binary)
@@ -178,11 +216,11 @@ class Flattener {
           continue;
         }
         const int c = n.children[f.next_child++];
-        check_node(c, "node " + std::to_string(f.node));
+        if (c < 0 || size_t(c) >= model_.nodes.size()) check_node(c, "node " + std::to_string(f.node));
         if (on_path[size_t(c)])
           fail(path_, "recursive node graph: node " + std::to_string(c) + " is its own ancestor (via node " +
                           std::to_string(f.node) + ")");
-        if (++visits > max_node_visits) fail(path_, "node graph too large (more than 4M node instances)");
+        if (++visits > max_node_visits) fail(path_, "node graph too large (more than " + std::to_string(max_node_visits) + " node instances)");
         glm::dmat4 world = f.world * local_transform(model_.nodes[size_t(c)], path_, c);
         stack.push_back({c, world, 0});  // f is invalid from here on
         on_path[size_t(c)] = 1;
@@ -193,16 +231,14 @@ class Flattener {
 
   void visit(int index, const glm::dmat4& world) {
     const tinygltf::Node& n = model_.nodes[size_t(index)];
-    const std::string where = "node " + std::to_string(index);
-    if (n.mesh >= 0) {
-      if (size_t(n.mesh) >= model_.meshes.size()) fail(path_, where + ": mesh " + std::to_string(n.mesh) + " out of range");
+    if (n.mesh != -1) {
+      if (n.mesh < 0 || size_t(n.mesh) >= model_.meshes.size())
+        fail(path_, "node " + std::to_string(index) + ": mesh " + std::to_string(n.mesh) + " out of range");
       instances_.push_back({n.mesh, world});
-    } else if (n.mesh < -1) {
-      fail(path_, where + ": mesh " + std::to_string(n.mesh) + " out of range");
     }
-    if (n.camera >= 0 || n.camera < -1) {
+    if (n.camera != -1) {
       if (n.camera < 0 || size_t(n.camera) >= model_.cameras.size())
-        fail(path_, where + ": camera " + std::to_string(n.camera) + " out of range");
+        fail(path_, "node " + std::to_string(index) + ": camera " + std::to_string(n.camera) + " out of range");
       if (!scene_.has_camera) take_camera(model_.cameras[size_t(n.camera)], world, n.camera);
     }
   }
@@ -237,13 +273,25 @@ class Flattener {
     scene_.has_camera = true;
   }
 
-  /// Whether the flattened mesh carries normals / UVs at all (if any primitive has them).
+  /// Whether the flattened mesh carries normals / UVs at all (if any primitive has them), and
+  /// a bound on the triangle count from the declared counts, so that heavy instancing fails
+  /// here instead of exhausting memory.
   void plan_attributes() {
+    size_t triangles = 0;
     for (const Instance& inst : instances_)
       for (const auto& p : model_.meshes[size_t(inst.mesh)].primitives) {
         if (!is_triangle_mode(p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode)) continue;
         want_normals_ |= p.attributes.count("NORMAL") > 0;
         want_uvs_ |= p.attributes.count("TEXCOORD_0") > 0;
+        int acc = p.indices;
+        if (acc < 0) {
+          auto it = p.attributes.find("POSITION");
+          acc = it == p.attributes.end() ? -1 : it->second;
+        }
+        if (acc >= 0 && size_t(acc) < model_.accessors.size())
+          triangles += std::min(model_.accessors[size_t(acc)].count, max_triangles + 1);
+        if (triangles > 3 * max_triangles)
+          fail(path_, "scene too large (more than " + std::to_string(max_triangles) + " triangles after instancing)");
       }
   }
 
@@ -327,8 +375,10 @@ class Flattener {
     // carrying the flat face normal.
     const bool flat = want_normals_ && nrm.empty();
     const size_t new_vertices = flat ? tri.size() : pos.size();
-    if (m.positions.size() + new_vertices > max_vertices) fail(path_, "too many vertices (more than 2^32)");
-    if (m.triangle_count() + ntri > max_triangles) fail(path_, "too many triangles (more than 2^31)");
+    if (m.positions.size() + new_vertices > max_vertices)
+      fail(path_, "too many vertices (more than " + std::to_string(max_vertices) + ")");
+    if (m.triangle_count() + ntri > max_triangles)
+      fail(path_, "too many triangles (more than " + std::to_string(max_triangles) + ")");
 
     // Transform: points by world, normals by its inverse transpose; a mirroring transform
     // flips the winding, so swap two corners to keep the front face counter-clockwise.
@@ -397,9 +447,13 @@ class Flattener {
 Scene load_gltf(const std::string& path) {
   Scene scene;
   scene.name = path;
-  tinygltf::Model model = parse(path, &scene.warnings);
-  gltf::convert_materials(model, path, &scene);
-  Flattener(model, path, &scene).run();
+  try {
+    tinygltf::Model model = parse(path, &scene.warnings);
+    gltf::convert_materials(model, path, &scene);
+    Flattener(model, path, &scene).run();
+  } catch (const std::bad_alloc&) {
+    fail(path, "out of memory while loading");
+  }
   return scene;
 }
 
