@@ -1,0 +1,51 @@
+// The raystream subcommands: option structs, CLI11 registration, and their run functions.
+#pragma once
+#include <CLI/CLI.hpp>
+#include <string>
+#include "integrator/render.h"
+
+namespace rs::cli {
+
+struct RenderArgs {
+  std::string scene = "builtin:default";
+  std::string exr_out, png_out, stats_out;
+  std::string res = "640x360";
+  std::string camera;
+  std::string mode = "stream", traversal = "single", tonemap = "aces";
+  std::string region, sample_range;
+  int spp = 16, max_depth = 8, threads = 0, simd = 0, stream_size = 2048;
+  uint32_t seed = 0;
+  bool regenerate = false, quiet = false, half = false;
+  float exposure = 0.0f, env_scale = 1.0f;
+  std::string env;
+  double time_limit = 0.0;
+};
+
+struct InfoArgs {
+  std::string scene;
+  bool json = false;
+  int threads = 0;
+};
+
+struct TraceArgs {
+  std::string scene, rays, out, stats;
+  std::string kernel = "single";
+  bool occluded = false;
+  int threads = 0, repeat = 1;
+};
+
+CLI::App* add_render(CLI::App& app, RenderArgs& a);
+CLI::App* add_info(CLI::App& app, InfoArgs& a);
+CLI::App* add_trace(CLI::App& app, TraceArgs& a);
+
+/// Each returns the process exit code; bad input throws InputError (exit 2 in main).
+int run_render(const RenderArgs& a);
+int run_info(const InfoArgs& a);
+int run_trace(const TraceArgs& a);
+
+/// Parses "WxH" (both in 1..16384).
+void parse_resolution(const std::string& s, int& w, int& h);
+/// Parses the 10 comma-separated numbers of --camera into a Camera.
+Camera parse_camera(const std::string& s);
+
+}  // namespace rs::cli

@@ -1,0 +1,190 @@
+#include "integrator/render.h"
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include "core/error.h"
+#include "core/timer.h"
+#include "integrator/tile_tracer.h"
+#include "simd/isa.h"
+
+namespace rs {
+
+const char* mode_name(RenderMode m) {
+  switch (m) {
+    case RenderMode::single: return "single";
+    case RenderMode::packet: return "packet";
+    case RenderMode::stream: return "stream";
+  }
+  return "?";
+}
+
+const char* traversal_name(StreamTraversal t) {
+  switch (t) {
+    case StreamTraversal::single: return "single";
+    case StreamTraversal::drst: return "drst";
+    case StreamTraversal::orst: return "orst";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr int tile_size = 16;
+
+/// SIMD width for packet / stream shading: the request, else the widest the CPU runs.
+int resolve_width(int requested) {
+  const int widest = isa_width(active_isa());
+  if (requested == 0) return widest >= 8 ? widest : 8;
+  if (requested != 8 && requested != 16) throw InputError("--simd must be 8 or 16");
+  if (requested > widest) throw InputError("--simd " + std::to_string(requested) + " is not supported by this CPU");
+  return requested;
+}
+
+TracerConfig make_config(const RenderSettings& s, int frame_width) {
+  TracerConfig c;
+  c.frame_width = frame_width;
+  c.shade.seed = s.seed;
+  c.shade.max_depth = uint32_t(s.max_depth);
+  switch (s.mode) {
+    case RenderMode::single:
+      c.capacity = 1;
+      c.kernel = Kernel::single;
+      c.shade_isa = Isa::scalar;
+      c.scalar_lane_accounting = std::max(8, isa_width(active_isa()));
+      break;
+    case RenderMode::packet: {
+      const int w = resolve_width(s.simd_width);
+      c.capacity = size_t(w);
+      c.kernel = w == 16 ? Kernel::packet16 : Kernel::packet8;
+      c.shade_isa = w == 16 ? Isa::avx512 : Isa::avx2;
+      break;
+    }
+    case RenderMode::stream: {
+      const int w = resolve_width(s.simd_width);
+      if (s.stream_size < 256 || s.stream_size > 16384) throw InputError("--stream-size must be in 256..16384");
+      c.capacity = size_t(s.stream_size);
+      c.kernel = s.traversal == StreamTraversal::drst   ? Kernel::drst
+                 : s.traversal == StreamTraversal::orst ? Kernel::orst
+                                                        : Kernel::single;
+      c.shade_isa = w == 16 ? Isa::avx512 : Isa::avx2;
+      c.sort_by_material = true;
+      c.regenerate = s.regenerate;
+      break;
+    }
+  }
+  if (!kernel_available(c.kernel, active_isa()))
+    throw InputError(std::string("traversal kernel ") + kernel_name(c.kernel) + " is not available on this CPU");
+  return c;
+}
+
+}  // namespace
+
+RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s, const ProgressFn& progress,
+                    const std::atomic<bool>* cancel) {
+  if (s.width < 1 || s.height < 1) throw InputError("render: resolution must be at least 1x1");
+  if (s.spp < 1) throw InputError("render: spp must be at least 1");
+  if (s.max_depth < 1) throw InputError("render: max depth must be at least 1");
+  Region region{0, 0, s.width, s.height};
+  if (s.region) {
+    region = *s.region;
+    if (region.x0 < 0 || region.y0 < 0 || region.x1 > s.width || region.y1 > s.height || region.x0 >= region.x1 ||
+        region.y0 >= region.y1)
+      throw InputError("--region must lie inside the " + std::to_string(s.width) + "x" + std::to_string(s.height) +
+                       " frame with x0 < x1 and y0 < y1");
+  }
+  const TracerConfig cfg = make_config(s, s.width);
+
+  Environment env;
+  RenderOutput result;
+  if (!s.env_map.empty())
+    env = Environment::from_exr(s.env_map, s.env_scale);
+  else if (scene.lights.empty()) {
+    env = Environment::constant(Vec3(s.env_scale));
+    result.stats.env_default_white = true;
+  }
+  const ShadingData shading(scene);
+  const CameraFrame camera(scene.camera, s.width, s.height);
+
+  // Tiles over the region; a pass renders `pass_spp` samples of every tile, so the time limit,
+  // cancellation and progress act between passes while each pass keeps tiles independent.
+  std::vector<TileJob> tiles;
+  for (int y = region.y0; y < region.y1; y += tile_size)
+    for (int x = region.x0; x < region.x1; x += tile_size)
+      tiles.push_back({x, y, std::min(x + tile_size, region.x1), std::min(y + tile_size, region.y1), 0, 0});
+  const int stream_spp = std::max(1, int(cfg.capacity) / (tile_size * tile_size));
+  const int pass_spp = std::max(stream_spp, std::min(s.spp, 8));
+
+  const int rw = region.width(), rh = region.height();
+  std::vector<float> sum(size_t(rw) * rh * 3, 0.0f);
+  tbb::enumerable_thread_specific<std::unique_ptr<TileTracer>> tracers;
+  tbb::enumerable_thread_specific<std::vector<float>> scratch;
+
+  Stopwatch clock;
+  int done_spp = 0;
+  uint64_t rays_so_far = 0;
+  while (done_spp < s.spp) {
+    if (cancel && cancel->load()) break;
+    if (s.time_limit > 0 && done_spp > 0 && clock.seconds() >= s.time_limit) break;
+    const int s0 = s.sample_begin + done_spp, s1 = s0 + std::min(pass_spp, s.spp - done_spp);
+    tbb::parallel_for(size_t(0), tiles.size(), [&](size_t t) {
+      std::unique_ptr<TileTracer>& tracer = tracers.local();
+      if (!tracer) tracer = std::make_unique<TileTracer>(bvh, shading, env, camera, cfg);
+      TileJob job = tiles[t];
+      job.s0 = s0;
+      job.s1 = s1;
+      std::vector<float>& acc = scratch.local();
+      const int tw = job.x1 - job.x0, th = job.y1 - job.y0;
+      acc.assign(size_t(tw) * th * 3, 0.0f);
+      tracer->run(job, acc.data());
+      // Each pixel belongs to one tile: no two tasks write the same sum entries.
+      for (int y = 0; y < th; ++y)
+        for (int x = 0; x < tw; ++x)
+          for (int c = 0; c < 3; ++c)
+            sum[(size_t(job.y0 - region.y0 + y) * rw + (job.x0 - region.x0 + x)) * 3 + c] +=
+                acc[(size_t(y) * tw + x) * 3 + c];
+    });
+    done_spp = s1 - s.sample_begin;
+    if (progress) {
+      rays_so_far = 0;
+      for (const auto& t : tracers) {
+        const TracerCounters& c = t->counters();
+        rays_so_far += c.camera_rays + c.extension_rays + c.shadow_rays;
+      }
+      progress(double(done_spp) / double(s.spp), rays_so_far);
+    }
+  }
+  RenderStats& st = result.stats;
+  st.render_seconds = clock.seconds();
+  st.spp_done = done_spp;
+
+  TracerCounters total;
+  for (const auto& t : tracers) {
+    total += t->counters();
+    st.stream_bytes_per_thread = std::max(st.stream_bytes_per_thread, t->stream_bytes());
+  }
+  st.camera_rays = total.camera_rays;
+  st.extension_rays = total.extension_rays;
+  st.shadow_rays = total.shadow_rays;
+  st.lanes_active = total.shading.lanes_active;
+  st.lanes_executed = total.shading.lanes_executed;
+  st.samples_accumulated = total.samples + total.dropped_samples;
+  st.dropped_samples = total.dropped_samples;
+  // Stage cycles are summed over threads; report each stage's share of the wall time.
+  const double all = double(total.timers.total());
+  auto share = [&](Stage g) { return all > 0 ? st.render_seconds * double(total.timers.cycles[int(g)]) / all : 0.0; };
+  st.t_ray_generation = share(Stage::ray_generation);
+  st.t_intersection = share(Stage::intersection);
+  st.t_sorting = share(Stage::sorting);
+  st.t_shading = share(Stage::shading);
+  st.t_shadow = share(Stage::shadow);
+  st.t_accumulation = share(Stage::accumulation);
+
+  result.film = Film(rw, rh);
+  const float inv = done_spp > 0 ? 1.0f / float(done_spp) : 0.0f;
+  for (size_t i = 0; i < sum.size(); ++i) result.film.rgb[i] = sum[i] * inv;
+  return result;
+}
+
+}  // namespace rs

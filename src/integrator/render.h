@@ -1,0 +1,72 @@
+// Rendering entry point shared by the three modes (single, packet, stream).
+#pragma once
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include "bvh/bvh8.h"
+#include "image/film.h"
+#include "scene/scene.h"
+
+namespace rs {
+
+enum class RenderMode { single, packet, stream };
+enum class StreamTraversal { single, drst, orst };
+
+const char* mode_name(RenderMode m);
+const char* traversal_name(StreamTraversal t);
+
+/// Crop window of the full frame in pixels, x1 / y1 exclusive.
+struct Region {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  int width() const { return x1 - x0; }
+  int height() const { return y1 - y0; }
+};
+
+struct RenderSettings {
+  int width = 640, height = 360;
+  int spp = 16;
+  int sample_begin = 0;          ///< first sample index (for --sample-range); renders [begin, begin + spp)
+  int max_depth = 8;             ///< maximum number of bounces (path vertices after the camera)
+  uint32_t seed = 0;
+  int threads = 0;               ///< 0 = all hardware threads
+  RenderMode mode = RenderMode::stream;
+  StreamTraversal traversal = StreamTraversal::single;
+  int simd_width = 0;            ///< packet / stream shading width: 8 or 16; 0 = widest available
+  int stream_size = 2048;
+  bool regenerate = false;
+  std::optional<Region> region;  ///< crop of the full width x height frame
+  std::string env_map;           ///< equirectangular EXR environment, empty = none
+  float env_scale = 1.0f;
+  double time_limit = 0.0;       ///< seconds; 0 = none (progressive passes until the limit)
+};
+
+/// Per-stage times and counters, as written by `render --stats` (see README).
+struct RenderStats {
+  uint64_t camera_rays = 0, extension_rays = 0, shadow_rays = 0;
+  uint64_t lanes_active = 0, lanes_executed = 0;
+  double render_seconds = 0;
+  double t_ray_generation = 0, t_intersection = 0, t_sorting = 0, t_shading = 0, t_shadow = 0, t_accumulation = 0;
+  uint64_t samples_accumulated = 0;  ///< path samples that reached the image (width x height x spp)
+  uint64_t dropped_samples = 0;      ///< of those, samples dropped as NaN/Inf
+  int spp_done = 0;                  ///< samples per pixel actually reached (time limit / interrupt)
+  size_t stream_bytes_per_thread = 0;
+  bool env_default_white = false;    ///< the scene had no light; lit by a uniform white environment
+  uint64_t total_rays() const { return camera_rays + extension_rays + shadow_rays; }
+};
+
+/// Progress callback: fraction done in [0, 1] and rays traced so far. Called from one thread.
+using ProgressFn = std::function<void(double fraction, uint64_t rays)>;
+
+struct RenderOutput {
+  Film film;  ///< region size when a region is set, else width x height
+  RenderStats stats;
+};
+
+/// Renders scene (whose BVH is bvh) with settings. `cancel` (optional) stops the render after
+/// the samples in flight; stats.spp_done says how far it got. Throws InputError on bad settings.
+RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& settings,
+                    const ProgressFn& progress = {}, const std::atomic<bool>* cancel = nullptr);
+
+}  // namespace rs

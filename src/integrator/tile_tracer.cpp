@@ -1,0 +1,243 @@
+#include "integrator/tile_tracer.h"
+#include <algorithm>
+#include <cmath>
+#include "core/error.h"
+#include "core/rng.h"
+
+namespace rs {
+
+TracerCounters& TracerCounters::operator+=(const TracerCounters& o) {
+  camera_rays += o.camera_rays;
+  extension_rays += o.extension_rays;
+  shadow_rays += o.shadow_rays;
+  samples += o.samples;
+  dropped_samples += o.dropped_samples;
+  shading += o.shading;
+  timers += o.timers;
+  return *this;
+}
+
+/// Walks the (pixel, sample) pairs of a job: samples in chunks of `chunk` per pixel, pixels of
+/// the tile in row order inside a chunk, so one stream holds a whole tile at a few spp
+/// (16 x 16 pixels x 8 spp = 2048 rays, the paper's default).
+struct TileTracer::SampleCursor {
+  const TileJob& job;
+  int chunk;
+  int chunk_begin, pixel = 0, s = 0;
+  SampleCursor(const TileJob& j, int c) : job(j), chunk(c), chunk_begin(j.s0) {}
+  bool done() const { return chunk_begin >= job.s1; }
+  /// Current pair, then advance.
+  void next(int& x, int& y, int& sample) {
+    const int tw = job.x1 - job.x0, tp = tw * (job.y1 - job.y0);
+    x = job.x0 + pixel % tw;
+    y = job.y0 + pixel / tw;
+    sample = chunk_begin + s;
+    const int chunk_len = std::min(chunk, job.s1 - chunk_begin);
+    if (++s == chunk_len) {
+      s = 0;
+      if (++pixel == tp) {
+        pixel = 0;
+        chunk_begin += chunk_len;
+      }
+    }
+  }
+};
+
+TileTracer::TileTracer(const Bvh8& bvh, const ShadingData& shading, const Environment& env, const CameraFrame& camera,
+                       const TracerConfig& cfg)
+    : bvh_(bvh), shading_(shading), env_(env), camera_(camera), cfg_(cfg) {
+  RS_CHECK(cfg_.capacity >= 1, "stream capacity");
+  const size_t n = cfg_.capacity;
+  path_buf_.resize(n);
+  paths_ = path_buf_.view();
+  // Ray buffers trade places with the extension output stream each bounce, so both carry the
+  // pack-store slack.
+  cur_.resize(n + compress_slack);
+  out_.resize(n);
+  hit_ids_.resize(n);
+  miss_ids_.resize(n);
+  zeros_.assign(n + compress_slack, 0.0f);
+  infs_.assign(n + compress_slack, inf);
+  occluded_.resize(n + compress_slack);
+}
+
+size_t TileTracer::stream_bytes() const {
+  const size_t n = cfg_.capacity, cap = n + compress_slack;
+  size_t b = 0;
+  b += n * (3 + 3 + 1) * sizeof(float) + n * 3 * sizeof(uint32_t);  // path state
+  b += cap * (3 + 3 + 3) * sizeof(float) + cap * 2 * sizeof(uint32_t); // rays + hits
+  b += cap * (6 * sizeof(float) + sizeof(uint32_t));                   // extension out
+  b += cap * (10 * sizeof(float) + sizeof(uint32_t));                  // shadow out
+  b += cap * sizeof(uint32_t);                                         // finished
+  b += 2 * n * sizeof(uint32_t) + 2 * cap * sizeof(float);             // hit/miss ids, tnear/tfar
+  b += 2 * n * sizeof(uint32_t) + cap;                                 // sort keys + ids, occlusion flags
+  return b;
+}
+
+size_t TileTracer::generate(SampleCursor& cursor, size_t max_new) {
+  StageScope scope(counters_.timers, Stage::ray_generation);
+  size_t made = 0;
+  while (made < max_new && !cursor.done() && !free_slots_.empty()) {
+    int x, y, s;
+    cursor.next(x, y, s);
+    const uint32_t slot = free_slots_.back();
+    free_slots_.pop_back();
+    const uint32_t pixel = uint32_t(y) * uint32_t(cfg_.frame_width) + uint32_t(x);
+    // Box filter: a uniform position inside the pixel, keyed like every other random decision.
+    const float jx = rng_uniform(cfg_.shade.seed, pixel, uint32_t(s), 0, shade_dim::first_free);
+    const float jy = rng_uniform(cfg_.shade.seed, pixel, uint32_t(s), 0, shade_dim::first_free + 1);
+    const Ray r = camera_.generate(float(x) + jx, float(y) + jy);
+    const size_t i = cur_count_++;
+    cur_.org[0][i] = r.org.x; cur_.org[1][i] = r.org.y; cur_.org[2][i] = r.org.z;
+    cur_.dir[0][i] = r.dir.x; cur_.dir[1][i] = r.dir.y; cur_.dir[2][i] = r.dir.z;
+    cur_.path[i] = slot;
+    for (int c = 0; c < 3; ++c) {
+      paths_.throughput[c][slot] = 1.0f;
+      paths_.radiance[c][slot] = 0.0f;
+    }
+    paths_.pixel[slot] = pixel;
+    paths_.sample[slot] = uint32_t(s);
+    paths_.bounce[slot] = 0;
+    paths_.prev_pdf[slot] = 0.0f;
+    ++made;
+  }
+  counters_.camera_rays += made;
+  return made;
+}
+
+void TileTracer::trace_and_shade() {
+  const size_t n = cur_count_;
+  const RaySoA rays{cur_.org[0].data(), cur_.org[1].data(), cur_.org[2].data(), cur_.dir[0].data(),
+                    cur_.dir[1].data(), cur_.dir[2].data(), zeros_.data(),      infs_.data()};
+  const HitSoA hits{cur_.t.data(), cur_.u.data(), cur_.v.data(), cur_.prim.data()};
+  {
+    StageScope scope(counters_.timers, Stage::intersection);
+    intersect_stream(cfg_.kernel, bvh_, rays, nullptr, n, hits);
+  }
+  const RayHitSoA rh = cur_.view();
+  const ShadingContext& ctx = shading_.context();
+  out_.clear();
+  ShadeStats stats;
+  size_t misses = 0;
+  if (cfg_.sort_by_material) {
+    {
+      StageScope scope(counters_.timers, Stage::sorting);
+      sorter_.sort(cur_.prim.data(), n, ctx.geom.material, ctx.material_count);
+    }
+    StageScope scope(counters_.timers, Stage::shading);
+    for (uint32_t m = 0; m < ctx.material_count; ++m) {
+      const uint32_t b = sorter_.begin(m), e = sorter_.end(m);
+      if (b != e) shade(cfg_.shade_isa, ctx, cfg_.shade, m, sorter_.ids() + b, e - b, rh, paths_, out_.out, stats);
+    }
+    misses = sorter_.end(ctx.material_count) - sorter_.begin(ctx.material_count);
+    std::copy_n(sorter_.ids() + sorter_.begin(ctx.material_count), misses, miss_ids_.data());
+  } else {
+    StageScope scope(counters_.timers, Stage::shading);
+    size_t hit_count = 0;
+    for (uint32_t i = 0; i < n; ++i) {
+      if (cur_.prim[i] == invalid_prim)
+        miss_ids_[misses++] = i;
+      else
+        hit_ids_[hit_count++] = i;
+    }
+    if (hit_count == 1)
+      shade(cfg_.shade_isa, ctx, cfg_.shade, ctx.geom.material[cur_.prim[hit_ids_[0]]], hit_ids_.data(), 1, rh,
+            paths_, out_.out, stats);
+    else if (hit_count > 1)
+      shade_mixed(cfg_.shade_isa, ctx, cfg_.shade, hit_ids_.data(), hit_count, rh, paths_, out_.out, stats);
+  }
+  if (cfg_.scalar_lane_accounting) {
+    const uint64_t shaded = n - misses;
+    stats.lanes_active = shaded;
+    stats.lanes_executed = shaded * uint64_t(cfg_.scalar_lane_accounting);
+  }
+  counters_.shading += stats;
+
+  // Misses see the environment (weight 1: it is reached only by BSDF sampling) and end.
+  StageScope scope(counters_.timers, Stage::accumulation);
+  FinishedOut& fin = out_.out.finished;
+  for (size_t k = 0; k < misses; ++k) {
+    const uint32_t i = miss_ids_[k], p = cur_.path[i];
+    if (!env_.black()) {
+      const Vec3 le = env_.radiance({cur_.dir[0][i], cur_.dir[1][i], cur_.dir[2][i]});
+      for (int c = 0; c < 3; ++c) paths_.radiance[c][p] += paths_.throughput[c][p] * le[c];
+    }
+    fin.path[fin.count++] = p;
+  }
+}
+
+void TileTracer::resolve_shadows() {
+  ShadowStreamOut& sh = out_.out.shadow;
+  if (sh.count == 0) return;
+  counters_.shadow_rays += sh.count;
+  const RaySoA rays{sh.org[0], sh.org[1], sh.org[2], sh.dir[0], sh.dir[1], sh.dir[2], zeros_.data(), sh.tfar};
+  {
+    StageScope scope(counters_.timers, Stage::shadow);
+    occluded_stream(cfg_.kernel, bvh_, rays, nullptr, sh.count, occluded_.data());
+  }
+  StageScope scope(counters_.timers, Stage::accumulation);
+  for (size_t i = 0; i < sh.count; ++i) {
+    if (occluded_[i]) continue;
+    const uint32_t p = sh.path[i];
+    for (int c = 0; c < 3; ++c) paths_.radiance[c][p] += sh.contrib[c][i];
+  }
+}
+
+void TileTracer::accumulate(const TileJob& job, float* accum) {
+  StageScope scope(counters_.timers, Stage::accumulation);
+  const FinishedOut& fin = out_.out.finished;
+  const uint32_t tw = uint32_t(job.x1 - job.x0), fw = uint32_t(cfg_.frame_width);
+  for (size_t k = 0; k < fin.count; ++k) {
+    const uint32_t p = fin.path[k];
+    const float r = paths_.radiance[0][p], g = paths_.radiance[1][p], b = paths_.radiance[2][p];
+    free_slots_.push_back(p);
+    // A NaN/Inf sample (a numerical failure in a BSDF) must not poison the pixel: drop and count it.
+    if (!(std::isfinite(r) && std::isfinite(g) && std::isfinite(b))) {
+      ++counters_.dropped_samples;
+      continue;
+    }
+    const uint32_t px = paths_.pixel[p] % fw - uint32_t(job.x0), py = paths_.pixel[p] / fw - uint32_t(job.y0);
+    float* dst = accum + (size_t(py) * tw + px) * 3;
+    dst[0] += r;
+    dst[1] += g;
+    dst[2] += b;
+    ++counters_.samples;
+  }
+}
+
+void TileTracer::swap_in_extension_rays() {
+  // Double buffering: the extension rays just appended become the stream to trace, and the old
+  // stream's storage becomes the next output buffer.
+  RayStreamOut& ext = out_.out.ext;
+  for (int c = 0; c < 3; ++c) {
+    std::swap(cur_.org[c], out_.ext_org[c]);
+    std::swap(cur_.dir[c], out_.ext_dir[c]);
+    ext.org[c] = out_.ext_org[c].data();
+    ext.dir[c] = out_.ext_dir[c].data();
+  }
+  std::swap(cur_.path, out_.ext_path);
+  ext.path = out_.ext_path.data();
+  cur_count_ = ext.count;
+  counters_.extension_rays += ext.count;
+}
+
+void TileTracer::run(const TileJob& job, float* accum) {
+  if (job.x1 <= job.x0 || job.y1 <= job.y0 || job.s1 <= job.s0) return;
+  const int tile_pixels = (job.x1 - job.x0) * (job.y1 - job.y0);
+  SampleCursor cursor(job, std::max(1, int(cfg_.capacity) / tile_pixels));
+  free_slots_.clear();
+  for (size_t i = cfg_.capacity; i-- > 0;) free_slots_.push_back(uint32_t(i));
+  cur_count_ = 0;
+  generate(cursor, cfg_.capacity);
+  while (cur_count_ > 0) {
+    trace_and_shade();
+    resolve_shadows();
+    accumulate(job, accum);
+    swap_in_extension_rays();
+    // Path regeneration tops the stream up every bounce; without it a new wave of camera
+    // paths starts only when the stream has run dry.
+    if (cfg_.regenerate || cur_count_ == 0) generate(cursor, cfg_.capacity - cur_count_);
+  }
+}
+
+}  // namespace rs

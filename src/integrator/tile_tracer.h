@@ -1,0 +1,95 @@
+// The path-tracing loop shared by all three render modes. One TileTracer per thread keeps a
+// local, compact SoA stream of `capacity` paths and runs them through the stages of Áfra et
+// al. 2016: ray generation -> extension-ray intersection -> (counting sort by material) ->
+// shading (extension and shadow rays appended with pack-stores, finished paths filtered out)
+// -> shadow-ray occlusion -> accumulation, with optional path regeneration. The modes differ
+// only in their TracerConfig:
+//   single: capacity 1,        single-ray kernel,       scalar shading
+//   packet: capacity W,        packet8/16 kernel,       SIMD shading once per material in the packet
+//   stream: capacity 256..16K, single/DRST/ORST kernel, counting sort + SIMD shading per material
+#pragma once
+#include <cstdint>
+#include <vector>
+#include "bvh/bvh8.h"
+#include "integrator/environment.h"
+#include "integrator/stage_timers.h"
+#include "scene/camera.h"
+#include "shade/counting_sort.h"
+#include "shade/path_state.h"
+#include "shade/shade.h"
+#include "shade/shading_data.h"
+#include "traverse/traverse.h"
+
+namespace rs {
+
+struct TracerConfig {
+  size_t capacity = 2048;       ///< paths in flight in the local stream
+  Kernel kernel = Kernel::single;
+  Isa shade_isa = Isa::scalar;
+  bool sort_by_material = false;
+  bool regenerate = false;      ///< top the stream up with new camera paths after every bounce
+  int frame_width = 0;          ///< full-frame width: pixel index = y * frame_width + x
+  ShadeConfig shade;
+  /// Single mode counts each shaded hit as this many executed lanes (1 active), as the paper
+  /// compares scalar shading against SIMD; 0 = count what the shading kernel reports.
+  int scalar_lane_accounting = 0;
+};
+
+/// Pixels [x0, x1) x [y0, y1) of the full frame, samples [s0, s1) of each.
+struct TileJob {
+  int x0, y0, x1, y1;
+  int s0, s1;
+};
+
+/// Counters of one TileTracer, summed over the jobs it ran.
+struct TracerCounters {
+  uint64_t camera_rays = 0, extension_rays = 0, shadow_rays = 0;
+  uint64_t samples = 0, dropped_samples = 0;
+  ShadeStats shading;
+  StageTimers timers;
+  TracerCounters& operator+=(const TracerCounters& o);
+};
+
+class TileTracer {
+ public:
+  /// All references must outlive the tracer. Allocates the stream buffers once.
+  TileTracer(const Bvh8& bvh, const ShadingData& shading, const Environment& env, const CameraFrame& camera,
+             const TracerConfig& cfg);
+
+  /// Traces every sample of the job; adds each pixel's sum of sample radiance into
+  /// accum[((y - y0) * (x1 - x0) + (x - x0)) * 3 + c]. Deterministic: the result depends only on
+  /// the job, never on threads or on earlier jobs.
+  void run(const TileJob& job, float* accum);
+
+  const TracerCounters& counters() const { return counters_; }
+  /// Bytes of stream storage this tracer holds (paths, rays + hits, output streams, sort).
+  size_t stream_bytes() const;
+
+ private:
+  struct SampleCursor;
+  size_t generate(SampleCursor& cursor, size_t max_new);
+  void trace_and_shade();
+  void resolve_shadows();
+  void accumulate(const TileJob& job, float* accum);
+  void swap_in_extension_rays();
+
+  const Bvh8& bvh_;
+  const ShadingData& shading_;
+  const Environment& env_;
+  const CameraFrame& camera_;
+  TracerConfig cfg_;
+
+  PathBuffers path_buf_;
+  PathStateSoA paths_;
+  std::vector<uint32_t> free_slots_;
+  RayHitBuffers cur_;       ///< the extension-ray stream being traced (double-buffered with out_.ext)
+  size_t cur_count_ = 0;
+  ShadeOutBuffers out_;
+  MaterialSorter sorter_;
+  std::vector<uint32_t> hit_ids_, miss_ids_;
+  aligned_vector<float> zeros_, infs_;
+  std::vector<uint8_t> occluded_;
+  TracerCounters counters_;
+};
+
+}  // namespace rs
