@@ -91,6 +91,7 @@ Scene make_default_scene() {
   s.materials.push_back(m);
 
   MeshBuilder mb(s.mesh);
+  mb.reserve(76000, 146100);  // the exact totals are 75988 and 146084
   mb.set_material(backdrop);
   std::vector<Vec2> profile = sweep_profile();
   mb.extrude(Frame{}, profile.data(), int(profile.size()), 20.0f, 40);

@@ -144,6 +144,7 @@ Scene make_materials_scene(int n) {
   for (int i = cells - 1; i > 0; --i) std::swap(order[i], order[hash32(uint32_t(i) * 0x85ebca6bu + 1u) % uint32_t(i + 1)]);
 
   MeshBuilder mb(s.mesh);
+  mb.reserve(172100, 293900);  // the exact totals are 172076 and 293824
   const float extent = grid_cells * cell_size;
   for (int row = 0; row < grid_cells; ++row)
     for (int col = 0; col < grid_cells; ++col) {

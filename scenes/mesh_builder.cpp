@@ -41,6 +41,16 @@ Frame Frame::with_up(Vec3 origin, Vec3 up, float twist_radians) {
   return f;
 }
 
+void MeshBuilder::reserve(size_t vertices, size_t triangles) {
+  const size_t v = mesh_.positions.size() + vertices, t = mesh_.material.size() + triangles;
+  mesh_.positions.reserve(v);
+  mesh_.normals.reserve(v);
+  mesh_.uvs.reserve(v);
+  mesh_.indices.reserve(3 * t);
+  mesh_.material.reserve(t);
+  mesh_.valid.reserve(t);
+}
+
 uint32_t MeshBuilder::vertex(Vec3 p, Vec3 n, Vec2 uv) {
   float len = length(n);
   RS_CHECK(len > 0.0f && std::isfinite(len), "builtin mesh: zero or non-finite normal");

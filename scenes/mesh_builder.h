@@ -32,6 +32,10 @@ class MeshBuilder {
   /// All shapes appended from now on use material `id`.
   void set_material(uint32_t id) { material_ = id; }
 
+  /// Reserves room for this many more vertices and triangles (a hint: avoids regrowing
+  /// the arrays of a 300K-triangle scene several times).
+  void reserve(size_t vertices, size_t triangles);
+
   /// Appends one vertex (the normal is normalised here); returns its index.
   uint32_t vertex(Vec3 p, Vec3 n, Vec2 uv);
   /// Appends triangle (a, b, c) with the current material.

@@ -55,7 +55,7 @@ float hit_triangle(Vec3 o, Vec3 d, Vec3 p0, Vec3 p1, Vec3 p2) {
 }
 
 TEST(Builtin, EveryBuiltinLoadsAndFinalizes) {
-  for (const char* name : {"cornell", "default", "materials-1", "materials-16", "materials-256"}) {
+  for (const char* name : {"cornell", "default", "materials-1", "materials-256"}) {
     SCOPED_TRACE(name);
     const Scene& s = loaded(name);
     EXPECT_EQ(s.name, std::string("builtin:") + name);
@@ -74,7 +74,9 @@ TEST(Builtin, EveryBuiltinLoadsAndFinalizes) {
 TEST(Builtin, GenerationIsDeterministic) {
   for (const char* name : {"cornell", "default", "materials-16"}) {
     SCOPED_TRACE(name);
-    Scene a = make_builtin(name), b = make_builtin(name);
+    // finalize() leaves an all-valid mesh as it is, so a fresh generation must equal the loaded one.
+    Scene a = make_builtin(name);
+    const Scene& b = loaded(name);
     EXPECT_TRUE(same_mesh(a.mesh, b.mesh));
     EXPECT_EQ(a.mesh.material, b.mesh.material);
     ASSERT_EQ(a.materials.size(), b.materials.size());
@@ -175,7 +177,9 @@ TEST(BuiltinMaterials, UsesExactlyNMaterialsPlusOneLight) {
   for (int n : {1, 7, 16, 100, 256}) {
     SCOPED_TRACE(n);
     const std::string name = "materials-" + std::to_string(n);
-    const Scene& s = n == 7 || n == 100 ? make_builtin(name) : loaded(name);
+    Scene fresh;
+    if (n == 7 || n == 100) fresh = make_builtin(name);
+    const Scene& s = n == 7 || n == 100 ? fresh : loaded(name);
     ASSERT_EQ(s.materials.size(), size_t(n) + 1);
     EXPECT_EQ(s.used_material_count(), size_t(n) + 1);
     for (int k = 0; k < n; ++k) EXPECT_FALSE(s.materials[size_t(k)].emissive()) << k;
