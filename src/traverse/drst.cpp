@@ -1,0 +1,219 @@
+// Per-ISA TU: dynamic ray stream traversal, DRST (Barringer and Akenine-Möller, "Dynamic Ray
+// Stream Traversal", SIGGRAPH 2014), on the BVH8, closest and any hit.
+//
+// A range of (ray, entry distance) items visits a node together. Every ray of the range is
+// tested against the 8 children and its hit children sorted near to far by its own entry
+// distances; then the items are copied into buckets keyed by (rank, child): all rays' nearest
+// child first, then their second nearest, and so on. Visiting the buckets in that order keeps
+// each ray's own near-to-far order, which is DRST's BVH2 3-bucket scheme generalised to 8
+// children (its buckets L-first / R / R-first are ranks 0 and 1 with one merged bucket).
+// Children are walked in a snake over ranks (0..7, then 7..0, ...) so same-child buckets meet
+// and merge into one range. Items farther than their ray's current hit are dropped on pop;
+// small ranges and leaves are finished per ray by the single-ray kernel.
+// GCC 12's AVX-512 intrinsics pass _mm512_undefined_ps() through, which -Wmaybe-uninitialized
+// flags once inlined (GCC PR 105593); the pragma must precede <immintrin.h>.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <bit>
+#include <cstdlib>
+#include <vector>
+#include "traverse/kernel_table.h"
+#include "traverse/stream_common.h"
+
+namespace rs::RS_ISA {
+
+namespace {
+
+/// Ranges with fewer rays leave the stream (DRST falls back below 8 rays on its BVH2).
+uint32_t drst_min_rays = 8;
+
+struct DrstItem {
+  uint32_t ray;  ///< local ray index
+  float dist;    ///< the ray's entry distance into the range's node
+};
+
+struct DrstRange {
+  NodeRef ref;
+  uint32_t begin, count;  ///< items[begin, begin + count)
+};
+
+struct DrstScratch : StreamScratch {
+  aligned_vector<DrstItem> items;  ///< a stack of ranges; the last-visited bucket lowest
+  std::vector<DrstRange> stack;
+  // Per live ray of the node being split:
+  aligned_vector<uint32_t> live;   ///< local ray index
+  aligned_vector<uint32_t> order;  ///< hit slots nearest first, 4 bits each
+  aligned_vector<float> dist;      ///< 8 per ray: entry distances in that order
+  aligned_vector<uint8_t> count;   ///< number of hit slots
+};
+
+DrstScratch& drst_scratch() {
+  static thread_local DrstScratch sc;
+  return sc;
+}
+
+/// Position of bucket (rank, slot) in the visit sequence: ranks in turn, slots in a snake.
+RS_INLINE uint32_t visit_index(uint32_t rank, uint32_t slot) { return rank * 8 + ((rank & 1) ? 7 - slot : slot); }
+RS_INLINE uint32_t visit_slot(uint32_t v) { return ((v >> 3) & 1) ? 7 - (v & 7) : (v & 7); }
+
+/// Splits the live rays sc.live[0..k) at node n into child buckets above items[top] and
+/// pushes them, first visit on top.
+template <int W, bool Stats>
+RS_INLINE void drst_split(const Bvh8Node& n, DrstScratch& sc, uint32_t k, uint32_t top, TraversalStats& st) {
+  uint32_t hist[64] = {};
+  uint32_t m = 0;  // rays with at least one hit child
+  const StreamRay* rays = sc.rays.data();
+  uint32_t* live = sc.live.data();
+  uint32_t* order = sc.order.data();
+  float* dist = sc.dist.data();
+  uint8_t* count = sc.count.data();
+
+  // test and order: sort keys are the entry distance's bits (t >= 0) with the slot in the
+  // low 3 bits, so ties and near-ties (3 mantissa bits) fall back to slot order.
+  for_each_box_hits<W>(n, rays, live, k, [&](uint32_t i, uint32_t bits, const float* tn) {
+    if (bits == 0) return;
+    const uint32_t c = uint32_t(std::popcount(bits));
+    uint32_t ord = 0;
+    float* d = dist + m * 8;
+    if (c == 1) {
+      const uint32_t s = uint32_t(std::countr_zero(bits));
+      ord = s;
+      d[0] = tn[s];
+      ++hist[visit_index(0, s)];
+    } else {
+      uint32_t key[8];
+      uint32_t j = 0;
+      for (uint32_t b = bits; b; b &= b - 1) {
+        const uint32_t s = uint32_t(std::countr_zero(b));
+        const uint32_t kv = (std::bit_cast<uint32_t>(tn[s]) & ~7u) | s;
+        uint32_t p = j++;
+        for (; p > 0 && key[p - 1] > kv; --p) key[p] = key[p - 1];
+        key[p] = kv;
+      }
+      for (uint32_t r = 0; r < c; ++r) {
+        const uint32_t s = key[r] & 7u;
+        ord |= s << (4 * r);
+        d[r] = tn[s];
+        ++hist[visit_index(r, s)];
+      }
+    }
+    live[m] = live[i];  // i >= m: compacting in place is safe
+    order[m] = ord;
+    count[m] = uint8_t(c);
+    ++m;
+  });
+  if constexpr (Stats) {
+    st.node_visits += k;
+    ++st.node_groups;
+  }
+  if (m == 0) return;
+
+  // allocate buckets in reverse visit order above top
+  uint32_t total = 0;
+  for (uint32_t v = 0; v < 64; ++v) total += hist[v];
+  if (sc.items.size() < size_t(top) + total) sc.items.resize((size_t(top) + total) * 2);
+  uint32_t cursor[64];
+  DrstRange groups[64];
+  uint32_t ng = 0, end = top + total;
+  for (uint32_t v = 0; v < 64; ++v) {
+    if (hist[v] == 0) continue;
+    end -= hist[v];
+    cursor[v] = end;
+    const NodeRef child = n.child[visit_slot(v)];
+    if (ng > 0 && groups[ng - 1].ref == child) {
+      groups[ng - 1].begin = end;  // same child as the previous bucket: one range
+      groups[ng - 1].count += hist[v];
+    } else {
+      groups[ng++] = DrstRange{child, end, hist[v]};
+    }
+  }
+
+  // distribute items
+  DrstItem* items = sc.items.data();
+  for (uint32_t i = 0; i < m; ++i) {
+    const uint32_t ord = order[i], ray = live[i];
+    const float* d = dist + i * 8;
+    for (uint32_t r = 0; r < count[i]; ++r) items[cursor[visit_index(r, (ord >> (4 * r)) & 15u)]++] = {ray, d[r]};
+  }
+  for (uint32_t g = ng; g-- > 0;) sc.stack.push_back(groups[g]);
+}
+
+template <int W, bool Any, bool Stats>
+void drst_chunk(const Bvh8& bvh, DrstScratch& sc, uint32_t n, TraversalStats& st) {
+  if (sc.items.size() < size_t(n) * 8) sc.items.resize(size_t(n) * 8);
+  if (sc.live.size() < n) {
+    sc.live.resize(n);
+    sc.order.resize(n);
+    sc.dist.resize(size_t(n) * 8);
+    sc.count.resize(n);
+  }
+  for (uint32_t i = 0; i < n; ++i) sc.items[i] = {i, sc.rays[i].tnear};
+  sc.stack.clear();
+  sc.stack.push_back({make_inner_ref(0), 0, n});
+  StreamRay* rays = sc.rays.data();
+
+  while (!sc.stack.empty()) {
+    // pop: everything above the range is consumed; drop rays with a nearer hit already
+    const DrstRange e = sc.stack.back();
+    sc.stack.pop_back();
+    const DrstItem* items = sc.items.data();
+    uint32_t k = 0;
+    for (uint32_t i = e.begin; i < e.begin + e.count; ++i) {
+      const DrstItem it = items[i];
+      sc.live[k] = it.ray;
+      k += it.dist <= rays[it.ray].tfar ? 1u : 0u;
+    }
+    if (k == 0) continue;
+
+    // leaves and small ranges: single-ray traversal of the subtree
+    if (!is_inner(e.ref) || k < drst_min_rays) {
+      const uint64_t visits = st.node_visits;
+      for (uint32_t i = 0; i < k; ++i) {
+        finish_single<Any, Stats>(bvh, sc, sc.live[i], e.ref, st);
+      }
+      if constexpr (Stats) st.node_groups += st.node_visits - visits;
+      continue;
+    }
+    drst_split<W, Stats>(bvh.nodes[node_index(e.ref)], sc, k, e.begin + e.count, st);
+  }
+}
+
+template <int W, bool Any, bool Stats>
+void drst_run(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t count, const HitSoA* hits,
+              uint8_t* occluded, TraversalStats* stats) {
+  DrstScratch& sc = drst_scratch();
+  TraversalStats st;
+  trace_chunks<Any>(sc, rays, ids, count, hits, occluded, [&](uint32_t n) { drst_chunk<W, Any, Stats>(bvh, sc, n, st); });
+  if constexpr (Stats) {
+    st.rays = count;
+    *stats += st;
+  }
+}
+
+template <int W>
+void drst_intersect(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t count, const HitSoA& hits,
+                    TraversalStats* stats) {
+  if (stats) drst_run<W, false, true>(bvh, rays, ids, count, &hits, nullptr, stats);
+  else drst_run<W, false, false>(bvh, rays, ids, count, &hits, nullptr, nullptr);
+}
+
+template <int W>
+void drst_occluded(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t count, uint8_t* occluded,
+                   TraversalStats* stats) {
+  if (stats) drst_run<W, true, true>(bvh, rays, ids, count, nullptr, occluded, stats);
+  else drst_run<W, true, false>(bvh, rays, ids, count, nullptr, occluded, nullptr);
+}
+
+}  // namespace
+
+void register_drst_kernels(KernelTable& t) {
+  if (const char* s = std::getenv("RS_DRST_MIN_RAYS")) drst_min_rays = uint32_t(std::atoi(s));
+#if defined(RS_ISA_avx512)
+  constexpr int w = 16;
+#else
+  constexpr int w = 8;
+#endif
+  t.intersect[int(Kernel::drst)] = drst_intersect<w>;
+  t.occluded[int(Kernel::drst)] = drst_occluded<w>;
+}
+
+}  // namespace rs::RS_ISA

@@ -1,0 +1,214 @@
+// Single-ray BVH8 traversal, closest and any hit: all 8 child boxes per step with 8-wide ops,
+// near planes picked from the direction signs, hit children pushed far-to-near in the node's
+// order[octant] permutation (tinybvh's BVH8_CPU idea) with one compress, so the nearest is on
+// top; leaves tested 8 triangles (two TriBlock4) at a time, watertight. Per-ISA TUs only.
+#pragma once
+#include "bvh/bvh8.h"
+#include "core/error.h"
+#include "simd/vtypes.h"
+#include "traverse/traverse.h"
+#include "traverse/watertight.h"
+
+namespace rs::RS_ISA {
+
+/// Traversal stack entries (node, entry distance); 7 pushes per level, so 64 levels deep.
+constexpr int single_stack_size = 7 * 64;
+
+/// A ray prepared for traversal: broadcast origin and reciprocal direction for the box test,
+/// byte offsets of the near planes inside Bvh8Node, and the watertight-test setup.
+struct TravRay1 {
+  vfloat8 org_x, org_y, org_z;
+  vfloat8 rdir_x, rdir_y, rdir_z;
+  vfloat8 org_kx, org_ky, org_kz;
+  uint32_t near_x, near_y, near_z;
+  uint32_t octant;
+  WoopSetup w;
+  float tnear;
+};
+
+RS_INLINE TravRay1 make_trav_ray1(const Ray& ray) {
+  TravRay1 r;
+  // 1/0 = +-inf on purpose: the box test's NaN-aware max/min (see box_hits8) then treats an
+  // origin exactly on a slab plane as inside, instead of Embree's tiny-epsilon direction
+  // that would reject a ray running inside the plane of a box face.
+  Vec3 rd{1.0f / ray.dir.x, 1.0f / ray.dir.y, 1.0f / ray.dir.z};
+  r.org_x = ray.org.x; r.org_y = ray.org.y; r.org_z = ray.org.z;
+  r.rdir_x = rd.x; r.rdir_y = rd.y; r.rdir_z = rd.z;
+  bool nx = std::signbit(rd.x), ny = std::signbit(rd.y), nz = std::signbit(rd.z);
+  r.near_x = nx ? 32u : 0u;
+  r.near_y = ny ? 96u : 64u;
+  r.near_z = nz ? 160u : 128u;
+  r.octant = uint32_t(nx) | uint32_t(ny) << 1 | uint32_t(nz) << 2;
+  r.w = woop_setup(ray.dir);
+  r.org_kx = ray.org[r.w.kx]; r.org_ky = ray.org[r.w.ky]; r.org_kz = ray.org[r.w.kz];
+  r.tnear = ray.tnear;
+  return r;
+}
+
+RS_INLINE vfloat8 node_plane(const Bvh8Node& n, uint32_t byte_offset) {
+  return vfloat8::load(reinterpret_cast<const float*>(reinterpret_cast<const char*>(&n) + byte_offset));
+}
+
+/// Bits of the children whose (padded) slab interval overlaps [tnear, tfar]; tn gets their
+/// entry distances. _mm256_max_ps/min_ps return the second operand when the first is NaN:
+/// a slab axis giving 0 * inf = NaN (origin on the plane, direction 0 along it) is thereby
+/// ignored, i.e. counted as inside.
+RS_INLINE uint32_t box_hits8(const Bvh8Node& n, const TravRay1& r, float tnear, float tfar, vfloat8& tn) {
+  const vfloat8 tnx = (node_plane(n, r.near_x) - r.org_x) * r.rdir_x;
+  const vfloat8 tny = (node_plane(n, r.near_y) - r.org_y) * r.rdir_y;
+  const vfloat8 tnz = (node_plane(n, r.near_z) - r.org_z) * r.rdir_z;
+  const vfloat8 tfx = (node_plane(n, r.near_x ^ 32u) - r.org_x) * r.rdir_x;
+  const vfloat8 tfy = (node_plane(n, r.near_y ^ 32u) - r.org_y) * r.rdir_y;
+  const vfloat8 tfz = (node_plane(n, r.near_z ^ 32u) - r.org_z) * r.rdir_z;
+  tn = vmax(tnx, vmax(tny, vmax(tnz, vfloat8(tnear))));
+  const vfloat8 tf = vmin(tfx, vmin(tfy, vmin(tfz, vfloat8(tfar))));
+#if defined(RS_ISA_avx512)
+  return _mm256_cmp_ps_mask(tn * vfloat8(box_round_down), tf * vfloat8(box_round_up), _CMP_LE_OQ);
+#else
+  return movemask(tn * vfloat8(box_round_down) <= tf * vfloat8(box_round_up));
+#endif
+}
+
+/// Lane i of the result = child slot of nibble 7 - i of `order`: far-to-near.
+RS_INLINE vint8 far_to_near(uint32_t order) {
+  return _mm256_and_si256(_mm256_srlv_epi32(_mm256_set1_epi32(int(order)), _mm256_setr_epi32(28, 24, 20, 16, 12, 8, 4, 0)),
+                          _mm256_set1_epi32(7));
+}
+
+/// Packs the slots of `perm` whose child bit is set in `bits`, keeping perm's order.
+RS_INLINE vint8 compress_slots(vint8 perm, uint32_t bits) {
+  // The hit bits in permuted order: bit i = bits bit perm[i].
+  const vint8 lane_bit = _mm256_sllv_epi32(_mm256_set1_epi32(1), perm);
+  const vmask8 hit_p(_mm256_cmpeq_epi32(_mm256_and_si256(lane_bit, _mm256_set1_epi32(int(bits))), lane_bit));
+#if defined(RS_ISA_avx512)
+  // Register-form compress: the memory form is microcoded and slow on Zen 4.
+  return _mm256_maskz_compress_epi32(__mmask8(movemask(hit_p)), perm);
+#else
+  return _mm256_permutevar8x32_epi32(perm, compress_permutation8(movemask(hit_p)));
+#endif
+}
+
+RS_INLINE vfloat8 load_pair(const float* lo, const float* hi) {
+  return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_load_ps(lo)), _mm_load_ps(hi), 1);
+}
+
+/// Result of the watertight test on 8 triangles: hit bits plus per-lane t and edge values.
+struct Tri8Result {
+  uint32_t bits;
+  vfloat8 t, v, w, det;
+};
+
+/// Watertight test (Woop et al. 2013) of one ray against the 4 + 4 triangles of blocks b0, b1
+/// (b1 may alias b0; only lanes in `valid` count). Hit iff inside all three edges (ties on an
+/// edge resolved in double) and tnear <= t <= tfar. Needs -ffp-contract=off: U of a shared
+/// edge must come out exactly negated in the neighbouring triangle.
+RS_INLINE Tri8Result intersect_tri8(const TriBlock4& b0, const TriBlock4& b1, uint32_t valid, const TravRay1& r,
+                                    float tnear, float tfar) {
+  const float* p0 = b0.v0x;
+  const float* p1 = b1.v0x;
+  auto comp = [&](int vtx, int axis) { return load_pair(p0 + (vtx * 3 + axis) * 4, p1 + (vtx * 3 + axis) * 4); };
+  const vfloat8 sx(r.w.sx), sy(r.w.sy), sz(r.w.sz);
+  const vfloat8 a_kz = comp(0, r.w.kz) - r.org_kz, b_kz = comp(1, r.w.kz) - r.org_kz, c_kz = comp(2, r.w.kz) - r.org_kz;
+  const vfloat8 ax = (comp(0, r.w.kx) - r.org_kx) - sx * a_kz, ay = (comp(0, r.w.ky) - r.org_ky) - sy * a_kz;
+  const vfloat8 bx = (comp(1, r.w.kx) - r.org_kx) - sx * b_kz, by = (comp(1, r.w.ky) - r.org_ky) - sy * b_kz;
+  const vfloat8 cx = (comp(2, r.w.kx) - r.org_kx) - sx * c_kz, cy = (comp(2, r.w.ky) - r.org_ky) - sy * c_kz;
+  vfloat8 u = cx * by - cy * bx;
+  vfloat8 v = ax * cy - ay * cx;
+  vfloat8 w = bx * ay - by * ax;
+  const vfloat8 zero(0.0f);
+  if (uint32_t z = movemask((u == zero) | (v == zero) | (w == zero)) & valid; RS_UNLIKELY(z)) {
+    alignas(32) float f[9][8];
+    ax.store(f[0]); ay.store(f[1]); bx.store(f[2]); by.store(f[3]); cx.store(f[4]); cy.store(f[5]);
+    u.store(f[6]); v.store(f[7]); w.store(f[8]);
+    for (; z; z &= z - 1) {
+      int i = __builtin_ctz(z);
+      woop_edges_double(f[0][i], f[1][i], f[2][i], f[3][i], f[4][i], f[5][i], f[6][i], f[7][i], f[8][i]);
+    }
+    u = vfloat8::load(f[6]); v = vfloat8::load(f[7]); w = vfloat8::load(f[8]);
+  }
+  const vmask8 inside = (vmin(vmin(u, v), w) >= zero) | (vmax(vmax(u, v), w) <= zero);
+  const vfloat8 det = u + v + w;
+  const vfloat8 t_scaled = u * (sz * a_kz) + v * (sz * b_kz) + w * (sz * c_kz);
+  const vfloat8 t = t_scaled / det;
+  const vmask8 ok = inside & (det != zero) & (t >= vfloat8(tnear)) & (t <= vfloat8(tfar));
+  return {movemask(ok) & valid, t, v, w, det};
+}
+
+/// Valid-slot bits of blocks b0, b1 (lanes 4..7 only when b1 is a distinct block).
+RS_INLINE uint32_t valid_slots(const TriBlock4& b0, const TriBlock4& b1, bool pair) {
+  const vint8 prim = _mm256_castps_si256(load_pair(reinterpret_cast<const float*>(b0.prim),
+                                                    reinterpret_cast<const float*>(b1.prim)));
+  return movemask(prim != vint8(int32_t(invalid_prim))) & (pair ? 0xFFu : 0x0Fu);
+}
+
+/// Traverses the subtree at `root` for one ray. Closest hit (Any = false): shrinks tfar and
+/// fills hit; returns false. Any hit: returns true at the first hit in [tnear, tfar].
+template <bool Any, bool Stats>
+RS_INLINE bool traverse1(const Bvh8& bvh, const TravRay1& r, NodeRef root, float& tfar, Hit& hit,
+                         TraversalStats& st) {
+  alignas(32) NodeRef stack_ref[single_stack_size + 8];
+  alignas(32) float stack_dist[single_stack_size + 8];
+  const Bvh8Node* nodes = bvh.nodes.data();
+  const TriBlock4* blocks = bvh.blocks.data();
+  const float tnear = r.tnear;
+  stack_ref[0] = root;
+  stack_dist[0] = tnear;
+  int sp = 1;
+  while (sp > 0) {
+    // pop; entries farther than the closest hit so far are culled
+    --sp;
+    NodeRef ref = stack_ref[sp];
+    if (stack_dist[sp] > tfar) continue;
+
+    // descend inner nodes, nearest child first
+    while (is_inner(ref)) {
+      const Bvh8Node& n = nodes[node_index(ref)];
+      if constexpr (Stats) ++st.node_visits;
+      vfloat8 tn;
+      const uint32_t bits = box_hits8(n, r, tnear, tfar, tn);
+      if (bits == 0) goto next;
+      if ((bits & (bits - 1)) == 0) {
+        ref = n.child[__builtin_ctz(bits)];
+        continue;
+      }
+      const vint8 slots = compress_slots(far_to_near(n.order[r.octant]), bits);
+      const int count = __builtin_popcount(bits);
+      RS_CHECK(sp + 8 <= single_stack_size, "BVH8 deeper than the traversal stack");
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(stack_ref + sp),
+                          _mm256_permutevar8x32_epi32(vint8::load(reinterpret_cast<const int32_t*>(n.child)), slots));
+      _mm256_storeu_ps(stack_dist + sp, _mm256_permutevar8x32_ps(tn, slots));
+      sp += count - 1;
+      ref = stack_ref[sp];
+    }
+    if (ref == bvh8_empty) continue;
+
+    // intersect the leaf, two blocks at a time
+    {
+      if constexpr (Stats) ++st.leaf_visits;
+      const uint32_t first = leaf_first_block(ref), count = leaf_block_count(ref);
+      for (uint32_t b = 0; b < count; b += 2) {
+        const bool pair = b + 1 < count;
+        const TriBlock4& b0 = blocks[first + b];
+        const TriBlock4& b1 = pair ? blocks[first + b + 1] : b0;
+        const uint32_t valid = valid_slots(b0, b1, pair);
+        if constexpr (Stats) st.tri_tests += __builtin_popcount(valid);
+        const Tri8Result res = intersect_tri8(b0, b1, valid, r, tnear, tfar);
+        if (res.bits == 0) continue;
+        if constexpr (Any) return true;
+        const vfloat8 tm = select(vmask8::from_bits(res.bits), res.t, vfloat8(inf));
+        const float tmin = reduce_min(tm);
+        const int lane = __builtin_ctz(movemask(tm == vfloat8(tmin)));
+        const float det = res.det[lane];
+        tfar = tmin;
+        hit.t = tmin;
+        hit.u = res.v[lane] / det;
+        hit.v = res.w[lane] / det;
+        hit.prim = (lane < 4 ? b0 : b1).prim[lane & 3];
+      }
+    }
+  next:;
+  }
+  return false;
+}
+
+}  // namespace rs::RS_ISA

@@ -1,0 +1,90 @@
+// Public, ISA-neutral ray queries on a Bvh8: single rays and SoA ray batches (streams).
+// Every call dispatches through a kernel table picked once from active_isa(), or from an
+// explicit Isa so tests and benchmarks can run each variant on one machine.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include "bvh/bvh8.h"
+#include "core/ray.h"
+#include "simd/isa.h"
+
+namespace rs {
+
+/// Traversal algorithm of a batch query. drst/orst (ray-stream traversal) come with the
+/// stream issue; until then they throw InputError.
+enum class Kernel { single, packet8, packet16, drst, orst };
+constexpr int kernel_count = 5;
+
+/// "single", "packet8", "packet16", "drst", "orst".
+const char* kernel_name(Kernel k);
+/// Inverse of kernel_name; throws InputError for anything else.
+Kernel parse_kernel(const char* name);
+
+/// A batch of rays as separate arrays (SoA), all with the same length, not owned. 64-byte
+/// alignment is recommended (kernels gather by id, so it is not required). t is in units of
+/// dir; a hit counts for tnear <= t <= tfar (tnear >= 0).
+struct RaySoA {
+  const float* org_x = nullptr;
+  const float* org_y = nullptr;
+  const float* org_z = nullptr;
+  const float* dir_x = nullptr;
+  const float* dir_y = nullptr;
+  const float* dir_z = nullptr;
+  const float* tnear = nullptr;
+  const float* tfar = nullptr;
+};
+
+/// Closest-hit results, SoA, not owned. A miss is t = +inf, u = v = 0, prim = invalid_prim
+/// (shared/formats/rays-and-hits.md).
+struct HitSoA {
+  float* t = nullptr;
+  float* u = nullptr;
+  float* v = nullptr;
+  uint32_t* prim = nullptr;
+};
+
+/// Work counters of a query, summed over its rays. Not thread-safe: use one per thread and
+/// merge with +=.
+struct TraversalStats {
+  uint64_t rays = 0;
+  uint64_t node_visits = 0;  ///< (ray, inner node) box tests of 8 children
+  uint64_t leaf_visits = 0;  ///< (ray, leaf) visits
+  uint64_t tri_tests = 0;    ///< (ray, valid triangle) intersection tests
+
+  TraversalStats& operator+=(const TraversalStats& o) {
+    rays += o.rays;
+    node_visits += o.node_visits;
+    leaf_visits += o.leaf_visits;
+    tri_tests += o.tri_tests;
+    return *this;
+  }
+  double nodes_per_ray() const { return rays ? double(node_visits) / double(rays) : 0.0; }
+  double leaves_per_ray() const { return rays ? double(leaf_visits) / double(rays) : 0.0; }
+  double tris_per_ray() const { return rays ? double(tri_tests) / double(rays) : 0.0; }
+};
+
+/// Closest hit of one ray (watertight, Woop et al. 2013). Thread-safe; bvh is only read.
+[[nodiscard]] Hit intersect1(const Bvh8& bvh, const Ray& ray);
+[[nodiscard]] Hit intersect1(Isa isa, const Bvh8& bvh, const Ray& ray, TraversalStats* stats = nullptr);
+/// Whether any triangle is hit with tnear <= t <= tfar.
+[[nodiscard]] bool occluded1(const Bvh8& bvh, const Ray& ray);
+[[nodiscard]] bool occluded1(Isa isa, const Bvh8& bvh, const Ray& ray, TraversalStats* stats = nullptr);
+
+/// Traces rays ids[0..count) of `rays` (ids == nullptr means 0..count-1) and writes the result
+/// of ray ids[i] at index ids[i] of `hits`. Runs on the calling thread only (split a large
+/// batch across threads yourself; distinct ids may be traced concurrently). packet16 needs
+/// AVX-512 and packet8 AVX2 (else InputError); drst/orst throw InputError for now.
+void intersect_stream(Kernel kernel, const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t count,
+                      const HitSoA& hits, TraversalStats* stats = nullptr);
+void intersect_stream(Kernel kernel, Isa isa, const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids,
+                      size_t count, const HitSoA& hits, TraversalStats* stats = nullptr);
+/// As intersect_stream for the any-hit query; occluded[ids[i]] = 1 if occluded, else 0.
+void occluded_stream(Kernel kernel, const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t count,
+                     uint8_t* occluded, TraversalStats* stats = nullptr);
+void occluded_stream(Kernel kernel, Isa isa, const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids,
+                     size_t count, uint8_t* occluded, TraversalStats* stats = nullptr);
+
+/// Whether `kernel` has an implementation for `isa` (tests and benches skip the others).
+bool kernel_available(Kernel kernel, Isa isa);
+
+}  // namespace rs

@@ -1,0 +1,200 @@
+// Test helper: runs every traversal kernel variant on a ray set and compares it ray by ray with
+// Embree (robust mode). Agreement: same hit/miss, t within 1e-5 relative, the same triangle
+// unless two triangles tie at that t (re-intersected in double). The only tolerated hit/miss
+// differences are exact boundary ties (hit point on a triangle's outer boundary within
+// rounding, or t on tnear/tfar within 1e-5); they are counted and reported.
+#pragma once
+#include <algorithm>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+#include "bvh/bvh8.h"
+#include "traverse/embree_oracle.h"
+#include "traverse/ray_sets.h"
+#include "traverse/traverse.h"
+
+namespace rs::test {
+
+struct KernelVariant {
+  std::string name;
+  Kernel kernel;
+  Isa isa;
+};
+
+/// scalar single, avx2 single/packet8, avx512 single/packet8/packet16, where the CPU has them.
+inline std::vector<KernelVariant> kernel_variants(bool with_scalar = true) {
+  std::vector<KernelVariant> all = {{"single-avx2", Kernel::single, Isa::avx2},
+                                    {"single-avx512", Kernel::single, Isa::avx512},
+                                    {"packet8-avx2", Kernel::packet8, Isa::avx2},
+                                    {"packet8-avx512", Kernel::packet8, Isa::avx512},
+                                    {"packet16-avx512", Kernel::packet16, Isa::avx512}};
+  if (with_scalar) all.insert(all.begin(), {"single-scalar", Kernel::single, Isa::scalar});
+  std::vector<KernelVariant> out;
+  for (auto& v : all)
+    if (kernel_available(v.kernel, v.isa)) out.push_back(v);
+  return out;
+}
+
+/// Ray vs one triangle in double: t of the plane hit and the signed distance of that point to
+/// the triangle's boundary (> 0 inside).
+struct TriCheck {
+  bool parallel = true;
+  double t = 0, edge_dist = -1e300, scale = 0;
+  double cos_dir = 0;  ///< |cos| between the ray direction (in t units) and the plane normal, times |dir|
+};
+
+inline TriCheck check_triangle(const TriangleMesh& m, uint32_t prim, const Ray& r) {
+  struct D3 { double x, y, z; };
+  auto d3 = [](Vec3 v) { return D3{v.x, v.y, v.z}; };
+  auto sub = [](D3 a, D3 b) { return D3{a.x - b.x, a.y - b.y, a.z - b.z}; };
+  auto crs = [](D3 a, D3 b) { return D3{a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; };
+  auto dt = [](D3 a, D3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; };
+  auto len = [&](D3 a) { return std::sqrt(dt(a, a)); };
+  const D3 p0 = d3(m.vertex(prim, 0)), p1 = d3(m.vertex(prim, 1)), p2 = d3(m.vertex(prim, 2));
+  const D3 o = d3(r.org), d = d3(r.dir);
+  const D3 n = crs(sub(p1, p0), sub(p2, p0));
+  TriCheck c;
+  const double den = dt(n, d);
+  const double area2 = len(n);
+  if (den == 0.0 || area2 == 0.0) return c;
+  c.parallel = false;
+  c.cos_dir = std::fabs(den) / area2;
+  c.t = dt(n, sub(p0, o)) / den;
+  const D3 x{o.x + d.x * c.t, o.y + d.y * c.t, o.z + d.z * c.t};
+  // signed distance to each edge line within the plane: barycentric * height
+  const D3 pts[3] = {p0, p1, p2};
+  c.edge_dist = 1e300;
+  for (int i = 0; i < 3; ++i) {
+    const D3 a = pts[(i + 1) % 3], b = pts[(i + 2) % 3];
+    const double bary = dt(crs(sub(b, a), sub(x, a)), n) / (area2 * area2);
+    c.edge_dist = std::min(c.edge_dist, bary * area2 / len(sub(b, a)));
+  }
+  double s = std::max({std::fabs(o.x), std::fabs(o.y), std::fabs(o.z), std::fabs(x.x), std::fabs(x.y), std::fabs(x.z)});
+  for (const D3& p : pts) s = std::max({s, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+  c.scale = s;
+  return c;
+}
+
+/// Outcome of one comparison of a kernel with the oracle on one ray set.
+struct SetReport {
+  size_t rays = 0, hits = 0;
+  size_t ties = 0;       ///< hit/miss (or occluded) differences that are exact boundary ties
+  size_t prim_ties = 0;  ///< both hit at the same t, different triangles (shared edges/vertices)
+  size_t mismatches = 0;
+  std::string first;      ///< the first mismatch, printable
+  std::string first_tie;  ///< the first boundary tie, printable
+};
+
+inline std::string describe_ray(size_t i, const Ray& r) {
+  char buf[320];
+  std::snprintf(buf, sizeof buf, "ray %zu org (%.9g, %.9g, %.9g) dir (%.9g, %.9g, %.9g) tnear %.9g tfar %.9g", i,
+                r.org.x, r.org.y, r.org.z, r.dir.x, r.dir.y, r.dir.z, r.tnear, r.tfar);
+  return buf;
+}
+inline std::string describe_hit(const Hit& h) {
+  if (!h.hit()) return "miss";
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "hit t %.9g u %.6g v %.6g prim %u", h.t, h.u, h.v, h.prim);
+  return buf;
+}
+
+/// Tolerances. t: 1e-5 relative, plus the float resolution of the coordinates (4 ulps of
+/// the coordinate scale) divided by the cosine between ray and triangle plane, which is how
+/// far t moves when the plane moves by that much (grazing rays are ill-conditioned).
+/// Points within 1e-5 of the coordinate scale of a triangle's boundary, plus the distance the
+/// hit point moves along the ray within the t tolerance, are boundary ties.
+inline double t_tolerance(double t, const Ray&, const TriCheck& c) {
+  return 1e-5 * std::fabs(t) + 4.8e-7 * c.scale / std::max(1e-30, c.cos_dir);
+}
+inline double edge_tolerance(const Ray& r, const TriCheck& c) {
+  return 1e-5 * c.scale + t_tolerance(c.t, r, c) * double(length(r.dir));
+}
+inline bool boundary_tie(const TriCheck& c, const Ray& r) {
+  return !c.parallel && std::fabs(c.edge_dist) <= edge_tolerance(r, c);
+}
+inline bool near_bounds(double t, const Ray& r, const TriCheck& c) {
+  return std::fabs(t - r.tnear) <= t_tolerance(t, r, c) || std::fabs(t - r.tfar) <= t_tolerance(t, r, c);
+}
+inline std::string describe_check(const TriCheck& c) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "[double: t %.9g edge_dist %.3g scale %.3g cos %.3g]", c.t, c.edge_dist, c.scale, c.cos_dir);
+  return buf;
+}
+
+/// Compares closest hits; `ours` and `ref` are per ray.
+inline SetReport compare_hits(const std::vector<Ray>& rays, const HitBatch& ours, const std::vector<Hit>& ref,
+                              const TriangleMesh& m) {
+  SetReport rep;
+  rep.rays = rays.size();
+  for (size_t i = 0; i < rays.size(); ++i) {
+    const Ray& r = rays[i];
+    const Hit o = ours.at(i), e = ref[i];
+    rep.hits += e.hit();
+    bool ok = true, tie = false;
+    std::string detail;
+    if (o.hit() != e.hit()) {
+      const Hit& h = o.hit() ? o : e;
+      const TriCheck c = check_triangle(m, h.prim, r);
+      tie = boundary_tie(c, r) || near_bounds(h.t, r, c);
+      ok = tie;
+      detail = describe_check(c);
+    } else if (o.hit()) {
+      const TriCheck co = check_triangle(m, o.prim, r), ce = check_triangle(m, e.prim, r);
+      const bool t_ok = std::fabs(double(o.t) - double(e.t)) <= t_tolerance(e.t, r, ce);
+      if (o.prim != e.prim) {
+        tie = t_ok && !co.parallel && !ce.parallel &&
+              std::fabs(co.t - ce.t) <= t_tolerance(ce.t, r, ce) + t_tolerance(co.t, r, co) &&
+              co.edge_dist >= -edge_tolerance(r, co) && ce.edge_dist >= -edge_tolerance(r, ce);
+        // a triangle behind the other one, reached only through a boundary tie of the nearer
+        rep.prim_ties += tie;
+        if (tie) tie = false;  // a same-t tie is agreement, not a boundary tie
+        else ok = tie = o.t < e.t ? boundary_tie(co, r) || near_bounds(o.t, r, co)
+                                  : boundary_tie(ce, r) || near_bounds(e.t, r, ce);
+      } else {
+        ok = t_ok;
+      }
+      detail = "kernel " + describe_check(co) + " embree " + describe_check(ce);
+    }
+    rep.ties += tie;
+    if (tie && rep.first_tie.empty())
+      rep.first_tie = describe_ray(i, r) + ": kernel " + describe_hit(o) + ", embree " + describe_hit(e) + " " + detail;
+    if (!ok) {
+      if (rep.mismatches == 0) rep.first = describe_ray(i, r) + ": kernel " + describe_hit(o) + ", embree " + describe_hit(e) + " " + detail;
+      ++rep.mismatches;
+    }
+  }
+  return rep;
+}
+
+/// Compares occlusion; on a difference the closest hits of both sides (in [tnear, tfar])
+/// decide whether it is a boundary tie.
+template <class OursClosest>
+SetReport compare_occluded(const std::vector<Ray>& rays, const std::vector<uint8_t>& ours, const std::vector<uint8_t>& ref,
+                           const TriangleMesh& m, const EmbreeScene& emb, OursClosest ours_closest) {
+  SetReport rep;
+  rep.rays = rays.size();
+  for (size_t i = 0; i < rays.size(); ++i) {
+    rep.hits += ref[i];
+    if (ours[i] == ref[i]) continue;
+    const Ray& r = rays[i];
+    const Hit h = ref[i] ? emb.intersect(r) : ours_closest(r);
+    const TriCheck c = h.hit() ? check_triangle(m, h.prim, r) : TriCheck{};
+    const bool tie = h.hit() && (boundary_tie(c, r) || near_bounds(h.t, r, c));
+    rep.ties += tie;
+    if (tie && rep.first_tie.empty())
+      rep.first_tie = describe_ray(i, r) + ": kernel " + (ours[i] ? "occluded" : "not occluded") + " (closest " +
+                      describe_hit(h) + " " + describe_check(c) + ")";
+    if (!tie) {
+      if (rep.mismatches == 0)
+        rep.first = describe_ray(i, r) + ": kernel " + (ours[i] ? "occluded" : "not occluded") + ", embree " +
+                    (ref[i] ? "occluded" : "not occluded") + " (closest " + describe_hit(h) + " " + describe_check(c) +
+                    ", embree closest " + describe_hit(emb.intersect(r)) + ")";
+      ++rep.mismatches;
+    }
+  }
+  return rep;
+}
+
+}  // namespace rs::test

@@ -1,0 +1,162 @@
+// API behaviour of the traversal entry points on small hand-made scenes.
+#include <gtest/gtest.h>
+#include "bvh/builder.h"
+#include "core/error.h"
+#include "traverse/oracle_compare.h"
+#include "traverse/ray_sets.h"
+#include "traverse/traverse.h"
+
+namespace rs {
+namespace {
+
+TriangleMesh one_triangle() {
+  TriangleMesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  m.indices = {0, 1, 2};
+  m.material = {0};
+  m.valid = {1};
+  return m;
+}
+
+std::vector<Isa> isas() {
+  std::vector<Isa> out;
+  for (Isa i : {Isa::scalar, Isa::avx2, Isa::avx512})
+    if (cpu_supports(i)) out.push_back(i);
+  return out;
+}
+
+TEST(Traverse, SingleTriangleHitGivesTAndEmbreeBarycentrics) {
+  const Bvh8 bvh = build_bvh8(one_triangle());
+  for (Isa isa : isas()) {
+    Ray r{{0.25f, 0.5f, 2.0f}, 0.0f, {0, 0, -1}, inf};
+    Hit h = intersect1(isa, bvh, r);
+    ASSERT_TRUE(h.hit()) << isa_name(isa);
+    EXPECT_EQ(h.prim, 0u);
+    EXPECT_FLOAT_EQ(h.t, 2.0f);
+    EXPECT_FLOAT_EQ(h.u, 0.25f);  // weight of vertex 1
+    EXPECT_FLOAT_EQ(h.v, 0.5f);   // weight of vertex 2
+    EXPECT_TRUE(occluded1(isa, bvh, r));
+  }
+}
+
+TEST(Traverse, HitCountsOnlyWithinTnearTfarInclusive) {
+  const Bvh8 bvh = build_bvh8(one_triangle());
+  for (Isa isa : isas()) {
+    Ray r{{0.25f, 0.25f, 2.0f}, 0.0f, {0, 0, -1}, 2.0f};
+    EXPECT_TRUE(intersect1(isa, bvh, r).hit()) << "t == tfar counts";
+    r.tnear = 2.0f;
+    r.tfar = inf;
+    EXPECT_TRUE(intersect1(isa, bvh, r).hit()) << "t == tnear counts";
+    r.tnear = 2.001f;
+    EXPECT_FALSE(intersect1(isa, bvh, r).hit());
+    EXPECT_FALSE(occluded1(isa, bvh, r));
+    r.tnear = 0.0f;
+    r.tfar = 1.999f;
+    EXPECT_FALSE(intersect1(isa, bvh, r).hit());
+    EXPECT_FALSE(occluded1(isa, bvh, r));
+  }
+}
+
+TEST(Traverse, MissReportsInfAndInvalidPrim) {
+  const Bvh8 bvh = build_bvh8(one_triangle());
+  for (Isa isa : isas()) {
+    Hit h = intersect1(isa, bvh, Ray{{2, 2, 2}, 0.0f, {0, 0, -1}, inf});
+    EXPECT_EQ(h.prim, invalid_prim);
+    EXPECT_EQ(h.t, inf);
+    EXPECT_EQ(h.u, 0.0f);
+    EXPECT_EQ(h.v, 0.0f);
+  }
+}
+
+TEST(Traverse, AxisAlignedRayThroughSharedEdgeHitsOnce) {
+  // two triangles sharing the diagonal of the unit square; the ray hits the diagonal exactly
+  TriangleMesh m = test::closed_box(1, {0, 0, 0}, {1, 1, 1});
+  const Bvh8 bvh = build_bvh8(m);
+  for (Isa isa : isas()) {
+    for (float s : {0.0f, 0.25f, 0.5f, 1.0f}) {
+      Ray r{{s, s, -1.0f}, 0.0f, {0, 0, 1}, inf};
+      Hit h = intersect1(isa, bvh, r);
+      ASSERT_TRUE(h.hit()) << isa_name(isa) << " s=" << s;
+      EXPECT_FLOAT_EQ(h.t, 1.0f);
+    }
+  }
+}
+
+TEST(Traverse, StreamWritesResultsAtRayIds) {
+  const TriangleMesh m = test::closed_sphere(16, 8);
+  const Bvh8 bvh = build_bvh8(m);
+  test::RayBatch rb;
+  for (int i = 0; i < 37; ++i)  // not a multiple of 8 or 16: tail lanes
+    rb.rays.push_back(Ray{{0.03f * float(i) - 0.5f, 0.1f, 5.0f}, 0.0f, {0, 0, -1}, i % 5 == 0 ? 1.0f : inf});
+  rb.finish();
+  std::vector<uint32_t> ids;
+  for (uint32_t i = 0; i < 37; i += 2) ids.push_back(36 - i);  // every other ray, reversed
+  for (const test::KernelVariant& kv : test::kernel_variants()) {
+    test::HitBatch hb(rb.size());
+    std::fill(hb.prim.begin(), hb.prim.end(), 12345u);
+    std::vector<uint8_t> occ(rb.size(), 7);
+    intersect_stream(kv.kernel, kv.isa, bvh, rb.soa(), ids.data(), ids.size(), hb.soa());
+    occluded_stream(kv.kernel, kv.isa, bvh, rb.soa(), ids.data(), ids.size(), occ.data());
+    for (uint32_t i = 0; i < 37; ++i) {
+      const bool traced = (36 - i) % 2 == 0;
+      if (!traced) {
+        EXPECT_EQ(hb.prim[i], 12345u) << kv.name << " ray " << i << " was not in ids";
+        EXPECT_EQ(occ[i], 7) << kv.name;
+        continue;
+      }
+      const Hit ref = intersect1(Isa::scalar, bvh, rb.rays[i]);
+      EXPECT_EQ(hb.prim[i], ref.prim) << kv.name << " ray " << i;
+      EXPECT_EQ(occ[i], ref.hit() ? 1 : 0) << kv.name << " ray " << i;
+      if (ref.hit()) {
+        EXPECT_NEAR(hb.t[i], ref.t, 1e-5f * ref.t) << kv.name;
+      }
+    }
+  }
+}
+
+TEST(Traverse, StatsCountRaysNodesAndTriangles) {
+  const Bvh8 bvh = build_bvh8(test::closed_sphere(64, 32));
+  test::RayBatch rb;
+  rb.rays = test::camera_rays(test::bounds_camera(test::mesh_bounds(test::closed_sphere(64, 32))), 256, 1);
+  rb.finish();
+  for (const test::KernelVariant& kv : test::kernel_variants()) {
+    TraversalStats st;
+    test::HitBatch hb(rb.size());
+    intersect_stream(kv.kernel, kv.isa, bvh, rb.soa(), nullptr, rb.size(), hb.soa(), &st);
+    EXPECT_EQ(st.rays, 256u) << kv.name;
+    EXPECT_GE(st.nodes_per_ray(), 1.0) << kv.name;
+    EXPECT_GT(st.tris_per_ray(), 0.0) << kv.name;
+    EXPECT_GT(st.leaves_per_ray(), 0.0) << kv.name;
+  }
+}
+
+TEST(Traverse, StreamKernelsNotYetImplementedAreRefused) {
+  const Bvh8 bvh = build_bvh8(one_triangle());
+  test::RayBatch rb;
+  rb.rays.push_back(Ray{{0.2f, 0.2f, 1}, 0, {0, 0, -1}, inf});
+  rb.finish();
+  test::HitBatch hb(1);
+  EXPECT_THROW(intersect_stream(Kernel::drst, bvh, rb.soa(), nullptr, 1, hb.soa()), InputError);
+  EXPECT_THROW(intersect_stream(Kernel::orst, bvh, rb.soa(), nullptr, 1, hb.soa()), InputError);
+  uint8_t o = 0;
+  EXPECT_THROW(occluded_stream(Kernel::drst, bvh, rb.soa(), nullptr, 1, &o), InputError);
+  EXPECT_THROW(intersect_stream(Kernel::packet8, Isa::scalar, bvh, rb.soa(), nullptr, 1, hb.soa()), InputError);
+}
+
+TEST(Traverse, KernelNamesRoundTrip) {
+  for (int k = 0; k < kernel_count; ++k) EXPECT_EQ(parse_kernel(kernel_name(Kernel(k))), Kernel(k));
+  EXPECT_THROW(parse_kernel("packet4"), InputError);
+}
+
+TEST(Traverse, EmptyMeshAlwaysMisses) {
+  TriangleMesh m = one_triangle();
+  m.valid[0] = 0;
+  const Bvh8 bvh = build_bvh8(m);
+  for (Isa isa : isas()) {
+    EXPECT_FALSE(intersect1(isa, bvh, Ray{{0.2f, 0.2f, 1}, 0, {0, 0, -1}, inf}).hit());
+    EXPECT_FALSE(occluded1(isa, bvh, Ray{{0.2f, 0.2f, 1}, 0, {0, 0, -1}, inf}));
+  }
+}
+
+}  // namespace
+}  // namespace rs
