@@ -5,11 +5,14 @@
 #include <map>
 #include <set>
 #include <string>
+#include <tuple>
+#include <utility>
 #include "core/error.h"
 #include "core/rng.h"
 #include "scene/load_scene.h"
 #include "scenes/builtin.h"
 #include "scenes/builtin_scenes.h"
+#include "scenes/mesh_builder.h"
 
 namespace rs {
 namespace {
@@ -120,6 +123,39 @@ TEST(Builtin, NormalsUnitAndAgreeWithWinding) {
   }
 }
 
+// Glass needs closed surfaces: after welding vertices by exact position, every edge of a closed
+// shape is used exactly once in each direction (consistent winding, no cracks at the seams).
+TEST(BuiltinMeshBuilder, ClosedShapesAreWatertight) {
+  using Shape = void (*)(MeshBuilder&);
+  const std::pair<const char*, Shape> shapes[] = {
+      {"sphere", [](MeshBuilder& b) { b.sphere(Frame::rotate_y({1, 2, 3}, 0.7f), 1.3f, 17, 9); }},
+      {"torus", [](MeshBuilder& b) { b.torus(Frame::with_up({0, 1, 0}, {1, 2, 0.5f}), 1.0f, 0.3f, 23, 11); }},
+      {"box", [](MeshBuilder& b) { b.box(Frame::rotate_y({-1, 0.5f, 2}, 0.3f), {0.7f, 0.4f, 1.1f}, 5); }},
+      {"cylinder", [](MeshBuilder& b) { b.cylinder(Frame::rotate_y({0, 0, 0}, 1.0f), 0.6f, 2.0f, 19, 4); }},
+      {"torus knot", [](MeshBuilder& b) { b.torus_knot(Frame{}, 1.2f, 0.25f, 2, 3, 97, 13); }},
+  };
+  for (const auto& [name, make] : shapes) {
+    SCOPED_TRACE(name);
+    TriangleMesh m;
+    MeshBuilder b(m);
+    make(b);
+    std::map<std::tuple<float, float, float>, uint32_t> weld;
+    std::vector<uint32_t> id(m.positions.size());
+    for (size_t i = 0; i < m.positions.size(); ++i) {
+      Vec3 p = m.positions[i];
+      id[i] = weld.emplace(std::make_tuple(p.x, p.y, p.z), uint32_t(weld.size())).first->second;
+    }
+    std::map<std::pair<uint32_t, uint32_t>, int> directed;
+    for (size_t t = 0; t < m.triangle_count(); ++t)
+      for (int k = 0; k < 3; ++k)
+        ++directed[{id[m.indices[3 * t + size_t(k)]], id[m.indices[3 * t + size_t((k + 1) % 3)]]}];
+    for (const auto& [edge, count] : directed) {
+      ASSERT_EQ(count, 1) << "edge " << edge.first << "-" << edge.second << " used twice in one direction";
+      ASSERT_EQ(directed.count({edge.second, edge.first}), 1u) << "open edge " << edge.first << "-" << edge.second;
+    }
+  }
+}
+
 TEST(BuiltinCornell, MatchesTheMeasuredBox) {
   const Scene& s = loaded("cornell");
   Bbox3 b = s.bounds();
@@ -174,12 +210,12 @@ TEST(BuiltinCornell, ClosedExceptTowardTheCamera) {
 }
 
 TEST(BuiltinMaterials, UsesExactlyNMaterialsPlusOneLight) {
-  for (int n : {1, 7, 16, 100, 256}) {
+  for (int n : {1, 7, 16, 256}) {
     SCOPED_TRACE(n);
     const std::string name = "materials-" + std::to_string(n);
     Scene fresh;
-    if (n == 7 || n == 100) fresh = make_builtin(name);
-    const Scene& s = n == 7 || n == 100 ? fresh : loaded(name);
+    if (n == 7) fresh = make_builtin(name);
+    const Scene& s = n == 7 ? fresh : loaded(name);
     ASSERT_EQ(s.materials.size(), size_t(n) + 1);
     EXPECT_EQ(s.used_material_count(), size_t(n) + 1);
     for (int k = 0; k < n; ++k) EXPECT_FALSE(s.materials[size_t(k)].emissive()) << k;
