@@ -6,6 +6,8 @@ namespace rs::RS_ISA {
 void fill_kernel_table(KernelTable& t) {
   register_single_kernels(t);
   register_packet_kernels(t);
+  register_drst_kernels(t);
+  register_orst_kernels(t);
 }
 
 }  // namespace rs::RS_ISA

@@ -27,11 +27,15 @@ namespace avx2 {
 void fill_kernel_table(KernelTable& t);
 void register_single_kernels(KernelTable& t);
 void register_packet_kernels(KernelTable& t);
+void register_drst_kernels(KernelTable& t);  ///< traverse/drst.cpp
+void register_orst_kernels(KernelTable& t);  ///< traverse/orst.cpp
 }  // namespace avx2
 namespace avx512 {
 void fill_kernel_table(KernelTable& t);
 void register_single_kernels(KernelTable& t);
 void register_packet_kernels(KernelTable& t);
+void register_drst_kernels(KernelTable& t);  ///< traverse/drst.cpp
+void register_orst_kernels(KernelTable& t);  ///< traverse/orst.cpp
 }  // namespace avx512
 
 }  // namespace rs

@@ -27,8 +27,6 @@ const KernelTable& table(Isa isa) {
 }
 
 [[noreturn]] void unavailable(Kernel k, Isa isa) {
-  if (k == Kernel::drst || k == Kernel::orst)
-    throw InputError(std::string("kernel ") + kernel_name(k) + ": not implemented yet");
   throw InputError(std::string("kernel ") + kernel_name(k) + " is not available for ISA " + isa_name(isa));
 }
 

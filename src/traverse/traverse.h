@@ -10,8 +10,9 @@
 
 namespace rs {
 
-/// Traversal algorithm of a batch query. drst/orst (ray-stream traversal) come with the
-/// stream issue; until then they throw InputError.
+/// Traversal algorithm of a batch query. drst/orst: ordered ray-stream traversal (Barringer
+/// and Akenine-Möller 2014; Fuetterling et al. 2015), AVX2 and AVX-512, streams of any length
+/// (traced in chunks of at most 16K rays; 256..16K is the intended range).
 enum class Kernel { single, packet8, packet16, drst, orst };
 constexpr int kernel_count = 5;
 
@@ -50,17 +51,24 @@ struct TraversalStats {
   uint64_t node_visits = 0;  ///< (ray, inner node) box tests of 8 children
   uint64_t leaf_visits = 0;  ///< (ray, leaf) visits
   uint64_t tri_tests = 0;    ///< (ray, valid triangle) intersection tests
+  /// Stream kernels (drst, orst): node fetches, each testing a group of rays (single-ray
+  /// fallback visits count one each); node_visits / node_groups is the average number of
+  /// active rays per node visit, the SIMD utilization of stream traversal. 0 for the others.
+  uint64_t node_groups = 0;
 
   TraversalStats& operator+=(const TraversalStats& o) {
     rays += o.rays;
     node_visits += o.node_visits;
     leaf_visits += o.leaf_visits;
     tri_tests += o.tri_tests;
+    node_groups += o.node_groups;
     return *this;
   }
   double nodes_per_ray() const { return rays ? double(node_visits) / double(rays) : 0.0; }
   double leaves_per_ray() const { return rays ? double(leaf_visits) / double(rays) : 0.0; }
   double tris_per_ray() const { return rays ? double(tri_tests) / double(rays) : 0.0; }
+  /// Active rays per node visit (1 for kernels that do not count node_groups).
+  double rays_per_node_visit() const { return node_groups ? double(node_visits) / double(node_groups) : 1.0; }
 };
 
 /// Closest hit of one ray (watertight, Woop et al. 2013). Thread-safe; bvh is only read.
@@ -73,7 +81,7 @@ struct TraversalStats {
 /// Traces rays ids[0..count) of `rays` (ids == nullptr means 0..count-1) and writes the result
 /// of ray ids[i] at index ids[i] of `hits`. Runs on the calling thread only (split a large
 /// batch across threads yourself; distinct ids may be traced concurrently). packet16 needs
-/// AVX-512 and packet8 AVX2 (else InputError); drst/orst throw InputError for now.
+/// AVX-512 and packet8 AVX2 (else InputError); drst/orst need AVX2 (not on Isa::scalar).
 void intersect_stream(Kernel kernel, const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t count,
                       const HitSoA& hits, TraversalStats* stats = nullptr);
 void intersect_stream(Kernel kernel, Isa isa, const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids,
