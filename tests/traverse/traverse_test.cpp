@@ -130,16 +130,16 @@ TEST(Traverse, StatsCountRaysNodesAndTriangles) {
   }
 }
 
-TEST(Traverse, StreamKernelsNotYetImplementedAreRefused) {
+TEST(Traverse, KernelsWithoutScalarVersionAreRefusedOnScalar) {
   const Bvh8 bvh = build_bvh8(one_triangle());
   test::RayBatch rb;
   rb.rays.push_back(Ray{{0.2f, 0.2f, 1}, 0, {0, 0, -1}, inf});
   rb.finish();
   test::HitBatch hb(1);
-  EXPECT_THROW(intersect_stream(Kernel::drst, bvh, rb.soa(), nullptr, 1, hb.soa()), InputError);
-  EXPECT_THROW(intersect_stream(Kernel::orst, bvh, rb.soa(), nullptr, 1, hb.soa()), InputError);
+  EXPECT_THROW(intersect_stream(Kernel::drst, Isa::scalar, bvh, rb.soa(), nullptr, 1, hb.soa()), InputError);
+  EXPECT_THROW(intersect_stream(Kernel::orst, Isa::scalar, bvh, rb.soa(), nullptr, 1, hb.soa()), InputError);
   uint8_t o = 0;
-  EXPECT_THROW(occluded_stream(Kernel::drst, bvh, rb.soa(), nullptr, 1, &o), InputError);
+  EXPECT_THROW(occluded_stream(Kernel::drst, Isa::scalar, bvh, rb.soa(), nullptr, 1, &o), InputError);
   EXPECT_THROW(intersect_stream(Kernel::packet8, Isa::scalar, bvh, rb.soa(), nullptr, 1, hb.soa()), InputError);
 }
 
