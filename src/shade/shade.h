@@ -21,6 +21,17 @@
 //
 // Random numbers: rng_bits(seed, pixel, sample, b, dim) with the dims below; dims 8..15 of
 // every bounce are left to the integrator (pixel jitter, lens, ...).
+//
+// Stream integrator loop (per thread, per local stream; two ShadeOutBuffers, double-buffered):
+//   camera rays -> paths {throughput 1, radiance 0, pixel, sample, bounce 0, prev_pdf 0}
+//   repeat: trace the ray stream into RayHitBuffers (hits), MaterialSorter::sort(prim, ...),
+//           shade() per material range, shade_misses() for the miss range (key material_count),
+//           trace out.shadow for occlusion and add contrib to radiance[path] if unoccluded,
+//           splat radiance of out.finished paths, then out.ext is the next ray stream.
+// Packet mode: shade_mixed() on the packet's W ray ids. Scalar reference / single ray: call
+// shade(Isa::scalar, ...) with count 1, or use the W = 1 templates directly (surface_point<1>,
+// make_bsdf<1>, Bsdf<1>::eval/pdf/sample, sample_light<1>, emitted<1>: shader.h, bsdf.h,
+// light_sample.h), which are the same code as the SIMD kernels.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -71,7 +82,11 @@ void shade_mixed(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, con
 /// Misses: appends their paths to out.finished (the scenes have no environment light).
 void shade_misses(const uint32_t* ray_ids, size_t count, const RayHitSoA& rays, ShadeOutputs& out);
 
-// Per-ISA kernels behind shade() / shade_mixed(); scalar is the baseline W = 1 build.
+/// Throws std::logic_error for a triangle material id >= material_count (called by kernels).
+[[noreturn]] void shade_bad_material(uint32_t id);
+
+// Per-ISA kernels behind shade() / shade_mixed(); scalar is the baseline W = 1 build. Call
+// shade() / shade_mixed() instead: they check the arguments, the kernels do not.
 namespace scalar {
 void shade_material(const ShadingContext&, const ShadeConfig&, uint32_t, const uint32_t*, size_t, const RayHitSoA&,
                     const PathStateSoA&, ShadeOutputs&, ShadeStats&);

@@ -1,9 +1,10 @@
 // The batch shading kernel, written once for W lanes (see shade.h for what it computes).
 // Included only by the instantiation TUs (shade_kernels_scalar.cpp, shade_kernels_isa.cpp),
-// which define RS_ISA; everything lands in namespace rs::RS_ISA.
+// which define RS_ISA; everything lands in namespace rs::RS_ISA. Argument checks happen in the
+// baseline dispatcher (shade.cpp): no std::string or other non-inline library code may be
+// instantiated here, or the linker could keep this ISA's copy for baseline callers.
 #pragma once
 #include <algorithm>
-#include "core/error.h"
 #include "core/rng.h"
 #include "shade/light_sample.h"
 #include "shade/shade.h"
@@ -151,19 +152,11 @@ RS_INLINE vint<W> load_ids(const uint32_t* ids, size_t i, int n) {
   return loadu<W>(tmp);
 }
 
-inline void check_capacity(const ShadeOutputs& out, size_t count) {
-  RS_CHECK(out.ext.count + count + compress_slack <= out.ext.capacity, "extension stream too small");
-  RS_CHECK(out.shadow.count + count + compress_slack <= out.shadow.capacity, "shadow stream too small");
-  RS_CHECK(out.finished.count + count + compress_slack <= out.finished.capacity, "finished stream too small");
-}
-
 template <int W>
 void shade_material_t(const ShadingContext& ctx, const ShadeConfig& cfg, uint32_t material_id, const uint32_t* ray_ids,
                       size_t count, const RayHitSoA& rays, const PathStateSoA& paths, ShadeOutputs& out,
                       ShadeStats& stats) {
   if (count == 0) return;
-  RS_CHECK(material_id < ctx.material_count, "material id out of range");
-  check_capacity(out, count);
   const MaterialDesc& m = ctx.materials[material_id];
   for (size_t i = 0; i < count; i += W) {
     const int n = int(std::min<size_t>(W, count - i));
@@ -178,7 +171,6 @@ template <int W>
 void shade_mixed_t(const ShadingContext& ctx, const ShadeConfig& cfg, const uint32_t* ray_ids, size_t count,
                    const RayHitSoA& rays, const PathStateSoA& paths, ShadeOutputs& out, ShadeStats& stats) {
   if (count == 0) return;
-  check_capacity(out, count);
   for (size_t i = 0; i < count; i += W) {
     const int n = int(std::min<size_t>(W, count - i));
     vint<W> rid = load_ids<W>(ray_ids, i, n);
@@ -187,7 +179,7 @@ void shade_mixed_t(const ShadingContext& ctx, const ShadeConfig& cfg, const uint
     // one masked pass per distinct material in the batch
     while (any(rem)) {
       const int32_t mi = lane(mat, __builtin_ctz(movemask(rem)));
-      RS_CHECK(uint32_t(mi) < ctx.material_count, "material id out of range");
+      if (RS_UNLIKELY(uint32_t(mi) >= ctx.material_count)) shade_bad_material(uint32_t(mi));
       vmask<W> mm = rem & (mat == vint<W>(mi));
       shade_lanes<W>(ctx, cfg, ctx.materials[mi], rid, mm, rays, paths, out);
       stats.batches += 1;
