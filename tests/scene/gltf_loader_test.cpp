@@ -30,7 +30,7 @@ TEST(GltfLoader, LoadsIndexedTriangleWithEveryIndexType) {
     int pos = b.add_floats({0, 0, 0, 1, 0, 0, 0, 1, 0, 5, 5, 5});
     int idx = type == 5121 ? b.add_u8({2, 0, 1}) : type == 5123 ? b.add_u16({2, 0, 1}) : b.add_u32({2, 0, 1});
     b.add_node({{"mesh", b.add_mesh(pos, idx)}});
-    Scene s = load_scene(b.write_gltf(dir, "t" + std::to_string(type) + ".gltf"));
+    Scene s = load_scene(b.write_gltf(dir, test::numbered("t", type, ".gltf")));
     ASSERT_EQ(s.mesh.triangle_count(), 1u) << type;
     expect_vec(s.mesh.vertex(0, 0), {0, 1, 0});
     expect_vec(s.mesh.vertex(0, 1), {0, 0, 0});
@@ -57,7 +57,7 @@ TEST(GltfLoader, TriangleStripAndFanFollowTheSpecOrder) {
   for (int mode : {5, 6}) {
     GltfBuilder b;
     b.add_node({{"mesh", b.add_mesh(b.add_floats(p), b.add_u16({0, 1, 2, 3, 4}), mode)}});
-    Scene s = load_gltf(b.write_gltf(dir, "m" + std::to_string(mode) + ".gltf"));
+    Scene s = load_gltf(b.write_gltf(dir, test::numbered("m", mode, ".gltf")));
     ASSERT_EQ(s.mesh.triangle_count(), 3u);
     auto ids = [&](size_t t) {
       std::vector<int> r;
@@ -142,7 +142,7 @@ TEST(GltfLoader, NumbersTrianglesDepthFirstInNodeOrder) {
   TempDir dir;
   GltfBuilder b;
   std::vector<int> mats;
-  for (int i = 0; i < 4; ++i) mats.push_back(b.add_material({{"name", "m" + std::to_string(i)}}));
+  for (int i = 0; i < 4; ++i) mats.push_back(b.add_material({{"name", test::numbered("m", uint64_t(i), "")}}));
   // Scene roots: node A (mesh of material 0) with children C (material 2) then B (material 1);
   // then node D (material 3). Depth-first pre-order: A, C, B, D.
   int c = b.add_node({{"mesh", b.add_triangle_mesh(mats[2])}}, false);

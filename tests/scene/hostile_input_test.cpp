@@ -81,7 +81,7 @@ TEST(HostileInput, TruncatedGlb) {
   std::vector<unsigned char> glb = triangle_doc().glb_bytes();
   for (size_t cut : {size_t(0), size_t(3), size_t(12), size_t(19), size_t(20), size_t(40), glb.size() - 30,
                      glb.size() - 4, glb.size() - 1}) {
-    std::string path = dir.path("cut" + std::to_string(cut) + ".glb");
+    std::string path = dir.path(test::numbered("cut", cut, ".glb"));
     write_file(path, glb.data(), cut);
     expect_input_error([&] { load_scene(path); }, path);
   }
@@ -109,10 +109,10 @@ TEST(HostileInput, HugeDeclaredCountsFailBeforeAllocating) {
   for (uint64_t count : {uint64_t(1) << 31, uint64_t(1) << 40, (uint64_t(1) << 62) + 1}) {
     GltfBuilder b = triangle_doc();
     b.doc["accessors"][0]["count"] = count;
-    expect_gltf_error(b, dir, "huge" + std::to_string(count) + ".gltf");
+    expect_gltf_error(b, dir, test::numbered("huge", count, ".gltf"));
     b = triangle_doc();
     b.doc["accessors"][1]["count"] = count;  // the indices
-    expect_gltf_error(b, dir, "hugeidx" + std::to_string(count) + ".gltf");
+    expect_gltf_error(b, dir, test::numbered("hugeidx", count, ".gltf"));
   }
   GltfBuilder b = triangle_doc();
   b.doc["bufferViews"][0]["byteStride"] = 252;

@@ -65,6 +65,14 @@ inline std::string base64(const std::vector<unsigned char>& d) {
   return s;
 }
 
+/// prefix + n + suffix (spelled out: GCC 12 warns falsely on "literal" + std::string chains).
+inline std::string numbered(const char* prefix, uint64_t n, const char* suffix) {
+  std::string s(prefix);
+  s += std::to_string(n);
+  s += suffix;
+  return s;
+}
+
 /// Runs f and expects an InputError whose message names `file` (its path or file name).
 template <class F>
 void expect_input_error(F&& f, const std::string& file, const std::string& fragment = "") {
@@ -161,26 +169,24 @@ class GltfBuilder {
   /// The GLB container bytes (JSON chunk + BIN chunk).
   std::vector<unsigned char> glb_bytes() const {
     json d = doc;
-    std::vector<unsigned char> b = bin;
-    while (b.size() % 4) b.push_back(0);
-    if (!b.empty()) d["buffers"] = json::array({json{{"byteLength", bin.size()}}});
+    if (!bin.empty()) d["buffers"] = json::array({json{{"byteLength", bin.size()}}});
     std::string js = d.dump();
     while (js.size() % 4) js += ' ';
-    std::vector<unsigned char> out;
-    auto u32 = [&](uint32_t v) {
-      for (int i = 0; i < 4; ++i) out.push_back(uint8_t(v >> (8 * i)));
-    };
-    uint32_t total = uint32_t(12 + 8 + js.size() + (b.empty() ? 0 : 8 + b.size()));
-    out.insert(out.end(), {'g', 'l', 'T', 'F'});
-    u32(2);
-    u32(total);
-    u32(uint32_t(js.size()));
-    u32(0x4E4F534A);
-    out.insert(out.end(), js.begin(), js.end());
-    if (!b.empty()) {
-      u32(uint32_t(b.size()));
-      u32(0x004E4942);
-      out.insert(out.end(), b.begin(), b.end());
+    const size_t bin_padded = (bin.size() + 3) / 4 * 4;
+    const size_t total = 12 + 8 + js.size() + (bin.empty() ? 0 : 8 + bin_padded);
+    std::vector<unsigned char> out(total, 0);
+    auto put_u32 = [&](size_t at, uint32_t v) { std::memcpy(out.data() + at, &v, 4); };  // x86: little-endian
+    std::memcpy(out.data(), "glTF", 4);
+    put_u32(4, 2);
+    put_u32(8, uint32_t(total));
+    put_u32(12, uint32_t(js.size()));
+    put_u32(16, 0x4E4F534A);
+    std::memcpy(out.data() + 20, js.data(), js.size());
+    if (!bin.empty()) {
+      const size_t at = 20 + js.size();
+      put_u32(at, uint32_t(bin_padded));
+      put_u32(at + 4, 0x004E4942);
+      std::memcpy(out.data() + at + 8, bin.data(), bin.size());
     }
     return out;
   }
