@@ -75,10 +75,13 @@ Sampled sample_histogram(const Bsdf<1>& b, Vec3 wo, int n, uint32_t seed, bool* 
 
 }  // namespace
 
-TEST(BsdfSampling, MatchesPdfChiSquare) {
+class BsdfChiSquare : public ::testing::TestWithParam<BsdfConfig> {};
+
+TEST_P(BsdfChiSquare, SamplingMatchesPdf) {
   const float thetas[] = {0.3f, 1.2f, 2.4f};  // 2.4: wo below the surface (back side / inside glass)
   int tests = 0;
-  for (const BsdfConfig& c : rough_configs()) {
+  {
+    const BsdfConfig& c = GetParam();
     Bsdf<1> b = make_test_bsdf<1>(c);
     for (float th : thetas) {
       ++tests;
@@ -121,6 +124,9 @@ TEST(BsdfSampling, MatchesPdfChiSquare) {
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Lobes, BsdfChiSquare, ::testing::ValuesIn(rough_configs()),
+                         [](const ::testing::TestParamInfo<BsdfConfig>& i) { return i.param.name; });
 
 TEST(BsdfEval, ReciprocalForReflection) {
   std::mt19937 rng(9);

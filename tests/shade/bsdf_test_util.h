@@ -1,6 +1,7 @@
 // Helpers shared by the shade tests: BSDF configurations in a local frame (n = z).
 #pragma once
 #include <cmath>
+#include <ostream>
 #include <string>
 #include <vector>
 #include "shade/bsdf.h"
@@ -17,6 +18,8 @@ struct BsdfConfig {
   float ior = 1.5f;
   Vec3 albedo{0.7f}, f0{0.04f}, eta{1.0f}, k{0.0f};
 };
+
+inline void PrintTo(const BsdfConfig& c, std::ostream* os) { *os << c.name; }
 
 template <int W>
 Bsdf<W> make_test_bsdf(const BsdfConfig& c) {
