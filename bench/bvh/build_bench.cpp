@@ -32,54 +32,80 @@ double peak_rss_gib() {
   return double(u.ru_maxrss) / (1024.0 * 1024.0);
 }
 
+/// Process CPU seconds (user + system, all threads).
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+/// Median wall and CPU seconds of repeated runs.
+struct Timing {
+  double wall = 0, cpu = 0;
+};
+
 size_t valid_count(const TriangleMesh& m) {
   size_t n = 0;
   for (size_t t = 0; t < m.indices.size() / 3; ++t) n += t >= m.valid.size() || m.valid[t];
   return n;
 }
 
-double time_ours(const TriangleMesh& m, int threads, int repeats, Bvh8Stats* stats) {
-  std::vector<double> t;
-  tbb::task_arena arena(threads);
-  for (int r = 0; r < repeats; ++r) {
-    arena.execute([&] {
-      Stopwatch sw;
-      Bvh8 bvh = build_bvh8(m);
-      t.push_back(sw.seconds());
-      if (stats && r == 0) *stats = compute_stats(bvh);
-    });
-  }
-  return median(t);
+/// One timed build of ours; stats from the result if asked.
+void run_ours(const TriangleMesh& m, tbb::task_arena& arena, std::vector<double>& t, std::vector<double>& c,
+              Bvh8Stats* stats) {
+  arena.execute([&] {
+    double c0 = cpu_seconds();
+    Stopwatch sw;
+    Bvh8 bvh = build_bvh8(m);
+    t.push_back(sw.seconds());
+    c.push_back(cpu_seconds() - c0);
+    if (stats) *stats = compute_stats(bvh);
+  });
 }
 
-double time_embree(const TriangleMesh& m, int threads, RTCBuildQuality q, int repeats) {
-  std::string cfg = "threads=" + std::to_string(threads);
-  RTCDevice dev = rtcNewDevice(cfg.c_str());
+/// One timed rtcCommitScene of the valid triangles (idx) at quality q; only the commit is timed.
+void run_embree(RTCDevice dev, const TriangleMesh& m, const std::vector<uint32_t>& idx, RTCBuildQuality q,
+                std::vector<double>& t, std::vector<double>& c) {
+  RTCScene scene = rtcNewScene(dev);
+  rtcSetSceneBuildQuality(scene, q);
+  RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
+  rtcSetGeometryBuildQuality(g, q);
+  auto* v = static_cast<float*>(
+      rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m.positions.size()));
+  std::memcpy(v, m.positions.data(), m.positions.size() * sizeof(Vec3));
+  auto* ib = static_cast<uint32_t*>(
+      rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), idx.size() / 3));
+  std::memcpy(ib, idx.data(), idx.size() * sizeof(uint32_t));
+  rtcCommitGeometry(g);
+  rtcAttachGeometry(scene, g);
+  rtcReleaseGeometry(g);
+  double c0 = cpu_seconds();
+  Stopwatch sw;
+  rtcCommitScene(scene);
+  t.push_back(sw.seconds());
+  c.push_back(cpu_seconds() - c0);
+  rtcReleaseScene(scene);
+}
+
+/// Medians for ours, Embree MEDIUM and Embree HIGH. The three builders run interleaved,
+/// repeat by repeat, in one process and one Embree device ("threads=N" limits TBB globally
+/// while the device lives), so warm-up effects (allocator, page cache) hit all alike.
+void time_all(const TriangleMesh& m, int threads, int repeats, bool embree, Timing out[3], Bvh8Stats* stats) {
   std::vector<uint32_t> idx;
   for (size_t t = 0; t < m.indices.size() / 3; ++t)
     if (t >= m.valid.size() || m.valid[t]) idx.insert(idx.end(), &m.indices[3 * t], &m.indices[3 * t] + 3);
-  std::vector<double> t;
+  std::string cfg = "threads=" + std::to_string(threads);
+  RTCDevice dev = embree ? rtcNewDevice(cfg.c_str()) : nullptr;
+  tbb::task_arena arena(threads);
+  std::vector<double> t[3], c[3];
   for (int r = 0; r < repeats; ++r) {
-    RTCScene scene = rtcNewScene(dev);
-    rtcSetSceneBuildQuality(scene, q);
-    RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
-    rtcSetGeometryBuildQuality(g, q);
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                          3 * sizeof(float), m.positions.size()));
-    std::memcpy(v, m.positions.data(), m.positions.size() * sizeof(Vec3));
-    auto* ib = static_cast<uint32_t*>(
-        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), idx.size() / 3));
-    std::memcpy(ib, idx.data(), idx.size() * sizeof(uint32_t));
-    rtcCommitGeometry(g);
-    rtcAttachGeometry(scene, g);
-    rtcReleaseGeometry(g);
-    Stopwatch sw;
-    rtcCommitScene(scene);
-    t.push_back(sw.seconds());
-    rtcReleaseScene(scene);
+    run_ours(m, arena, t[0], c[0], r == 0 ? stats : nullptr);
+    if (!dev) continue;
+    run_embree(dev, m, idx, RTC_BUILD_QUALITY_MEDIUM, t[1], c[1]);
+    run_embree(dev, m, idx, RTC_BUILD_QUALITY_HIGH, t[2], c[2]);
   }
-  rtcReleaseDevice(dev);
-  return median(t);
+  if (dev) rtcReleaseDevice(dev);
+  for (int k = 0; k < 3; ++k) out[k] = t[k].empty() ? Timing{} : Timing{median(t[k]), median(c[k])};
 }
 
 std::vector<std::string> default_scenes() {
@@ -121,18 +147,19 @@ int main(int argc, char** argv) {
   }
   if (scenes.empty() && !soup) scenes = default_scenes();
 
-  std::printf("| scene | tris | thr | ours ms | ours Mtris/s | Embree MEDIUM ms | Embree HIGH ms | ours/MEDIUM speed | ours/HIGH speed | SAH cost | nodes | blocks | MiB |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| scene | tris | thr | ours ms | ours Mtris/s | Embree MEDIUM ms | Embree HIGH ms | ours/MEDIUM speed | ours/HIGH speed | CPU ms ours / MEDIUM | SAH cost | nodes | blocks | MiB |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   auto run = [&](const std::string& name, const TriangleMesh& mesh, bool embree) {
     const size_t n = valid_count(mesh);
     for (int th : thread_counts) {
       Bvh8Stats st;
-      double ours = time_ours(mesh, th, repeats, &st);
-      double med = embree ? time_embree(mesh, th, RTC_BUILD_QUALITY_MEDIUM, repeats) : 0;
-      double high = embree ? time_embree(mesh, th, RTC_BUILD_QUALITY_HIGH, repeats) : 0;
-      std::printf("| %s | %zu | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %zu | %zu | %.1f |\n", name.c_str(), n,
-                  th, ours * 1e3, n / ours * 1e-6, med * 1e3, high * 1e3, embree ? med / ours : 0.0,
-                  embree ? high / ours : 0.0, st.sah_cost, st.nodes, st.blocks, st.bytes / 1048576.0);
+      Timing tm[3];
+      time_all(mesh, th, repeats, embree, tm, &st);
+      const Timing &ours = tm[0], &med = tm[1], &high = tm[2];
+      std::printf("| %s | %zu | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f / %.1f | %.2f | %zu | %zu | %.1f |\n",
+                  name.c_str(), n, th, ours.wall * 1e3, n / ours.wall * 1e-6, med.wall * 1e3, high.wall * 1e3,
+                  med.wall / ours.wall, high.wall / ours.wall, ours.cpu * 1e3, med.cpu * 1e3, st.sah_cost, st.nodes,
+                  st.blocks, st.bytes / 1048576.0);
       std::fflush(stdout);
     }
   };

@@ -8,8 +8,10 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_group.h>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
+#include "bvh/huge_pages.h"
 #include "bvh/node_order.h"
 #include "bvh/object_split.h"
 #include "core/error.h"
@@ -25,6 +27,46 @@ constexpr size_t spawn_threshold = 4096;  // > 32 so a spawned subtree is never 
 constexpr int sah_depth_limit = 48;
 constexpr size_t ref_chunk = 64 * 1024;
 
+/// Node and block storage of one segment.
+struct SegmentStore {
+  aligned_vector<Bvh8Node> nodes;
+  aligned_vector<TriBlock4> blocks;
+  size_t bytes() const { return nodes.capacity() * sizeof(Bvh8Node) + blocks.capacity() * sizeof(TriBlock4); }
+};
+
+/// Segment storage kept for the next build: fresh memory is expensive to touch (page
+/// faults; on virtual machines several ns per byte), so repeated builds reuse it as Embree
+/// reuses its allocator blocks. Holds at most store_pool_limit bytes. Thread-safe.
+class StorePool {
+ public:
+  static constexpr size_t store_pool_limit = size_t(256) << 20;
+  static StorePool& instance() {
+    static StorePool pool;
+    return pool;
+  }
+  SegmentStore get() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (free_.empty()) return {};
+    SegmentStore s = std::move(free_.back());
+    free_.pop_back();
+    bytes_ -= s.bytes();
+    return s;
+  }
+  void put(SegmentStore&& s) {
+    s.nodes.clear();
+    s.blocks.clear();
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (bytes_ + s.bytes() > store_pool_limit) return;
+    bytes_ += s.bytes();
+    free_.push_back(std::move(s));
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<SegmentStore> free_;
+  size_t bytes_ = 0;
+};
+
 /// Output of one task: nodes and blocks with segment-local references, plus the slots that
 /// point at child segments (filled in when segments are concatenated).
 struct Segment {
@@ -33,11 +75,26 @@ struct Segment {
     int slot;
     std::unique_ptr<Segment> child;
   };
-  aligned_vector<Bvh8Node> nodes;
-  aligned_vector<TriBlock4> blocks;
+  Segment() : store(StorePool::instance().get()), nodes(store.nodes), blocks(store.blocks) {}
+  ~Segment() { StorePool::instance().put(std::move(store)); }
+  Segment(const Segment&) = delete;
+  Segment& operator=(const Segment&) = delete;
+
+  SegmentStore store;
+  aligned_vector<Bvh8Node>& nodes;
+  aligned_vector<TriBlock4>& blocks;
   std::vector<Link> links;
   size_t node_offset = 0, block_offset = 0;
 };
+
+/// Capacity guess for a segment whose root has n references: it holds at most 8 inlined
+/// subtrees of <= spawn_threshold references; about 3.8 references per block and 3.8 blocks
+/// per node on real scenes. Unused capacity is never touched, so costs no memory.
+void reserve(Segment& s, size_t n) {
+  size_t blocks = std::min(n, 8 * spawn_threshold) / 3 + 8;
+  s.blocks.reserve(blocks);
+  s.nodes.reserve(blocks / 3 + 4);
+}
 
 struct Child {
   PrimInfo info;
@@ -48,8 +105,8 @@ struct Child {
 
 class Builder {
  public:
-  Builder(const TriangleMesh& mesh, const BuildConfig& cfg, PrimRef* prims, PrimRef* tmp)
-      : mesh_(mesh), cfg_(cfg), prims_(prims), tmp_(tmp) {
+  Builder(const TriangleMesh& mesh, const BuildConfig& cfg, PrimRef* buf0, PrimRef* buf1)
+      : mesh_(mesh), cfg_(cfg), bufs_{buf0, buf1} {
     cfg_.min_leaf_size = std::clamp(cfg_.min_leaf_size, 1, cfg_.max_leaf_size);
   }
 
@@ -76,7 +133,7 @@ class Builder {
       decide(ch[best], depth);
       if (ch[best].leaf) continue;
       PrimInfo l, r;
-      partition(prims_, tmp_, ch[best].info, ch[best].split, l, r);
+      partition(bufs_, ch[best].info, ch[best].split, l, r);
       ch[best] = Child{l, {}, false, false};
       ch[n++] = Child{r, {}, false, false};
     }
@@ -89,6 +146,7 @@ class Builder {
       } else if (ch[i].info.size() > spawn_threshold) {
         auto sub = std::make_unique<Segment>();
         Segment* sp = sub.get();
+        reserve(*sp, ch[i].info.size());
         seg.links.push_back({idx, i, std::move(sub)});
         tasks_.run([this, sp, c = ch[i], depth] { build_node(*sp, c, depth + 1); });
         ref = 0;  // placeholder, set when segments are concatenated
@@ -107,8 +165,8 @@ class Builder {
   Split find(const PrimInfo& info, int depth) const {
     if (cfg_.median_split) return find_median(info);
     if (depth > sah_depth_limit) return Split{};  // halve by index
-    if (cfg_.full_sweep_small && info.size() <= size_t(cfg_.sweep_threshold)) return find_sweep(prims_, info);
-    return find_binned(prims_, info, cfg_.max_bins);
+    if (cfg_.full_sweep_small && info.size() <= size_t(cfg_.sweep_threshold)) return find_sweep(bufs_[info.buf], info);
+    return find_binned(bufs_[info.buf], info, cfg_.max_bins);
   }
 
   /// Leaf if small enough and the SAH says a split does not pay (Embree's rule).
@@ -116,7 +174,11 @@ class Builder {
     if (c.decided) return;
     c.decided = true;
     const size_t n = c.info.size();
-    if (n <= size_t(cfg_.min_leaf_size)) {
+    // One block: splitting costs c_trav * A + c_int * (A_l + A_r) >= c_int * A, so with
+    // c_trav >= c_int no split can win and the (per-leaf, hence frequent) search is skipped.
+    const bool one_block_leaf = n <= 4 && n <= size_t(cfg_.max_leaf_size) && !cfg_.median_split &&
+                                cfg_.traversal_cost >= cfg_.intersection_cost;
+    if (n <= size_t(cfg_.min_leaf_size) || one_block_leaf) {
       c.leaf = true;
       return;
     }
@@ -142,7 +204,7 @@ class Builder {
         b.prim[j] = invalid_prim;
         continue;
       }
-      const uint32_t prim = prims_[info.begin + k].prim();
+      const uint32_t prim = bufs_[info.buf][info.begin + k].prim();
       const Vec3 v0 = mesh_.vertex(prim, 0), v1 = mesh_.vertex(prim, 1), v2 = mesh_.vertex(prim, 2);
       b.v0x[j] = v0.x, b.v0y[j] = v0.y, b.v0z[j] = v0.z;
       b.v1x[j] = v1.x, b.v1y[j] = v1.y, b.v1z[j] = v1.z;
@@ -154,8 +216,7 @@ class Builder {
 
   const TriangleMesh& mesh_;
   BuildConfig cfg_;
-  PrimRef* prims_;
-  PrimRef* tmp_;
+  PrimRef* bufs_[2];
   tbb::task_group tasks_;
 };
 
@@ -205,30 +266,29 @@ void collect(Segment* s, std::vector<Segment*>& out, size_t& nodes, size_t& bloc
   for (auto& l : s->links) collect(l.child.get(), out, nodes, blocks);
 }
 
-/// Concatenates the segments depth-first, rebasing their references.
+/// Concatenates the segments depth-first, rebasing their references (in place, in
+/// parallel), then appending (serially; appending to reserved storage skips the zeroing
+/// that resize would do).
 void assemble(Segment& root, Bvh8& bvh) {
   std::vector<Segment*> segs;
   size_t nodes = 0, blocks = 0;
   collect(&root, segs, nodes, blocks);
-  bvh.nodes.resize(nodes);
-  bvh.blocks.resize(blocks);
   tbb::parallel_for(size_t(0), segs.size(), [&](size_t si) {
     Segment& s = *segs[si];
-    for (size_t i = 0; i < s.nodes.size(); ++i) {
-      Bvh8Node n = s.nodes[i];
+    for (Bvh8Node& n : s.nodes)
       for (NodeRef& r : n.child) {
         if (r == bvh8_empty) continue;
         r = is_leaf(r) ? make_leaf_ref(uint32_t(leaf_first_block(r) + s.block_offset), leaf_block_count(r))
                        : make_inner_ref(uint32_t(node_index(r) + s.node_offset));
       }
-      bvh.nodes[s.node_offset + i] = n;
-    }
-    for (const auto& l : s.links)
-      bvh.nodes[s.node_offset + l.node].child[l.slot] = make_inner_ref(uint32_t(l.child->node_offset));
-    std::copy(s.blocks.begin(), s.blocks.end(), bvh.blocks.begin() + s.block_offset);
-    aligned_vector<Bvh8Node>().swap(s.nodes);
-    aligned_vector<TriBlock4>().swap(s.blocks);
+    for (const auto& l : s.links) s.nodes[l.node].child[l.slot] = make_inner_ref(uint32_t(l.child->node_offset));
   });
+  bvh.nodes.reserve(nodes);  // large aligned_vectors get huge pages (core/aligned.h)
+  bvh.blocks.reserve(blocks);
+  for (Segment* s : segs) {
+    bvh.nodes.insert(bvh.nodes.end(), s->nodes.begin(), s->nodes.end());
+    bvh.blocks.insert(bvh.blocks.end(), s->blocks.begin(), s->blocks.end());
+  }
 }
 
 }  // namespace
@@ -244,8 +304,7 @@ Bvh8 build_bvh8(const TriangleMesh& mesh, const BuildConfig& cfg) {
   for (uint32_t i : mesh.indices) RS_CHECK(i < mesh.positions.size(), "vertex index out of range");
 
   const size_t ntri = mesh.indices.size() / 3;
-  std::unique_ptr<PrimRef[]> prims(new PrimRef[std::max<size_t>(ntri, 1)]);
-  std::unique_ptr<PrimRef[]> tmp(new PrimRef[std::max<size_t>(ntri, 1)]);
+  HugeArray<PrimRef> prims(ntri), other(ntri);
   PrimInfo root = make_prim_refs(mesh, prims.get());
 
   Bvh8 bvh;
@@ -255,7 +314,8 @@ Bvh8 build_bvh8(const TriangleMesh& mesh, const BuildConfig& cfg) {
     return bvh;
   }
   Segment top;
-  Builder builder(mesh, cfg, prims.get(), tmp.get());
+  reserve(top, root.size());
+  Builder builder(mesh, cfg, prims.get(), other.get());
   builder.build_node(top, Child{root, {}, false, false}, 0);
   builder.wait();
   assemble(top, bvh);

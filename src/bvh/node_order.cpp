@@ -36,7 +36,8 @@ void compute_child_order(Bvh8Node& node) {
     cz[i] = double(node.lo_z[i]) + node.hi_z[i];
     filled[n++] = i;
   }
-  for (int o = 0; o < 8; ++o) {
+  // Octant o ^ 7 looks the opposite way: its order is o's reversed (empty slots stay last).
+  for (int o = 0; o < 4; ++o) {
     double sx = (o & 1) ? -1 : 1, sy = (o & 2) ? -1 : 1, sz = (o & 4) ? -1 : 1;
     int slots[8];
     double key[8];
@@ -55,9 +56,11 @@ void compute_child_order(Bvh8Node& node) {
     int m = n;
     for (int i = 0; i < 8; ++i)
       if (node.child[i] == bvh8_empty) slots[m++] = i;
-    uint32_t packed = 0;
+    uint32_t packed = 0, reversed = 0;
     for (int k = 0; k < 8; ++k) packed |= uint32_t(slots[k]) << (4 * k);
+    for (int k = 0; k < 8; ++k) reversed |= uint32_t(k < n ? slots[n - 1 - k] : slots[k]) << (4 * k);
     node.order[o] = packed;
+    node.order[o ^ 7] = reversed;
   }
 }
 

@@ -16,32 +16,56 @@ constexpr size_t parallel_bin_threshold = 16 * 1024;
 constexpr size_t parallel_partition_threshold = 64 * 1024;
 constexpr size_t chunk = 8 * 1024;
 
+/// Per-axis bin boxes and counts. Only the first `bins` entries are initialised (small
+/// nodes use 4..5 bins, and clearing all 32 would dominate their cost).
 struct Bins {
-  Box4 box[max_bins_cap][3];
-  size_t count[max_bins_cap][3] = {};
+  __m128 lo[max_bins_cap][3], hi[max_bins_cap][3];
+  uint32_t count[max_bins_cap][4];
 
-  void add(const PrimRef* prims, size_t begin, size_t end, const BinMapping& m) {
-    for (size_t i = begin; i < end; ++i) {
-      const PrimRef& p = prims[i];
-      __m128i b = m.bin(p.center2());
-      int bx = _mm_extract_epi32(b, 0), by = _mm_extract_epi32(b, 1), bz = _mm_extract_epi32(b, 2);
-      Box4 pb = p.box();
-      box[bx][0].extend(pb);
-      box[by][1].extend(pb);
-      box[bz][2].extend(pb);
-      ++count[bx][0];
-      ++count[by][1];
-      ++count[bz][2];
+  void clear(int bins) {
+    const __m128 pinf = _mm_set1_ps(std::numeric_limits<float>::infinity()), ninf = _mm_sub_ps(_mm_setzero_ps(), pinf);
+    for (int i = 0; i < bins; ++i) {
+      for (int a = 0; a < 3; ++a) lo[i][a] = pinf, hi[i][a] = ninf;
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(count[i]), _mm_setzero_si128());
     }
   }
+  void add_one(const PrimRef& p, const BinMapping& m) {
+    __m128i b = m.bin(p.center2());
+    int bx = _mm_extract_epi32(b, 0), by = _mm_extract_epi32(b, 1), bz = _mm_extract_epi32(b, 2);
+    lo[bx][0] = _mm_min_ps(lo[bx][0], p.lo), hi[bx][0] = _mm_max_ps(hi[bx][0], p.hi);
+    lo[by][1] = _mm_min_ps(lo[by][1], p.lo), hi[by][1] = _mm_max_ps(hi[by][1], p.hi);
+    lo[bz][2] = _mm_min_ps(lo[bz][2], p.lo), hi[bz][2] = _mm_max_ps(hi[bz][2], p.hi);
+    ++count[bx][0];
+    ++count[by][1];
+    ++count[bz][2];
+  }
+  /// Bins [begin, end) into *this and into alt for every other reference: consecutive
+  /// references usually land in the same bins, and two copies halve the store-to-load
+  /// dependency chains through them. The caller merges alt.
+  void add(const PrimRef* prims, size_t begin, size_t end, const BinMapping& m, Bins& alt) {
+    size_t i = begin;
+    for (; i + 1 < end; i += 2) {
+      add_one(prims[i], m);
+      alt.add_one(prims[i + 1], m);
+    }
+    if (i < end) add_one(prims[i], m);
+  }
   void merge(const Bins& o, int bins) {
-    for (int i = 0; i < bins; ++i)
-      for (int a = 0; a < 3; ++a) {
-        box[i][a].extend(o.box[i][a]);
-        count[i][a] += o.count[i][a];
-      }
+    for (int i = 0; i < bins; ++i) {
+      for (int a = 0; a < 3; ++a) lo[i][a] = _mm_min_ps(lo[i][a], o.lo[i][a]), hi[i][a] = _mm_max_ps(hi[i][a], o.hi[i][a]);
+      for (int a = 0; a < 3; ++a) count[i][a] += o.count[i][a];
+    }
   }
 };
+
+/// Half area of (lo, hi) scaled by sc per axis, in float: callers scale by the node's
+/// inverse extent so neither huge nor tiny scenes overflow or underflow.
+inline float scaled_half_area(__m128 lo, __m128 hi, __m128 sc) {
+  __m128 d = _mm_mul_ps(_mm_sub_ps(hi, lo), sc);
+  __m128 p = _mm_mul_ps(d, _mm_shuffle_ps(d, d, _MM_SHUFFLE(3, 0, 2, 1)));  // xy, yz, zx
+  __m128 s = _mm_add_ss(p, _mm_shuffle_ps(p, p, 1));
+  return _mm_cvtss_f32(_mm_add_ss(s, _mm_shuffle_ps(p, p, 2)));
+}
 
 float lane(__m128 v, int a) {
   alignas(16) float f[4];
@@ -49,10 +73,34 @@ float lane(__m128 v, int a) {
   return f[a];
 }
 
-bool goes_left(const PrimRef& p, const BinMapping& m, int axis, int pos) {
-  __m128i lt = _mm_cmplt_epi32(m.bin(p.center2()), _mm_set1_epi32(pos));
-  return (_mm_movemask_ps(_mm_castsi128_ps(lt)) >> axis) & 1;
-}
+/// The side test of one binned split with its constants in registers (taking the Split by
+/// reference made the compiler reload the mapping on every reference).
+struct SideTest {
+  __m128 ofs, scale;
+  __m128i max_bin, pos;
+  int axis;
+  explicit SideTest(const Split& s)
+      : ofs(s.mapping.ofs), scale(s.mapping.scale), max_bin(_mm_set1_epi32(s.mapping.bins - 1)),
+        pos(_mm_set1_epi32(s.pos)), axis(s.axis) {}
+  bool left(const PrimRef& p) const {
+    __m128i b = _mm_cvttps_epi32(_mm_mul_ps(_mm_sub_ps(p.center2(), ofs), scale));
+    b = _mm_min_epi32(_mm_max_epi32(b, _mm_setzero_si128()), max_bin);
+    return (_mm_movemask_ps(_mm_castsi128_ps(_mm_cmplt_epi32(b, pos))) >> axis) & 1;
+  }
+};
+
+/// PrimInfo bounds accumulated in locals (registers), not through a reference.
+struct Acc {
+  Box4 geom, cent;
+  void add(const PrimRef& r) {
+    geom.extend(r.box());
+    cent.extend(r.center2());
+  }
+  void to(PrimInfo& info) const {
+    info.geom = geom;
+    info.cent = cent;
+  }
+};
 
 /// Strict weak order by center on one axis; ties by triangle then by box, so sorting is
 /// reproducible even with duplicated (spatially split) references.
@@ -67,44 +115,44 @@ struct CenterLess {
 };
 
 PrimInfo bounds_of(const PrimRef* prims, size_t begin, size_t end) {
+  Acc acc;
+  for (size_t i = begin; i < end; ++i) acc.add(prims[i]);
   PrimInfo info;
-  for (size_t i = begin; i < end; ++i) info.add(prims[i]);
+  acc.to(info);
   info.begin = begin;
   info.end = end;
   return info;
 }
 
 void partition_serial(PrimRef* prims, const PrimInfo& info, const Split& s, PrimInfo& left, PrimInfo& right) {
+  const SideTest test(s);
+  Acc la, ra;
   size_t l = info.begin, r = info.end;  // [begin, l) is left, [r, end) is right
   for (;;) {
-    while (l < r && goes_left(prims[l], s.mapping, s.axis, s.pos)) left.add(prims[l++]);
-    while (l < r && !goes_left(prims[r - 1], s.mapping, s.axis, s.pos)) right.add(prims[--r]);
+    while (l < r && test.left(prims[l])) la.add(prims[l++]);
+    while (l < r && !test.left(prims[r - 1])) ra.add(prims[--r]);
     if (l >= r) break;
     std::swap(prims[l], prims[r - 1]);
-    left.add(prims[l++]);
-    right.add(prims[--r]);
+    la.add(prims[l++]);
+    ra.add(prims[--r]);
   }
+  la.to(left);
+  ra.to(right);
   left.begin = info.begin;
   left.end = right.begin = l;
   right.end = info.end;
 }
 
-// Stable out-of-place partition through tmp: count per fixed chunk, prefix, scatter, copy back.
-void partition_parallel(PrimRef* prims, PrimRef* tmp, const PrimInfo& info, const Split& s, PrimInfo& left,
+// Stable partition from prims into the same range of out: count per fixed chunk, prefix,
+// scatter. No copy back: the children live in out.
+void partition_parallel(const PrimRef* prims, PrimRef* out, const PrimInfo& info, const Split& s, PrimInfo& left,
                         PrimInfo& right) {
+  const SideTest test(s);
   const size_t n = info.size(), chunks = (n + chunk - 1) / chunk;
   std::vector<size_t> nleft(chunks);
-  std::vector<PrimInfo> linfo(chunks), rinfo(chunks);
   tbb::parallel_for(size_t(0), chunks, [&](size_t c) {
     size_t b = info.begin + c * chunk, e = std::min(b + chunk, info.end), k = 0;
-    for (size_t i = b; i < e; ++i) {
-      if (goes_left(prims[i], s.mapping, s.axis, s.pos)) {
-        linfo[c].add(prims[i]);
-        ++k;
-      } else {
-        rinfo[c].add(prims[i]);
-      }
-    }
+    for (size_t i = b; i < e; ++i) k += test.left(prims[i]);
     nleft[c] = k;
   });
   std::vector<size_t> loff(chunks), roff(chunks);
@@ -117,26 +165,34 @@ void partition_parallel(PrimRef* prims, PrimRef* tmp, const PrimInfo& info, cons
     roff[c] = acc;
     acc += std::min(chunk, n - c * chunk) - nleft[c];
   }
+  std::vector<Acc> lacc(chunks), racc(chunks);
   tbb::parallel_for(size_t(0), chunks, [&](size_t c) {
     size_t b = info.begin + c * chunk, e = std::min(b + chunk, info.end);
-    PrimRef* lo = tmp + info.begin + loff[c];
-    PrimRef* ro = tmp + info.begin + roff[c];
+    PrimRef* lo = out + info.begin + loff[c];
+    PrimRef* ro = out + info.begin + roff[c];
+    Acc la, ra;
     for (size_t i = b; i < e; ++i) {
-      if (goes_left(prims[i], s.mapping, s.axis, s.pos))
-        *lo++ = prims[i];
-      else
-        *ro++ = prims[i];
+      const PrimRef p = prims[i];
+      if (test.left(p)) {
+        *lo++ = p;
+        la.add(p);
+      } else {
+        *ro++ = p;
+        ra.add(p);
+      }
     }
+    lacc[c] = la;
+    racc[c] = ra;
   });
-  tbb::parallel_for(tbb::blocked_range<size_t>(info.begin, info.end, chunk), [&](const tbb::blocked_range<size_t>& r) {
-    std::copy(tmp + r.begin(), tmp + r.end(), prims + r.begin());
-  });
+  Acc la, ra;
+  for (size_t c = 0; c < chunks; ++c) {
+    la.geom.extend(lacc[c].geom), la.cent.extend(lacc[c].cent);
+    ra.geom.extend(racc[c].geom), ra.cent.extend(racc[c].cent);
+  }
   left = PrimInfo{};
   right = PrimInfo{};
-  for (size_t c = 0; c < chunks; ++c) {
-    left.merge(linfo[c]);
-    right.merge(rinfo[c]);
-  }
+  la.to(left);
+  ra.to(right);
   left.begin = info.begin;
   left.end = right.begin = info.begin + total_left;
   right.end = info.end;
@@ -165,47 +221,68 @@ Split find_binned(const PrimRef* prims, const PrimInfo& info, int max_bins) {
   const int nb = m.bins;
   if (nb < 2) return best;
   Bins bins;
+  bins.clear(nb);
   if (info.size() >= parallel_bin_threshold) {
+    Bins empty;
+    empty.clear(nb);
     bins = tbb::parallel_reduce(
-        tbb::blocked_range<size_t>(info.begin, info.end, 4096), Bins{},
+        tbb::blocked_range<size_t>(info.begin, info.end, 4096), empty,
         [&](const tbb::blocked_range<size_t>& r, Bins acc) {
-          acc.add(prims, r.begin(), r.end(), m);
+          Bins alt;
+          alt.clear(nb);
+          acc.add(prims, r.begin(), r.end(), m, alt);
+          acc.merge(alt, nb);
           return acc;
         },
         [nb](Bins a, const Bins& b) {
           a.merge(b, nb);
           return a;
         });
+  } else if (info.size() >= 64) {
+    Bins alt;
+    alt.clear(nb);
+    bins.add(prims, info.begin, info.end, m, alt);
+    bins.merge(alt, nb);
   } else {
-    bins.add(prims, info.begin, info.end, m);
+    for (size_t i = info.begin; i < info.end; ++i) bins.add_one(prims[i], m);
   }
+  // SAH sweep in float on the node scaled to unit size; reported back in absolute units.
+  Vec3 ext = info.geom.to_bbox().extent();
+  float inv = 1.0f / std::max(ext.x, std::max(ext.y, ext.z));
+  if (!std::isfinite(inv)) inv = 1.0f;
+  const __m128 sc = _mm_set1_ps(inv);
+  float best_cost = std::numeric_limits<float>::infinity();
   for (int a = 0; a < 3; ++a) {
     if (lane(m.scale, a) == 0.0f) continue;
-    double r_area[max_bins_cap];
-    size_t r_count[max_bins_cap];
-    Box4 rb;
-    size_t rc = 0;
+    float r_cost[max_bins_cap];
+    uint32_t r_count[max_bins_cap];
+    __m128 lo = bins.lo[nb - 1][a], hi = bins.hi[nb - 1][a];
+    uint32_t rc = 0;
     for (int i = nb - 1; i > 0; --i) {
-      rb.extend(bins.box[i][a]);
+      lo = _mm_min_ps(lo, bins.lo[i][a]);
+      hi = _mm_max_ps(hi, bins.hi[i][a]);
       rc += bins.count[i][a];
-      r_area[i] = half_area(rb);
+      r_cost[i] = scaled_half_area(lo, hi, sc) * float((rc + 3) >> 2);
       r_count[i] = rc;
     }
-    Box4 lb;
-    size_t lc = 0;
+    lo = bins.lo[0][a];
+    hi = bins.hi[0][a];
+    uint32_t lc = 0;
     for (int i = 1; i < nb; ++i) {
-      lb.extend(bins.box[i - 1][a]);
+      lo = _mm_min_ps(lo, bins.lo[i - 1][a]);
+      hi = _mm_max_ps(hi, bins.hi[i - 1][a]);
       lc += bins.count[i - 1][a];
       if (lc == 0 || r_count[i] == 0) continue;
-      double cost = half_area(lb) * sah_blocks(lc) + r_area[i] * sah_blocks(r_count[i]);
-      if (cost < best.sah) {
-        best.sah = cost;
+      float cost = scaled_half_area(lo, hi, sc) * float((lc + 3) >> 2) + r_cost[i];
+      if (cost < best_cost) {
+        best_cost = cost;
         best.kind = SplitKind::binned;
         best.axis = a;
         best.pos = i;
       }
     }
   }
+  if (best.kind == SplitKind::binned) best.sah = double(best_cost) / (double(inv) * double(inv));
   return best;
 }
 
@@ -249,16 +326,19 @@ Split find_median(const PrimInfo& info) {
   return s;
 }
 
-void partition(PrimRef* prims, PrimRef* tmp, const PrimInfo& info, const Split& s, PrimInfo& left,
-               PrimInfo& right) {
+void partition(PrimRef* const bufs[2], const PrimInfo& info, const Split& s, PrimInfo& left, PrimInfo& right) {
+  PrimRef* prims = bufs[info.buf];
   left = PrimInfo{};
   right = PrimInfo{};
+  left.buf = right.buf = info.buf;
   switch (s.kind) {
     case SplitKind::binned:
-      if (info.size() >= parallel_partition_threshold)
-        partition_parallel(prims, tmp, info, s, left, right);
-      else
+      if (info.size() >= parallel_partition_threshold) {
+        partition_parallel(prims, bufs[1 - info.buf], info, s, left, right);
+        left.buf = right.buf = 1 - info.buf;
+      } else {
         partition_serial(prims, info, s, left, right);
+      }
       break;
     case SplitKind::sweep:
     case SplitKind::median: {
@@ -270,6 +350,7 @@ void partition(PrimRef* prims, PrimRef* tmp, const PrimInfo& info, const Split& 
         std::nth_element(b, mid, prims + info.end, CenterLess{s.axis});
       left = bounds_of(prims, info.begin, info.begin + s.pos);
       right = bounds_of(prims, info.begin + s.pos, info.end);
+      left.buf = right.buf = info.buf;
       break;
     }
     case SplitKind::none:
@@ -277,6 +358,7 @@ void partition(PrimRef* prims, PrimRef* tmp, const PrimInfo& info, const Split& 
       size_t mid = info.begin + info.size() / 2;
       left = bounds_of(prims, info.begin, mid);
       right = bounds_of(prims, mid, info.end);
+      left.buf = right.buf = info.buf;
       break;
     }
   }

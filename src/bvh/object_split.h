@@ -47,9 +47,9 @@ Split find_sweep(PrimRef* prims, const PrimInfo& info);
 Split find_median(const PrimInfo& info);
 
 /// Applies split (binned, sweep or median; kind none splits the range in half by index,
-/// the fallback for coincident centroids). tmp is scratch of the same size as prims, used
-/// by the parallel stable partition of large ranges.
-void partition(PrimRef* prims, PrimRef* tmp, const PrimInfo& info, const Split& split, PrimInfo& left,
-               PrimInfo& right);
+/// the fallback for coincident centroids) to the references of info in bufs[info.buf].
+/// Small ranges are partitioned in place; large ones by a parallel stable partition into
+/// the same range of the other buffer (the children's buf says where they are).
+void partition(PrimRef* const bufs[2], const PrimInfo& info, const Split& split, PrimInfo& left, PrimInfo& right);
 
 }  // namespace rs::bvh_detail

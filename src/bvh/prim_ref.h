@@ -63,10 +63,12 @@ inline PrimRef make_prim_ref(const Box4& b, uint32_t prim) {
   return r;
 }
 
-/// A range [begin, end) of the reference array with its geometry and center2 bounds.
+/// A range [begin, end) of one of the builder's two reference arrays (buf: 0 or 1; large
+/// partitions move references to the other array) with its geometry and center2 bounds.
 struct PrimInfo {
   Box4 geom, cent;
   size_t begin = 0, end = 0;
+  int buf = 0;
 
   size_t size() const { return end - begin; }
   void add(const PrimRef& r) {
