@@ -1,5 +1,6 @@
 // 64-byte aligned storage for SoA streams and BVH nodes.
 #pragma once
+#include <sys/mman.h>
 #include <cstddef>
 #include <new>
 #include <vector>
@@ -16,8 +17,24 @@ struct AlignedAllocator {
   AlignedAllocator() = default;
   template <class U>
   AlignedAllocator(const AlignedAllocator<U, Align>&) {}
-  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(Align))); }
-  void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t(Align)); }
+  /// Arrays of 1 MiB and more (BVH nodes and blocks, ray streams) are 2 MiB aligned, rounded
+  /// up to whole 2 MiB pages and advised MADV_HUGEPAGE: first-touch page faults on 4 KiB
+  /// pages otherwise dominate a BVH build (Embree's os_malloc does the same).
+  static constexpr std::size_t huge_threshold = std::size_t(1) << 20, huge_page = std::size_t(2) << 20;
+  T* allocate(std::size_t n) {
+    std::size_t bytes = n * sizeof(T);
+    if (bytes < huge_threshold) return static_cast<T*>(::operator new(bytes, std::align_val_t(Align)));
+    bytes = (bytes + huge_page - 1) & ~(huge_page - 1);
+    void* p = ::operator new(bytes, std::align_val_t(huge_page));
+    (void)madvise(p, bytes, MADV_HUGEPAGE);
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, std::size_t n) {
+    if (n * sizeof(T) < huge_threshold)
+      ::operator delete(p, std::align_val_t(Align));
+    else
+      ::operator delete(p, std::align_val_t(huge_page));
+  }
   template <class U>
   bool operator==(const AlignedAllocator<U, Align>&) const { return true; }
 };
