@@ -1,0 +1,291 @@
+// The ray-stream kernels (drst, orst; AVX2 and AVX-512) against Embree (rtcIntersect1 /
+// rtcOccluded1, robust) and against the single-ray kernel of the same ISA, on the oracle ray
+// sets of tests/traverse (camera, diffuse, shadow, adversarial), traced as streams of 256 to
+// 16K rays with a permuted id list; plus closed-mesh leaks, chunking and statistics.
+#include <gtest/gtest.h>
+#include <algorithm>
+#include <filesystem>
+#include <numeric>
+#include "core/error.h"
+#include "scene/load_scene.h"
+#include "traverse/oracle_suite.h"
+
+namespace rs {
+namespace {
+
+using test::HitBatch;
+using test::KernelVariant;
+using test::RayBatch;
+
+constexpr size_t stream_sizes[] = {256, 1024, 2048, 4096, 8192, 16384};
+
+std::vector<KernelVariant> stream_variants() {
+  std::vector<KernelVariant> out;
+  for (KernelVariant kv : {KernelVariant{"drst-avx2", Kernel::drst, Isa::avx2},
+                           KernelVariant{"drst-avx512", Kernel::drst, Isa::avx512},
+                           KernelVariant{"orst-avx2", Kernel::orst, Isa::avx2},
+                           KernelVariant{"orst-avx512", Kernel::orst, Isa::avx512}})
+    if (kernel_available(kv.kernel, kv.isa)) out.push_back(kv);
+  return out;
+}
+
+/// ids of one stream [b, e), reversed and rotated so results must land through the indirection.
+std::vector<uint32_t> stream_ids(size_t b, size_t e) {
+  std::vector<uint32_t> ids(e - b);
+  std::iota(ids.rbegin(), ids.rend(), uint32_t(b));
+  std::rotate(ids.begin(), ids.begin() + ptrdiff_t(ids.size() / 3), ids.end());
+  return ids;
+}
+
+void trace_hits(Kernel k, Isa isa, const Bvh8& bvh, const RayBatch& rb, HitBatch& hb, size_t stream,
+                TraversalStats* stats = nullptr) {
+  const RaySoA rs = rb.soa();
+  const HitSoA hs = hb.soa();
+  if (stats) {  // one thread, so one stats object
+    for (size_t b = 0; b < rb.size(); b += stream) {
+      const std::vector<uint32_t> ids = stream_ids(b, std::min(rb.size(), b + stream));
+      intersect_stream(k, isa, bvh, rs, ids.data(), ids.size(), hs, stats);
+    }
+    return;
+  }
+  test::parallel_chunks(rb.size(), [&](size_t b, size_t e) {
+    const std::vector<uint32_t> ids = stream_ids(b, e);
+    intersect_stream(k, isa, bvh, rs, ids.data(), ids.size(), hs);
+  }, stream);
+}
+
+void trace_occluded(Kernel k, Isa isa, const Bvh8& bvh, const RayBatch& rb, std::vector<uint8_t>& occ, size_t stream) {
+  const RaySoA rs = rb.soa();
+  occ.assign(rb.size(), 2);
+  test::parallel_chunks(rb.size(), [&](size_t b, size_t e) {
+    const std::vector<uint32_t> ids = stream_ids(b, e);
+    occluded_stream(k, isa, bvh, rs, ids.data(), ids.size(), occ.data());
+  }, stream);
+}
+
+/// Rays where the stream kernel disagrees with the single-ray kernel: hit/miss or occlusion
+/// differ, or (compare_hits' rule) t beyond 1e-5 relative or another triangle that is not a
+/// tie at that t (shared edges and vertices give t one or two ulps apart per triangle, and
+/// which one wins depends on the order the leaves are visited in). Reports the first one.
+size_t count_vs_single(const std::vector<Ray>& rays, const HitBatch& got, const HitBatch& ref,
+                       const std::vector<uint8_t>& occ, const std::vector<uint8_t>& ref_occ, const TriangleMesh& mesh,
+                       std::string& first) {
+  size_t bad = 0;
+  for (size_t i = 0; i < rays.size(); ++i) {
+    if (got.at(i).hit() == ref.at(i).hit() && occ[i] == ref_occ[i]) continue;
+    if (bad++ == 0)
+      first = test::describe_ray(i, rays[i]) + ": stream " + test::describe_hit(got.at(i)) + " occl " +
+              std::to_string(occ[i]) + ", single " + test::describe_hit(ref.at(i)) + " occl " + std::to_string(ref_occ[i]);
+  }
+  std::vector<Hit> ref_hits(rays.size());
+  for (size_t i = 0; i < rays.size(); ++i) ref_hits[i] = ref.at(i);
+  const test::SetReport r = test::compare_hits(rays, got, ref_hits, mesh);
+  if (bad == 0 && r.mismatches > 0) first = r.first;
+  return bad + r.mismatches;
+}
+
+/// Every stream variant on every oracle ray set of the mesh, against Embree and single-ray;
+/// the stream size rotates over stream_sizes across sets and variants.
+void run_stream_suite(const std::string& label, const TriangleMesh& mesh, const Scene* scene, const Camera& cam,
+                      size_t n, uint64_t seed, double max_tie_fraction = 1e-3, bool adversarial = true) {
+  const Bvh8 bvh = build_bvh8(mesh);
+  const test::EmbreeScene emb(mesh, /*robust=*/true);
+  const std::vector<KernelVariant> variants = stream_variants();
+  ASSERT_FALSE(variants.empty()) << "no AVX2 on this CPU";
+  size_t round = 0;
+  for (const test::NamedRays& set : test::make_ray_sets(mesh, scene, cam, emb, n, seed, adversarial)) {
+    if (set.rays.empty()) continue;
+    RayBatch rb;
+    rb.rays = set.rays;
+    rb.finish();
+    std::vector<Hit> ref(rb.size());
+    std::vector<uint8_t> ref_occ(rb.size());
+    test::parallel_chunks(rb.size(), [&](size_t b, size_t e) {
+      for (size_t i = b; i < e; ++i) {
+        ref[i] = emb.intersect(rb.rays[i]);
+        ref_occ[i] = emb.occluded(rb.rays[i]);
+      }
+    });
+    for (const KernelVariant& kv : variants) {
+      const size_t stream = stream_sizes[round++ % std::size(stream_sizes)];
+      HitBatch hb(rb.size()), single(rb.size());
+      std::vector<uint8_t> occ, single_occ;
+      trace_hits(kv.kernel, kv.isa, bvh, rb, hb, stream);
+      trace_occluded(kv.kernel, kv.isa, bvh, rb, occ, stream);
+      trace_hits(Kernel::single, kv.isa, bvh, rb, single, 4096);
+      trace_occluded(Kernel::single, kv.isa, bvh, rb, single_occ, 4096);
+      const test::SetReport rh = test::compare_hits(rb.rays, hb, ref, mesh);
+      const test::SetReport ro = test::compare_occluded(rb.rays, occ, ref_occ, mesh, emb,
+                                                        [&](const Ray& r) { return intersect1(kv.isa, bvh, r); });
+      std::string first_single;
+      const size_t vs_single = count_vs_single(rb.rays, hb, single, occ, single_occ, mesh, first_single);
+      std::printf("[stream] %-14s %-12s %-12s S=%-5zu %6zu rays hits %6zu ties %3zu mism %zu | occl ties %3zu mism %zu | vs single %zu\n",
+                  label.c_str(), set.name.c_str(), kv.name.c_str(), stream, rh.rays, rh.hits, rh.ties, rh.mismatches,
+                  ro.ties, ro.mismatches, vs_single);
+      const std::string where = label + " / " + set.name + " / " + kv.name + " / stream " + std::to_string(stream);
+      EXPECT_EQ(rh.mismatches, 0u) << where << " intersect: " << rh.first;
+      EXPECT_EQ(ro.mismatches, 0u) << where << " occluded: " << ro.first;
+      EXPECT_EQ(vs_single, 0u) << where << " vs single-ray: " << first_single;
+      if (set.name == "camera" || set.name == "diffuse" || set.name == "shadow") {
+        EXPECT_LE(double(rh.ties), max_tie_fraction * double(rh.rays)) << where << ": " << rh.first_tie;
+        EXPECT_LE(double(ro.ties), max_tie_fraction * double(ro.rays)) << where << ": " << ro.first_tie;
+      }
+    }
+  }
+}
+
+/// Random triangles of random sizes in the unit cube (overlapping, intersecting, slivers).
+TriangleMesh random_soup(size_t count, uint64_t seed) {
+  TriangleMesh m;
+  test::TestRng rng(seed);
+  for (size_t i = 0; i < count; ++i) {
+    const Vec3 c{rng.uniform(), rng.uniform(), rng.uniform()};
+    const float s = 0.01f + 0.2f * rng.uniform() * rng.uniform();
+    for (int k = 0; k < 3; ++k) m.positions.push_back(c + rng.unit_vector() * s);
+    m.indices.insert(m.indices.end(), {uint32_t(3 * i), uint32_t(3 * i + 1), uint32_t(3 * i + 2)});
+    m.material.push_back(0);
+    m.valid.push_back(1);
+  }
+  return m;
+}
+
+constexpr size_t unit_rays = 4096;
+
+TEST(StreamVsEmbree, ClosedSphere) {
+  const TriangleMesh m = test::closed_sphere(48, 24);
+  run_stream_suite("sphere", m, nullptr, test::bounds_camera(test::mesh_bounds(m)), unit_rays, 31, 0.0);
+}
+
+TEST(StreamVsEmbree, ClosedBox) {
+  const TriangleMesh m = test::closed_box(4, {-1, -2, -0.5f}, {2, 1, 0.5f});
+  run_stream_suite("box", m, nullptr, test::bounds_camera(test::mesh_bounds(m)), unit_rays, 32, 0.0);
+}
+
+TEST(StreamVsEmbree, RandomSoup) {
+  const TriangleMesh m = random_soup(3000, 33);
+  run_stream_suite("soup", m, nullptr, test::bounds_camera(test::mesh_bounds(m)), unit_rays, 33);
+}
+
+TEST(StreamVsEmbree, BuiltinCornell) {
+  Scene s = load_scene("builtin:cornell");
+  run_stream_suite("builtin:cornell", s.mesh, &s, s.camera, unit_rays, 34);
+}
+
+TEST(StreamVsEmbree, SharedCornellBox) {
+  if (!std::filesystem::exists(RS_SCENES_DIR)) GTEST_SKIP() << "no shared scenes at " << RS_SCENES_DIR;
+  Scene s = load_scene(std::string(RS_SCENES_DIR) + "/cornell-box/cornell-box.glb");
+  run_stream_suite("cornell-box.glb", s.mesh, &s, s.camera, unit_rays, 35);
+}
+
+TEST(StreamTraversal, MatchesSingleRayAtEveryStreamSize) {
+  // Long streams (up to 16K, and 20000 = a 16K chunk plus a tail) on a soup, camera + diffuse.
+  const TriangleMesh m = random_soup(20000, 36);
+  const Bvh8 bvh = build_bvh8(m);
+  const test::EmbreeScene emb(m, true);
+  const std::vector<test::NamedRays> sets =
+      test::make_ray_sets(m, nullptr, test::bounds_camera(test::mesh_bounds(m)), emb, 20000, 36, false);
+  for (size_t si = 0; si < 2; ++si) {
+    RayBatch rb;
+    rb.rays = sets[si].rays;
+    rb.finish();
+    for (const KernelVariant& kv : stream_variants()) {
+      HitBatch single(rb.size());
+      std::vector<uint8_t> single_occ;
+      trace_hits(Kernel::single, kv.isa, bvh, rb, single, 4096);
+      trace_occluded(Kernel::single, kv.isa, bvh, rb, single_occ, 4096);
+      for (size_t stream : {size_t(8192), size_t(16384), rb.size()}) {
+        HitBatch hb(rb.size());
+        std::vector<uint8_t> occ;
+        trace_hits(kv.kernel, kv.isa, bvh, rb, hb, stream);
+        trace_occluded(kv.kernel, kv.isa, bvh, rb, occ, stream);
+        std::string first;
+        EXPECT_EQ(count_vs_single(rb.rays, hb, single, occ, single_occ, m, first), 0u)
+            << sets[si].name << " / " << kv.name << " / stream " << stream << ": " << first;
+      }
+    }
+  }
+}
+
+TEST(StreamTraversal, LeavesNoRayThroughClosedSphere) {
+  const TriangleMesh m = test::closed_sphere(96, 48);
+  const Bvh8 bvh = build_bvh8(m);
+  RayBatch rb;
+  test::TestRng rng(37);
+  for (size_t i = 0; i < 20000; ++i) {
+    const Vec3 p{rng.uniform() - 0.5f, rng.uniform() - 0.5f, rng.uniform() - 0.5f};
+    if (i & 1) {
+      rb.rays.push_back(Ray{p, 0.0f, rng.unit_vector(), inf});
+    } else {
+      const Vec3 o = rng.unit_vector() * 4.0f;
+      rb.rays.push_back(Ray{o, 0.0f, p - o, inf});
+    }
+  }
+  rb.finish();
+  for (const KernelVariant& kv : stream_variants()) {
+    HitBatch hb(rb.size());
+    std::vector<uint8_t> occ;
+    trace_hits(kv.kernel, kv.isa, bvh, rb, hb, 4096);
+    trace_occluded(kv.kernel, kv.isa, bvh, rb, occ, 2048);
+    size_t leaks = 0;
+    for (size_t i = 0; i < rb.size(); ++i) leaks += hb.prim[i] == invalid_prim || !occ[i];
+    EXPECT_EQ(leaks, 0u) << kv.name;
+  }
+}
+
+TEST(StreamTraversal, EmptyTinyAndInactiveStreams) {
+  const TriangleMesh m = test::closed_box(2, {-1, -1, -1}, {1, 1, 1});
+  const Bvh8 bvh = build_bvh8(m);
+  RayBatch rb;
+  rb.rays.push_back(Ray{{0, 0, 5}, 0.0f, {0, 0, -1}, inf});     // hits z = 1 at t = 4
+  rb.rays.push_back(Ray{{0, 0, 5}, 4.5f, {0, 0, -1}, inf});     // tnear past the front face: t = 6
+  rb.rays.push_back(Ray{{0, 0, 5}, 0.0f, {0, 0, -1}, 3.9f});    // tfar short of it: miss
+  rb.rays.push_back(Ray{{0, 0, 5}, 7.0f, {0, 0, -1}, 6.5f});    // tnear > tfar: inactive
+  rb.rays.push_back(Ray{{0.5f, 0.5f, 0}, 0.0f, {1, 0, 0}, inf});  // zero components, inside: t = 0.5
+  rb.finish();
+  for (const KernelVariant& kv : stream_variants()) {
+    HitBatch hb(rb.size());
+    intersect_stream(kv.kernel, kv.isa, bvh, rb.soa(), nullptr, 0, hb.soa());  // nothing to do
+    intersect_stream(kv.kernel, kv.isa, bvh, rb.soa(), nullptr, rb.size(), hb.soa());
+    std::vector<uint8_t> occ(rb.size(), 2);
+    occluded_stream(kv.kernel, kv.isa, bvh, rb.soa(), nullptr, rb.size(), occ.data());
+    EXPECT_FLOAT_EQ(hb.t[0], 4.0f) << kv.name;
+    EXPECT_FLOAT_EQ(hb.t[1], 6.0f) << kv.name;
+    EXPECT_EQ(hb.prim[2], invalid_prim) << kv.name;
+    EXPECT_EQ(hb.t[2], inf) << kv.name;
+    EXPECT_EQ(hb.prim[3], invalid_prim) << kv.name;
+    EXPECT_FLOAT_EQ(hb.t[4], 0.5f) << kv.name;
+    EXPECT_EQ(std::vector<uint8_t>(occ), (std::vector<uint8_t>{1, 1, 0, 0, 1})) << kv.name;
+  }
+}
+
+TEST(StreamTraversal, StatsCountRaysPerNodeVisit) {
+  const TriangleMesh m = test::closed_sphere(96, 48);
+  const Bvh8 bvh = build_bvh8(m);
+  RayBatch rb;
+  rb.rays = test::camera_rays(test::bounds_camera(test::mesh_bounds(m)), 4096, 38);
+  rb.finish();
+  TraversalStats single;
+  HitBatch hs(rb.size());
+  trace_hits(Kernel::single, Isa::avx2, bvh, rb, hs, 4096, &single);
+  EXPECT_EQ(single.rays_per_node_visit(), 1.0);
+  for (const KernelVariant& kv : stream_variants()) {
+    TraversalStats st;
+    HitBatch hb(rb.size());
+    trace_hits(kv.kernel, kv.isa, bvh, rb, hb, 4096, &st);
+    EXPECT_EQ(st.rays, rb.size()) << kv.name;
+    // a coherent 4K stream shares node fetches among many rays ...
+    EXPECT_GT(st.rays_per_node_visit(), 8.0) << kv.name;
+    // ... and does about the per-ray work of single-ray traversal
+    EXPECT_LT(st.nodes_per_ray(), 1.5 * single.nodes_per_ray()) << kv.name;
+    EXPECT_GT(st.tris_per_ray(), 0.5 * single.tris_per_ray()) << kv.name;
+    EXPECT_LT(st.tris_per_ray(), 1.5 * single.tris_per_ray()) << kv.name;
+  }
+}
+
+TEST(StreamTraversal, RefusedWithoutAvx2) {
+  EXPECT_FALSE(kernel_available(Kernel::drst, Isa::scalar));
+  EXPECT_FALSE(kernel_available(Kernel::orst, Isa::scalar));
+}
+
+}  // namespace
+}  // namespace rs
