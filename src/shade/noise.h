@@ -21,17 +21,39 @@ template <int W> RS_INLINE vfloat<W> noise_fade(vfloat<W> t) {
   return t * t * t * fmadd(t, fmadd(t, F(6.0f), F(-15.0f)), F(10.0f));
 }
 
+namespace detail {
+/// Perlin's 16 gradient vectors (12 cube edges, 4 repeated), as the selects below pick them.
+struct GradTable {
+  float g[16][3];
+  constexpr GradTable() : g{} {
+    for (int h = 0; h < 16; ++h) {
+      int u = h < 8 ? 0 : 1, v = h < 4 ? 1 : (h == 12 || h == 14 ? 0 : 2);
+      g[h][u] = (h & 1) ? -1.0f : 1.0f;
+      g[h][v] = (h & 2) ? -1.0f : 1.0f;
+    }
+  }
+};
+inline constexpr GradTable grad_table{};
+}  // namespace detail
+
 /// Perlin's gradient: dot of (x, y, z) with one of 12 cube-edge directions picked by h.
+/// Wide lanes use selects; W = 1 uses a table, because compiled scalar selects on random hash
+/// bits become mispredicted branches. Both give bit-identical sums (one rounding, exact zeros).
 template <int W>
 RS_INLINE vfloat<W> noise_grad(vuint<W> hu, vfloat<W> x, vfloat<W> y, vfloat<W> z) {
   using I = vint<W>;
   I h = as_int(hu >> 28);  // top 4 bits: the best mixed ones
-  auto lt8 = h < I(8), lt4 = h < I(4), xz = (h == I(12)) | (h == I(14));
-  vfloat<W> u = select(lt8, x, y);
-  vfloat<W> v = select(lt4, y, select(xz, x, z));
-  u = select((h & I(1)) == I(1), -u, u);
-  v = select((h & I(2)) == I(2), -v, v);
-  return u + v;
+  if constexpr (W == 1) {
+    const float* g = detail::grad_table.g[h];
+    return fmadd(g[0], x, fmadd(g[1], y, g[2] * z));
+  } else {
+    auto lt8 = h < I(8), lt4 = h < I(4), xz = (h == I(12)) | (h == I(14));
+    vfloat<W> u = select(lt8, x, y);
+    vfloat<W> v = select(lt4, y, select(xz, x, z));
+    u = select((h & I(1)) == I(1), -u, u);
+    v = select((h & I(2)) == I(2), -v, v);
+    return u + v;
+  }
 }
 
 /// Gradient noise in about [-1, 1], zero at lattice points.
