@@ -7,12 +7,14 @@
 
 namespace rs {
 
-/// Hash of an integer lattice point.
+/// Per-axis lattice hash terms for cells ix and ix + 1: (ix + 1) * P = ix * P + P (mod 2^32),
+/// so the 8 corners of a cell cost 3 multiplies instead of 24.
+constexpr uint32_t lattice_px = 0x8da6b343u, lattice_py = 0xd8163841u, lattice_pz = 0xcb1ab31fu;
+
+/// Hash of the lattice point whose per-axis terms are hx, hy, hz.
 template <int W>
-RS_INLINE vuint<W> lattice_hash(vint<W> x, vint<W> y, vint<W> z) {
-  using U = vuint<W>;
-  U h = as_uint(x) * U(0x8da6b343u) ^ as_uint(y) * U(0xd8163841u) ^ as_uint(z) * U(0xcb1ab31fu);
-  return hash32(h);
+RS_INLINE vuint<W> lattice_hash(vuint<W> hx, vuint<W> hy, vuint<W> hz) {
+  return hash32(hx ^ hy ^ hz);
 }
 
 /// Quintic fade 6t^5 - 15t^4 + 10t^3.
@@ -60,12 +62,13 @@ RS_INLINE vfloat<W> noise_grad(vuint<W> hu, vfloat<W> x, vfloat<W> y, vfloat<W> 
 template <int W>
 RS_INLINE vfloat<W> gradient_noise(const Vec3v<W>& p) {
   using F = vfloat<W>;
-  using I = vint<W>;
   F fx = vfloor(p.x), fy = vfloor(p.y), fz = vfloor(p.z);
-  I ix = to_int(fx), iy = to_int(fy), iz = to_int(fz);
+  using U = vuint<W>;
+  U ix = as_uint(to_int(fx)) * U(lattice_px), iy = as_uint(to_int(fy)) * U(lattice_py),
+    iz = as_uint(to_int(fz)) * U(lattice_pz);
+  U ix1 = ix + U(lattice_px), iy1 = iy + U(lattice_py), iz1 = iz + U(lattice_pz);
   F x = p.x - fx, y = p.y - fy, z = p.z - fz;
   F u = noise_fade<W>(x), v = noise_fade<W>(y), w = noise_fade<W>(z);
-  I ix1 = ix + I(1), iy1 = iy + I(1), iz1 = iz + I(1);
   F x1 = x - F(1.0f), y1 = y - F(1.0f), z1 = z - F(1.0f);
   F n000 = noise_grad<W>(lattice_hash<W>(ix, iy, iz), x, y, z);
   F n100 = noise_grad<W>(lattice_hash<W>(ix1, iy, iz), x1, y, z);
@@ -84,11 +87,12 @@ RS_INLINE vfloat<W> gradient_noise(const Vec3v<W>& p) {
 template <int W>
 RS_INLINE vfloat<W> value_noise(const Vec3v<W>& p) {
   using F = vfloat<W>;
-  using I = vint<W>;
   F fx = vfloor(p.x), fy = vfloor(p.y), fz = vfloor(p.z);
-  I ix = to_int(fx), iy = to_int(fy), iz = to_int(fz);
+  using U = vuint<W>;
+  U ix = as_uint(to_int(fx)) * U(lattice_px), iy = as_uint(to_int(fy)) * U(lattice_py),
+    iz = as_uint(to_int(fz)) * U(lattice_pz);
+  U ix1 = ix + U(lattice_px), iy1 = iy + U(lattice_py), iz1 = iz + U(lattice_pz);
   F u = noise_fade<W>(p.x - fx), v = noise_fade<W>(p.y - fy), w = noise_fade<W>(p.z - fz);
-  I ix1 = ix + I(1), iy1 = iy + I(1), iz1 = iz + I(1);
   auto val = [](vuint<W> h) { return to_float(h >> 8) * F(0x1p-24f); };
   F a = vlerp<W>(u, val(lattice_hash<W>(ix, iy, iz)), val(lattice_hash<W>(ix1, iy, iz)));
   F b = vlerp<W>(u, val(lattice_hash<W>(ix, iy1, iz)), val(lattice_hash<W>(ix1, iy1, iz)));

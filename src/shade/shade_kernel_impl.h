@@ -57,7 +57,7 @@ RS_INLINE void shade_lanes(const ShadingContext& ctx, const ShadeConfig& cfg, co
   F t = gather(rays.t, rid);
   I prim = as_int(gather(rays.prim, rid));
   I path = as_int(gather(rays.path, rid));
-  SurfacePoint<W> sp = surface_point<W>(ctx.geom, prim, gather(rays.u, rid), gather(rays.v, rid), dir);
+  SurfacePoint<W> sp = surface_point<W>(ctx.geom, prim, gather(rays.u, rid), gather(rays.v, rid), dir, m.texture >= 0);
   V tp = gather_soa<W>(paths.throughput, path);
   U pixel = gather(paths.pixel, path), sample = gather(paths.sample, path), bounce = gather(paths.bounce, path);
   auto rnd = [&](uint32_t dim) { return unit_float<W>(rng_bits<U>(cfg.seed, pixel, sample, bounce, dim)); };

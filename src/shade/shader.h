@@ -19,10 +19,11 @@ struct SurfacePoint {
 };
 
 /// Builds surface points for hits (prim, barycentrics b1, b2) seen along dir. Inactive lanes
-/// must still hold a valid prim (they are computed but ignored).
+/// must still hold a valid prim (they are computed but ignored). need_uv = false skips the uv
+/// gathers (u, v are then the barycentrics) for shaders without image textures.
 template <int W>
 RS_INLINE SurfacePoint<W> surface_point(const GeometryView& g, vint<W> prim, vfloat<W> b1, vfloat<W> b2,
-                                        const Vec3v<W>& dir) {
+                                        const Vec3v<W>& dir, bool need_uv = true) {
   using F = vfloat<W>;
   using I = vint<W>;
   I tri = prim * I(3);
@@ -42,7 +43,7 @@ RS_INLINE SurfacePoint<W> surface_point(const GeometryView& g, vint<W> prim, vfl
   } else {
     sp.ns = sp.ng;
   }
-  if (g.uvs) {
+  if (g.uvs && need_uv) {
     I j0 = i0 * I(2), j1 = i1 * I(2), j2 = i2 * I(2);
     sp.u = gather(g.uvs, j0) * b0 + gather(g.uvs, j1) * b1 + gather(g.uvs, j2) * b2;
     sp.v = gather(g.uvs + 1, j0) * b0 + gather(g.uvs + 1, j1) * b1 + gather(g.uvs + 1, j2) * b2;
