@@ -18,68 +18,59 @@ namespace rs::RS_ISA {
 /// Streams longer than this are traced in consecutive chunks of this many rays.
 constexpr size_t stream_max_chunk = 16384;
 
-/// One ray of a stream: what the box and watertight tests need; tfar shrinks with each hit.
+/// One ray of a stream: what the box test needs plus the direction for the single-ray kernel;
+/// tfar shrinks with each hit.
 struct alignas(64) StreamRay {
   float org[3];
   float tnear;
   float rdir[3];
   float tfar;
-  float sx, sy, sz;
-  uint8_t kx, ky, kz;
-  uint8_t octant;  ///< sign bits of dir, as Bvh8Node::order
-  uint32_t id;     ///< the caller's ray id
+  float dir[3];
+  uint32_t octant;  ///< sign bits of dir, as Bvh8Node::order
+  uint32_t id;      ///< the caller's ray id
 };
 static_assert(sizeof(StreamRay) == 64);
 
 RS_INLINE StreamRay make_stream_ray(const RaySoA& rs, uint32_t id) {
   StreamRay s;
-  const Vec3 dir{rs.dir_x[id], rs.dir_y[id], rs.dir_z[id]};
   s.org[0] = rs.org_x[id];
   s.org[1] = rs.org_y[id];
   s.org[2] = rs.org_z[id];
   s.tnear = rs.tnear[id];
   s.tfar = rs.tfar[id];
-  // Same reciprocal and octant as make_trav_ray1 (1/0 = +-inf on purpose, see there).
-  s.rdir[0] = 1.0f / dir.x;
-  s.rdir[1] = 1.0f / dir.y;
-  s.rdir[2] = 1.0f / dir.z;
-  s.octant = uint8_t(uint32_t(std::signbit(s.rdir[0])) | uint32_t(std::signbit(s.rdir[1])) << 1 |
-                     uint32_t(std::signbit(s.rdir[2])) << 2);
-  const WoopSetup w = woop_setup(dir);
-  s.kx = uint8_t(w.kx);
-  s.ky = uint8_t(w.ky);
-  s.kz = uint8_t(w.kz);
-  s.sx = w.sx;
-  s.sy = w.sy;
-  s.sz = w.sz;
+  s.dir[0] = rs.dir_x[id];
+  s.dir[1] = rs.dir_y[id];
+  s.dir[2] = rs.dir_z[id];
+  // 1/0 = +-inf on purpose, as in make_trav_ray1: see stream_box_hits.
+  for (int a = 0; a < 3; ++a) s.rdir[a] = 1.0f / s.dir[a];
+  s.octant = uint32_t(std::signbit(s.rdir[0])) | uint32_t(std::signbit(s.rdir[1])) << 1 |
+             uint32_t(std::signbit(s.rdir[2])) << 2;
   s.id = id;
   return s;
 }
 
-/// The single-ray kernel's view of a stream ray (cheap: broadcasts of the record's fields).
-RS_INLINE TravRay1 trav_ray(const StreamRay& s) {
-  TravRay1 r;
-  r.org_x = s.org[0];
-  r.org_y = s.org[1];
-  r.org_z = s.org[2];
-  r.rdir_x = s.rdir[0];
-  r.rdir_y = s.rdir[1];
-  r.rdir_z = s.rdir[2];
-  r.near_x = (s.octant & 1) ? 32u : 0u;
-  r.near_y = (s.octant & 2) ? 96u : 64u;
-  r.near_z = (s.octant & 4) ? 160u : 128u;
-  r.octant = s.octant;
-  r.w = WoopSetup{s.kx, s.ky, s.kz, s.sx, s.sy, s.sz};
-  r.org_kx = s.org[s.kx];
-  r.org_ky = s.org[s.ky];
-  r.org_kz = s.org[s.kz];
-  r.tnear = s.tnear;
-  return r;
-}
+RS_INLINE uint32_t near_x(uint32_t octant) { return (octant & 1) ? 32u : 0u; }
+RS_INLINE uint32_t near_y(uint32_t octant) { return (octant & 2) ? 96u : 64u; }
+RS_INLINE uint32_t near_z(uint32_t octant) { return (octant & 4) ? 160u : 128u; }
 
-/// Child hit bits of ray s at node n, with entry distances in tn; exactly box_hits8.
+/// Child hit bits of ray s at node n, with entry distances in tn. The slab test of the
+/// single-ray kernel in its plain form: (plane - org) * rdir, near planes by octant, the 3-ulp
+/// padding of box_round_down/up (conservative against the watertight triangle test, Woop et
+/// al. 4.1), and max/min returning the second operand for NaN so that 0 * inf (origin on a
+/// plane, direction 0 along it) ignores the axis. Kept here rather than shared with
+/// box_hits8 because a stream stores 64-byte rays, not broadcast TravRay1 registers.
 RS_INLINE uint32_t stream_box_hits(const Bvh8Node& n, const StreamRay& s, vfloat8& tn) {
-  return box_hits8(n, trav_ray(s), s.tnear, s.tfar, tn);
+  const uint32_t nx = near_x(s.octant), ny = near_y(s.octant), nz = near_z(s.octant);
+  const vfloat8 ox(s.org[0]), oy(s.org[1]), oz(s.org[2]), rx(s.rdir[0]), ry(s.rdir[1]), rz(s.rdir[2]);
+  const vfloat8 tnx = (node_plane(n, nx) - ox) * rx;
+  const vfloat8 tny = (node_plane(n, ny) - oy) * ry;
+  const vfloat8 tnz = (node_plane(n, nz) - oz) * rz;
+  const vfloat8 tfx = (node_plane(n, nx ^ 32u) - ox) * rx;
+  const vfloat8 tfy = (node_plane(n, ny ^ 32u) - oy) * ry;
+  const vfloat8 tfz = (node_plane(n, nz ^ 32u) - oz) * rz;
+  tn = vmax(tnx, vmax(tny, vmax(tnz, vfloat8(s.tnear))));
+  const vfloat8 tf = vmin(tfx, vmin(tfy, vmin(tfz, vfloat8(s.tfar))));
+  return movemask(tn * vfloat8(box_round_down) <= tf * vfloat8(box_round_up));
 }
 
 #if defined(RS_ISA_avx512)
@@ -92,8 +83,8 @@ RS_INLINE __m512i near_index(bool neg_a, bool neg_b) {
   return _mm512_mask_add_epi32(base, k, base, _mm512_set1_epi32(8));
 }
 
-/// box_hits8 of two rays at once: bits 0..7 (tn lanes 0..7) for a, bits 8..15 for b. The same
-/// operations lane for lane, so the result is bit-identical to two box_hits8 calls. A node's
+/// stream_box_hits of two rays at once: bits 0..7 (tn lanes 0..7) for a, bits 8..15 for b, the
+/// same operations lane for lane, so bit-identical to two stream_box_hits calls. A node's
 /// lo and hi planes of an axis are one 64-byte line, so each axis is one load and two permutes.
 RS_INLINE uint32_t stream_box_hits2(const Bvh8Node& n, const StreamRay& a, const StreamRay& b, vfloat16& tn) {
   const __m512i nx = near_index(a.octant & 1, b.octant & 1), ny = near_index(a.octant & 2, b.octant & 2),
@@ -201,14 +192,15 @@ RS_INLINE void trace_chunks(StreamScratch& sc, const RaySoA& rays, const uint32_
 template <bool Any, bool Stats>
 RS_INLINE void finish_single(const Bvh8& bvh, StreamScratch& sc, uint32_t r, NodeRef ref, TraversalStats& st) {
   StreamRay& s = sc.rays[r];
+  const TravRay1 tr = make_trav_ray1(Ray{{s.org[0], s.org[1], s.org[2]}, s.tnear, {s.dir[0], s.dir[1], s.dir[2]}, s.tfar});
   if constexpr (Any) {
     Hit unused;
-    if (traverse1<true, Stats>(bvh, trav_ray(s), ref, s.tfar, unused, st)) {
+    if (traverse1<true, Stats>(bvh, tr, ref, s.tfar, unused, st)) {
       sc.occluded[r] = 1;
       s.tfar = -inf;
     }
   } else {
-    traverse1<false, Stats>(bvh, trav_ray(s), ref, s.tfar, sc.hits[r], st);
+    traverse1<false, Stats>(bvh, tr, ref, s.tfar, sc.hits[r], st);
   }
 }
 
