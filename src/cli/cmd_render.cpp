@@ -83,7 +83,7 @@ static void write_stats(const std::string& path, const RenderArgs& a, const Rend
   j["scene"] = a.scene;
   j["mode"] = mode_name(s.mode);
   j["traversal"] = s.mode == RenderMode::stream ? traversal_name(s.traversal) : (s.mode == RenderMode::packet ? "packet" : "single");
-  j["simd_width"] = s.mode == RenderMode::single ? 1 : s.simd_width;
+  j["simd_width"] = st.simd_width;
   j["width"] = s.width;
   j["height"] = s.height;
   j["spp"] = st.spp_done;
@@ -101,6 +101,8 @@ static void write_stats(const std::string& path, const RenderArgs& a, const Rend
   j["stream_bytes_per_thread"] =
       s.mode == RenderMode::stream ? nlohmann::json(st.stream_bytes_per_thread) : nlohmann::json(nullptr);
   j["samples_accumulated"] = st.samples_accumulated;
+  j["dropped_samples"] = st.dropped_samples;
+  j["extension_batches"] = st.trace_batches;
   std::ofstream out(path);
   if (!out) throw InputError(path + ": cannot open for writing");
   out << j.dump(2) << "\n";

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include "core/error.h"
 #include "core/timer.h"
 #include "integrator/tile_tracer.h"
@@ -47,6 +48,7 @@ TracerConfig make_config(const RenderSettings& s, int frame_width) {
   c.frame_width = frame_width;
   c.shade.seed = s.seed;
   c.shade.max_depth = uint32_t(s.max_depth);
+  c.check_invariants = s.check_invariants;
   switch (s.mode) {
     case RenderMode::single:
       c.capacity = 1;
@@ -113,8 +115,10 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
   for (int y = region.y0; y < region.y1; y += tile_size)
     for (int x = region.x0; x < region.x1; x += tile_size)
       tiles.push_back({x, y, std::min(x + tile_size, region.x1), std::min(y + tile_size, region.y1), 0, 0});
+  // A pass holds several streams' worth of samples per tile, so path regeneration has new
+  // samples to draw from.
   const int stream_spp = std::max(1, int(cfg.capacity) / (tile_size * tile_size));
-  const int pass_spp = std::max(stream_spp, std::min(s.spp, 8));
+  const int pass_spp = std::min(s.spp, std::max(4 * stream_spp, 16));
 
   const int rw = region.width(), rh = region.height();
   std::vector<float> sum(size_t(rw) * rh * 3, 0.0f);
@@ -123,7 +127,10 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
 
   Stopwatch clock;
   int done_spp = 0;
-  uint64_t rays_so_far = 0;
+  const size_t passes = size_t((s.spp + pass_spp - 1) / pass_spp);
+  std::atomic<size_t> tiles_done{0};
+  std::atomic<uint64_t> rays_done{0};
+  std::mutex progress_mutex;
   while (done_spp < s.spp) {
     if (cancel && cancel->load()) break;
     if (s.time_limit > 0 && done_spp > 0 && clock.seconds() >= s.time_limit) break;
@@ -137,7 +144,17 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
       std::vector<float>& acc = scratch.local();
       const int tw = job.x1 - job.x0, th = job.y1 - job.y0;
       acc.assign(size_t(tw) * th * 3, 0.0f);
+      const auto rays_of = [](const TracerCounters& c) { return c.camera_rays + c.extension_rays + c.shadow_rays; };
+      const uint64_t rays_before = rays_of(tracer->counters());
       tracer->run(job, acc.data());
+      if (progress) {
+        // Only this thread reads its tracer's counters; the totals go through atomics.
+        const uint64_t rays = rays_done.fetch_add(rays_of(tracer->counters()) - rays_before) +
+                              rays_of(tracer->counters()) - rays_before;
+        const size_t done = tiles_done.fetch_add(1) + 1;
+        std::unique_lock<std::mutex> lock(progress_mutex, std::try_to_lock);
+        if (lock.owns_lock()) progress(double(done) / double(tiles.size() * passes), rays);
+      }
       // Each pixel belongs to one tile: no two tasks write the same sum entries.
       for (int y = 0; y < th; ++y)
         for (int x = 0; x < tw; ++x)
@@ -146,14 +163,6 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
                 acc[(size_t(y) * tw + x) * 3 + c];
     });
     done_spp = s1 - s.sample_begin;
-    if (progress) {
-      rays_so_far = 0;
-      for (const auto& t : tracers) {
-        const TracerCounters& c = t->counters();
-        rays_so_far += c.camera_rays + c.extension_rays + c.shadow_rays;
-      }
-      progress(double(done_spp) / double(s.spp), rays_so_far);
-    }
   }
   RenderStats& st = result.stats;
   st.render_seconds = clock.seconds();
@@ -171,6 +180,9 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
   st.lanes_executed = total.shading.lanes_executed;
   st.samples_accumulated = total.samples + total.dropped_samples;
   st.dropped_samples = total.dropped_samples;
+  st.trace_batches = total.trace_batches;
+  // Single mode reports the width its scalar shading is accounted against (utilization 1/width).
+  st.simd_width = cfg.scalar_lane_accounting ? cfg.scalar_lane_accounting : cfg.shade_isa == Isa::avx512 ? 16 : 8;
   // Stage cycles are summed over threads; report each stage's share of the wall time.
   const double all = double(total.timers.total());
   auto share = [&](Stage g) { return all > 0 ? st.render_seconds * double(total.timers.cycles[int(g)]) / all : 0.0; };

@@ -40,6 +40,7 @@ struct RenderSettings {
   std::string env_map;           ///< equirectangular EXR environment, empty = none
   float env_scale = 1.0f;
   double time_limit = 0.0;       ///< seconds; 0 = none (progressive passes until the limit)
+  bool check_invariants = false; ///< verify stream compaction every bounce (tests; slow)
 };
 
 /// Per-stage times and counters, as written by `render --stats` (see README).
@@ -52,6 +53,8 @@ struct RenderStats {
   uint64_t dropped_samples = 0;      ///< of those, samples dropped as NaN/Inf
   int spp_done = 0;                  ///< samples per pixel actually reached (time limit / interrupt)
   size_t stream_bytes_per_thread = 0;
+  uint64_t trace_batches = 0;        ///< extension-ray intersection calls
+  int simd_width = 1;                ///< shading width used (1 in single mode)
   bool env_default_white = false;    ///< the scene had no light; lit by a uniform white environment
   uint64_t total_rays() const { return camera_rays + extension_rays + shadow_rays; }
 };

@@ -12,6 +12,7 @@ TracerCounters& TracerCounters::operator+=(const TracerCounters& o) {
   shadow_rays += o.shadow_rays;
   samples += o.samples;
   dropped_samples += o.dropped_samples;
+  trace_batches += o.trace_batches;
   shading += o.shading;
   timers += o.timers;
   return *this;
@@ -114,6 +115,7 @@ void TileTracer::trace_and_shade() {
     StageScope scope(counters_.timers, Stage::intersection);
     intersect_stream(cfg_.kernel, bvh_, rays, nullptr, n, hits);
   }
+  ++counters_.trace_batches;
   const RayHitSoA rh = cur_.view();
   const ShadingContext& ctx = shading_.context();
   out_.clear();
@@ -221,6 +223,22 @@ void TileTracer::swap_in_extension_rays() {
   counters_.extension_rays += ext.count;
 }
 
+void TileTracer::check_stream() const {
+  // Every slot is either free or owned by exactly one ray of the stream: nothing lost, nothing
+  // duplicated, and the stream is compact (exactly cur_count_ rays, no gaps).
+  std::vector<uint8_t> owner(cfg_.capacity, 0);
+  for (uint32_t s : free_slots_) {
+    RS_CHECK(s < cfg_.capacity && !owner[s], "free slot out of range or listed twice");
+    owner[s] = 1;
+  }
+  for (size_t i = 0; i < cur_count_; ++i) {
+    const uint32_t p = cur_.path[i];
+    RS_CHECK(p < cfg_.capacity && !owner[p], "stream ray with a free or duplicated path slot");
+    owner[p] = 2;
+  }
+  RS_CHECK(free_slots_.size() + cur_count_ == cfg_.capacity, "path slots lost");
+}
+
 void TileTracer::run(const TileJob& job, float* accum) {
   if (job.x1 <= job.x0 || job.y1 <= job.y0 || job.s1 <= job.s0) return;
   const int tile_pixels = (job.x1 - job.x0) * (job.y1 - job.y0);
@@ -237,7 +255,9 @@ void TileTracer::run(const TileJob& job, float* accum) {
     // Path regeneration tops the stream up every bounce; without it a new wave of camera
     // paths starts only when the stream has run dry.
     if (cfg_.regenerate || cur_count_ == 0) generate(cursor, cfg_.capacity - cur_count_);
+    if (cfg_.check_invariants) check_stream();
   }
+  RS_CHECK(cursor.done() && free_slots_.size() == cfg_.capacity, "tile ended with samples or paths left");
 }
 
 }  // namespace rs

@@ -33,6 +33,9 @@ struct TracerConfig {
   /// Single mode counts each shaded hit as this many executed lanes (1 active), as the paper
   /// compares scalar shading against SIMD; 0 = count what the shading kernel reports.
   int scalar_lane_accounting = 0;
+  /// Verify the stream after every bounce (compact, no path lost or duplicated); throws
+  /// std::logic_error on a violation. O(capacity) per bounce: for tests.
+  bool check_invariants = false;
 };
 
 /// Pixels [x0, x1) x [y0, y1) of the full frame, samples [s0, s1) of each.
@@ -45,6 +48,7 @@ struct TileJob {
 struct TracerCounters {
   uint64_t camera_rays = 0, extension_rays = 0, shadow_rays = 0;
   uint64_t samples = 0, dropped_samples = 0;
+  uint64_t trace_batches = 0;  ///< extension-ray intersection calls (average fill = rays / batches)
   ShadeStats shading;
   StageTimers timers;
   TracerCounters& operator+=(const TracerCounters& o);
@@ -72,6 +76,7 @@ class TileTracer {
   void resolve_shadows();
   void accumulate(const TileJob& job, float* accum);
   void swap_in_extension_rays();
+  void check_stream() const;
 
   const Bvh8& bvh_;
   const ShadingData& shading_;

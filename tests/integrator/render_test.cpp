@@ -1,0 +1,273 @@
+// Path tracer tests: the three modes render the same image, renders do not depend on the
+// thread count, the estimator converges and matches analytic scenes, streams stay compact.
+#include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+#include <cmath>
+#include "bvh/builder.h"
+#include "core/error.h"
+#include "integrator/render.h"
+#include "scene/load_scene.h"
+#include "scenes/mesh_builder.h"
+#include "simd/isa.h"
+#include "traverse/traverse.h"
+
+namespace rs {
+namespace {
+
+RenderSettings small(RenderMode mode, int w, int h, int spp) {
+  RenderSettings s;
+  s.width = w;
+  s.height = h;
+  s.spp = spp;
+  s.mode = mode;
+  s.seed = 7;
+  return s;
+}
+
+RenderOutput render_with_threads(const Scene& scene, const Bvh8& bvh, const RenderSettings& s, int threads) {
+  tbb::task_arena arena(threads);
+  RenderOutput out;
+  arena.execute([&] { out = render(scene, bvh, s); });
+  return out;
+}
+
+/// Fraction of pixels whose channels differ by more than rel * max(1, |a|) (plus abs_tol).
+double mismatch_fraction(const Film& a, const Film& b, double rel) {
+  size_t bad = 0;
+  for (size_t i = 0; i < a.pixel_count(); ++i) {
+    bool ok = true;
+    for (int c = 0; c < 3; ++c) {
+      const double x = a.rgb[3 * i + c], y = b.rgb[3 * i + c];
+      ok &= std::fabs(x - y) <= rel * std::max(1.0, std::fabs(x)) + 1e-4;
+    }
+    bad += !ok;
+  }
+  return double(bad) / double(a.pixel_count());
+}
+
+struct Loaded {
+  Scene scene;
+  Bvh8 bvh;
+  explicit Loaded(const std::string& name) : scene(load_scene(name)), bvh(build_bvh8(scene.mesh)) {}
+  Loaded(Scene s) : scene(std::move(s)), bvh(build_bvh8(scene.mesh)) {}
+};
+
+class SameImageAcrossModes : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SameImageAcrossModes, AgreesPerPixel) {
+  if (!cpu_supports(Isa::avx2)) GTEST_SKIP() << "needs AVX2";
+  Loaded l(GetParam());
+  const RenderOutput ref = render(l.scene, l.bvh, small(RenderMode::single, 48, 32, 4));
+  std::vector<RenderSettings> variants;
+  variants.push_back(small(RenderMode::packet, 48, 32, 4));
+  for (StreamTraversal t : {StreamTraversal::single, StreamTraversal::drst, StreamTraversal::orst}) {
+    RenderSettings s = small(RenderMode::stream, 48, 32, 4);
+    s.traversal = t;
+    const Kernel k = t == StreamTraversal::drst ? Kernel::drst : t == StreamTraversal::orst ? Kernel::orst : Kernel::single;
+    if (kernel_available(k, active_isa())) variants.push_back(s);
+    s.regenerate = true;
+    if (t == StreamTraversal::single) variants.push_back(s);
+  }
+  if (cpu_supports(Isa::avx512)) {
+    RenderSettings s = small(RenderMode::packet, 48, 32, 4);
+    s.simd_width = 8;
+    variants.push_back(s);
+  }
+  for (const RenderSettings& s : variants) {
+    const RenderOutput out = render(l.scene, l.bvh, s);
+    // Same random decisions for the same path: only float rounding differs, which can very
+    // rarely flip a Russian-roulette or lobe choice and change one sample of a pixel.
+    EXPECT_LT(mismatch_fraction(ref.film, out.film, 2e-3), 0.01)
+        << GetParam() << " mode " << mode_name(s.mode) << " traversal " << traversal_name(s.traversal)
+        << " regenerate " << s.regenerate;
+    EXPECT_NEAR(out.film.mean(), ref.film.mean(), 2e-3 * std::max(1.0, ref.film.mean()));
+    EXPECT_EQ(out.stats.camera_rays, ref.stats.camera_rays);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Builtins, SameImageAcrossModes, ::testing::Values("builtin:cornell", "builtin:materials-16"));
+
+TEST(Render, StreamIsBitIdenticalForOneAndTwoThreads) {
+  Loaded l("builtin:materials-16");
+  for (bool regen : {false, true}) {
+    RenderSettings s = small(RenderMode::stream, 40, 40, 8);
+    s.regenerate = regen;
+    const RenderOutput a = render_with_threads(l.scene, l.bvh, s, 1);
+    const RenderOutput b = render_with_threads(l.scene, l.bvh, s, 2);
+    ASSERT_EQ(a.film.rgb.size(), b.film.rgb.size());
+    EXPECT_EQ(a.film.rgb, b.film.rgb) << "regenerate " << regen;
+    EXPECT_EQ(a.stats.total_rays(), b.stats.total_rays());
+  }
+}
+
+TEST(Render, CornellHasNoNaNsAndMatchesAHigherSppMean) {
+  Loaded l("builtin:cornell");
+  const RenderOutput lo = render(l.scene, l.bvh, small(RenderMode::stream, 32, 32, 16));
+  RenderSettings hs = small(RenderMode::stream, 32, 32, 256);
+  hs.seed = 99;  // independent samples
+  const RenderOutput hi = render(l.scene, l.bvh, hs);
+  for (float v : lo.film.rgb) ASSERT_TRUE(std::isfinite(v) && v >= 0.0f);
+  EXPECT_GT(hi.film.mean(), 0.01);
+  EXPECT_NEAR(lo.film.mean(), hi.film.mean(), 0.05 * hi.film.mean());
+  EXPECT_EQ(lo.stats.dropped_samples, 0u);
+}
+
+TEST(Render, ErrorFallsLikeInverseSqrtSpp) {
+  Loaded l("builtin:cornell");
+  RenderSettings rs = small(RenderMode::stream, 16, 16, 1024);
+  rs.seed = 1234;
+  const Film ref = render(l.scene, l.bvh, rs).film;
+  auto rmse = [&](int spp) {
+    // Average over seeds so the estimate of the error itself is stable.
+    double e = 0;
+    for (uint32_t seed = 0; seed < 8; ++seed) {
+      RenderSettings s = small(RenderMode::stream, 16, 16, spp);
+      s.seed = seed;
+      const Film f = render(l.scene, l.bvh, s).film;
+      double sq = 0;
+      for (size_t i = 0; i < f.rgb.size(); ++i) sq += (f.rgb[i] - ref.rgb[i]) * (f.rgb[i] - ref.rgb[i]);
+      e += std::sqrt(sq / double(f.rgb.size()));
+    }
+    return e / 8;
+  };
+  const double e8 = rmse(8), e32 = rmse(32);
+  // 4x the samples halves the error; the reference's own noise (1024 spp) is far below both.
+  EXPECT_GT(e8 / e32, 1.6);
+  EXPECT_LT(e8 / e32, 2.8);
+}
+
+TEST(Render, WhiteFurnaceReturnsTheEnvironment) {
+  // A convex diffuse sphere of albedo 1 under a uniform white environment (the default light
+  // of a scene without lights) is invisible: every pixel is 1.
+  Scene sc;
+  sc.name = "furnace";
+  Material m;
+  m.base_color = Vec3(1.0f);
+  sc.materials.push_back(m);
+  MeshBuilder(sc.mesh).sphere(Frame{}, 1.0f, 96, 48);
+  sc.camera.eye = {0, 0, 4};
+  sc.camera.target = {0, 0, 0};
+  sc.camera.vfov_deg = 30;
+  sc.has_camera = true;
+  sc.finalize();
+  Loaded l(std::move(sc));
+  RenderSettings s = small(RenderMode::stream, 24, 24, 32);
+  s.max_depth = 16;
+  const RenderOutput out = render(l.scene, l.bvh, s);
+  EXPECT_TRUE(out.stats.env_default_white);
+  EXPECT_NEAR(out.film.mean(), 1.0, 0.01);
+}
+
+TEST(Render, DiffusePlaneMatchesAnalyticIrradiance) {
+  // A square light of half-size a at height h over a diffuse plane of albedo rho; direct light
+  // only. Radiance at the point under the light's centre: rho * L * F, with F the form factor
+  // to the square (4 corner rectangles, Howell's catalogue C-11).
+  const float a = 0.25f, h = 2.0f, rho = 0.5f, le = 10.0f;
+  Scene sc;
+  sc.name = "plane";
+  Material plane;
+  plane.base_color = Vec3(rho);
+  Material light;
+  light.base_color = Vec3(0.0f);
+  light.emission = Vec3(le);
+  sc.materials = {plane, light};
+  MeshBuilder mb(sc.mesh);
+  mb.quad({-20, 0, 20}, {40, 0, 0}, {0, 0, -40});  // normal +y
+  mb.set_material(1);
+  mb.quad({-a, h, -a}, {2 * a, 0, 0}, {0, 0, 2 * a});  // normal -y, facing the plane
+  sc.camera.eye = {0, 1.0f, 0.001f};
+  sc.camera.target = {0, 0, 0};
+  sc.camera.vfov_deg = 2.0f;
+  sc.has_camera = true;
+  sc.finalize();
+  Loaded l(std::move(sc));
+  RenderSettings s = small(RenderMode::stream, 8, 8, 256);
+  s.max_depth = 1;
+  const RenderOutput out = render(l.scene, l.bvh, s);
+  const double x = a / h, y = a / h;
+  const double f_corner = 1.0 / (2.0 * M_PI) *
+                          (x / std::sqrt(1 + x * x) * std::atan(y / std::sqrt(1 + x * x)) +
+                           y / std::sqrt(1 + y * y) * std::atan(x / std::sqrt(1 + y * y)));
+  const double expected = rho * le * 4.0 * f_corner;
+  EXPECT_NEAR(out.film.mean(), expected, 0.02 * expected);
+}
+
+TEST(Render, StreamLosesAndDuplicatesNoPath) {
+  Loaded l("builtin:materials-16");
+  for (int size : {256, 1024, 4096}) {
+    for (bool regen : {false, true}) {
+      RenderSettings s = small(RenderMode::stream, 37, 21, 5);  // partial tiles, odd spp
+      s.stream_size = size;
+      s.regenerate = regen;
+      s.check_invariants = true;
+      const RenderOutput out = render(l.scene, l.bvh, s);
+      EXPECT_EQ(out.stats.samples_accumulated, uint64_t(37 * 21 * 5)) << size << " " << regen;
+      EXPECT_EQ(out.stats.camera_rays, uint64_t(37 * 21 * 5));
+    }
+  }
+}
+
+TEST(Render, RegenerationKeepsStreamsFuller) {
+  Loaded l("builtin:materials-16");
+  RenderSettings s = small(RenderMode::stream, 32, 32, 16);
+  s.stream_size = 2048;
+  const RenderStats plain = render(l.scene, l.bvh, s).stats;
+  s.regenerate = true;
+  const RenderStats regen = render(l.scene, l.bvh, s).stats;
+  const auto fill = [](const RenderStats& st) {
+    return double(st.camera_rays + st.extension_rays) / double(st.trace_batches);
+  };
+  EXPECT_GT(fill(regen), 1.2 * fill(plain));
+  EXPECT_EQ(regen.samples_accumulated, plain.samples_accumulated);
+}
+
+TEST(Render, StreamShadingUtilizationBeatsPacketAndSingleIsOneOverWidth) {
+  if (!cpu_supports(Isa::avx2)) GTEST_SKIP() << "needs AVX2";
+  Loaded l("builtin:materials-16");
+  const auto util = [](const RenderStats& st) { return double(st.lanes_active) / double(st.lanes_executed); };
+  const RenderStats st = render(l.scene, l.bvh, small(RenderMode::stream, 32, 32, 8)).stats;
+  const RenderStats packet = render(l.scene, l.bvh, small(RenderMode::packet, 32, 32, 8)).stats;
+  // A 32x32 image gives short material runs per stream; full-size renders reach > 90%
+  // (bench/RESULTS.md). Sorting must still beat packet shading by far.
+  EXPECT_GT(util(st), 0.7);
+  EXPECT_GT(util(st), 1.5 * util(packet));
+  const RenderStats single = render(l.scene, l.bvh, small(RenderMode::single, 16, 16, 2)).stats;
+  EXPECT_DOUBLE_EQ(double(single.lanes_active) / double(single.lanes_executed), 1.0 / single.simd_width);
+}
+
+TEST(Render, StreamBytesPerThreadUnder400KBAt2K) {
+  Loaded l("builtin:cornell");
+  const RenderStats st = render(l.scene, l.bvh, small(RenderMode::stream, 16, 16, 8)).stats;
+  EXPECT_GT(st.stream_bytes_per_thread, 2048u * 64);
+  EXPECT_LT(st.stream_bytes_per_thread, 400u * 1024);
+}
+
+TEST(Render, RegionMatchesTheFullFrameBitForBit) {
+  Loaded l("builtin:cornell");
+  RenderSettings s = small(RenderMode::stream, 40, 30, 4);
+  const Film full = render(l.scene, l.bvh, s).film;
+  s.region = Region{5, 7, 29, 30};
+  const Film crop = render(l.scene, l.bvh, s).film;
+  ASSERT_EQ(crop.width, 24);
+  ASSERT_EQ(crop.height, 23);
+  for (int y = 0; y < crop.height; ++y)
+    for (int x = 0; x < crop.width; ++x)
+      for (int c = 0; c < 3; ++c)
+        ASSERT_EQ(crop.get(x, y)[c], full.get(x + 5, y + 7)[c]) << x << "," << y;
+}
+
+TEST(Render, BadSettingsAreInputErrors) {
+  Loaded l("builtin:cornell");
+  RenderSettings s = small(RenderMode::stream, 8, 8, 1);
+  s.stream_size = 100;
+  EXPECT_THROW(render(l.scene, l.bvh, s), InputError);
+  s = small(RenderMode::stream, 8, 8, 1);
+  s.region = Region{0, 0, 9, 8};
+  EXPECT_THROW(render(l.scene, l.bvh, s), InputError);
+  s = small(RenderMode::packet, 8, 8, 1);
+  s.simd_width = 4;
+  EXPECT_THROW(render(l.scene, l.bvh, s), InputError);
+}
+
+}  // namespace
+}  // namespace rs
