@@ -51,12 +51,12 @@ size_t valid_count(const TriangleMesh& m) {
 }
 
 /// One timed build of ours; stats from the result if asked.
-void run_ours(const TriangleMesh& m, tbb::task_arena& arena, std::vector<double>& t, std::vector<double>& c,
-              Bvh8Stats* stats) {
+void run_ours(const TriangleMesh& m, const BuildConfig& cfg, tbb::task_arena& arena, std::vector<double>& t,
+              std::vector<double>& c, Bvh8Stats* stats) {
   arena.execute([&] {
     double c0 = cpu_seconds();
     Stopwatch sw;
-    Bvh8 bvh = build_bvh8(m);
+    Bvh8 bvh = build_bvh8(m, cfg);
     t.push_back(sw.seconds());
     c.push_back(cpu_seconds() - c0);
     if (stats) *stats = compute_stats(bvh);
@@ -87,25 +87,28 @@ void run_embree(RTCDevice dev, const TriangleMesh& m, const std::vector<uint32_t
   rtcReleaseScene(scene);
 }
 
-/// Medians for ours, Embree MEDIUM and Embree HIGH. The three builders run interleaved,
+/// Medians for ours, Embree MEDIUM, Embree HIGH and ours with spatial splits. The three builders run interleaved,
 /// repeat by repeat, in one process and one Embree device ("threads=N" limits TBB globally
 /// while the device lives), so warm-up effects (allocator, page cache) hit all alike.
-void time_all(const TriangleMesh& m, int threads, int repeats, bool embree, Timing out[3], Bvh8Stats* stats) {
+void time_all(const TriangleMesh& m, int threads, int repeats, bool embree, Timing out[4], Bvh8Stats stats[2]) {
   std::vector<uint32_t> idx;
   for (size_t t = 0; t < m.indices.size() / 3; ++t)
     if (t >= m.valid.size() || m.valid[t]) idx.insert(idx.end(), &m.indices[3 * t], &m.indices[3 * t] + 3);
   std::string cfg = "threads=" + std::to_string(threads);
   RTCDevice dev = embree ? rtcNewDevice(cfg.c_str()) : nullptr;
   tbb::task_arena arena(threads);
-  std::vector<double> t[3], c[3];
+  std::vector<double> t[4], c[4];
+  BuildConfig sbvh;
+  sbvh.spatial_splits = true;
   for (int r = 0; r < repeats; ++r) {
-    run_ours(m, arena, t[0], c[0], r == 0 ? stats : nullptr);
+    run_ours(m, {}, arena, t[0], c[0], r == 0 ? &stats[0] : nullptr);
+    run_ours(m, sbvh, arena, t[3], c[3], r == 0 ? &stats[1] : nullptr);
     if (!dev) continue;
     run_embree(dev, m, idx, RTC_BUILD_QUALITY_MEDIUM, t[1], c[1]);
     run_embree(dev, m, idx, RTC_BUILD_QUALITY_HIGH, t[2], c[2]);
   }
   if (dev) rtcReleaseDevice(dev);
-  for (int k = 0; k < 3; ++k) out[k] = t[k].empty() ? Timing{} : Timing{median(t[k]), median(c[k])};
+  for (int k = 0; k < 4; ++k) out[k] = t[k].empty() ? Timing{} : Timing{median(t[k]), median(c[k])};
 }
 
 std::vector<std::string> default_scenes() {
@@ -147,19 +150,20 @@ int main(int argc, char** argv) {
   }
   if (scenes.empty() && !soup) scenes = default_scenes();
 
-  std::printf("| scene | tris | thr | ours ms | ours Mtris/s | Embree MEDIUM ms | Embree HIGH ms | ours/MEDIUM speed | ours/HIGH speed | CPU ms ours / MEDIUM | SAH cost | nodes | blocks | MiB |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| scene | tris | thr | ours ms | ours Mtris/s | Embree MEDIUM ms | ours/MEDIUM speed | CPU ms ours / MEDIUM | ours SBVH ms | Embree HIGH ms | SBVH/HIGH speed | SAH cost (SBVH) | nodes | blocks (SBVH) | MiB |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   auto run = [&](const std::string& name, const TriangleMesh& mesh, bool embree) {
     const size_t n = valid_count(mesh);
     for (int th : thread_counts) {
-      Bvh8Stats st;
-      Timing tm[3];
-      time_all(mesh, th, repeats, embree, tm, &st);
-      const Timing &ours = tm[0], &med = tm[1], &high = tm[2];
-      std::printf("| %s | %zu | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f / %.1f | %.2f | %zu | %zu | %.1f |\n",
-                  name.c_str(), n, th, ours.wall * 1e3, n / ours.wall * 1e-6, med.wall * 1e3, high.wall * 1e3,
-                  med.wall / ours.wall, high.wall / ours.wall, ours.cpu * 1e3, med.cpu * 1e3, st.sah_cost, st.nodes,
-                  st.blocks, st.bytes / 1048576.0);
+      Bvh8Stats st[2];
+      Timing tm[4];
+      time_all(mesh, th, repeats, embree, tm, st);
+      const Timing &ours = tm[0], &med = tm[1], &high = tm[2], &sbvh = tm[3];
+      std::printf(
+          "| %s | %zu | %d | %.2f | %.2f | %.2f | %.2f | %.1f / %.1f | %.2f | %.2f | %.2f | %.2f (%.2f) | %zu | %zu (%zu) | %.1f |\n",
+          name.c_str(), n, th, ours.wall * 1e3, n / ours.wall * 1e-6, med.wall * 1e3, med.wall / ours.wall,
+          ours.cpu * 1e3, med.cpu * 1e3, sbvh.wall * 1e3, high.wall * 1e3, high.wall / sbvh.wall, st[0].sah_cost,
+          st[1].sah_cost, st[0].nodes, st[0].blocks, st[1].blocks, st[0].bytes / 1048576.0);
       std::fflush(stdout);
     }
   };

@@ -14,6 +14,7 @@
 #include "bvh/huge_pages.h"
 #include "bvh/node_order.h"
 #include "bvh/object_split.h"
+#include "bvh/spatial_split.h"
 #include "core/error.h"
 
 namespace rs {
@@ -105,8 +106,8 @@ struct Child {
 
 class Builder {
  public:
-  Builder(const TriangleMesh& mesh, const BuildConfig& cfg, PrimRef* buf0, PrimRef* buf1)
-      : mesh_(mesh), cfg_(cfg), bufs_{buf0, buf1} {
+  Builder(const TriangleMesh& mesh, const BuildConfig& cfg, PrimRef* buf0, PrimRef* buf1, double root_half_area)
+      : mesh_(mesh), cfg_(cfg), bufs_{buf0, buf1}, root_half_area_(root_half_area) {
     cfg_.min_leaf_size = std::clamp(cfg_.min_leaf_size, 1, cfg_.max_leaf_size);
   }
 
@@ -133,7 +134,12 @@ class Builder {
       decide(ch[best], depth);
       if (ch[best].leaf) continue;
       PrimInfo l, r;
-      partition(bufs_, ch[best].info, ch[best].split, l, r);
+      const PrimInfo& parent = ch[best].info;
+      if (ch[best].split.kind == SplitKind::spatial)
+        partition_spatial(bufs_[parent.buf], parent, ch[best].split, mesh_, l, r);
+      else
+        partition(bufs_, parent, ch[best].split, l, r);
+      spread_free_space(bufs_, parent, l, r);
       ch[best] = Child{l, {}, false, false};
       ch[n++] = Child{r, {}, false, false};
     }
@@ -165,8 +171,16 @@ class Builder {
   Split find(const PrimInfo& info, int depth) const {
     if (cfg_.median_split) return find_median(info);
     if (depth > sah_depth_limit) return Split{};  // halve by index
-    if (cfg_.full_sweep_small && info.size() <= size_t(cfg_.sweep_threshold)) return find_sweep(bufs_[info.buf], info);
-    return find_binned(bufs_[info.buf], info, cfg_.max_bins);
+    Split s = cfg_.full_sweep_small && info.size() <= size_t(cfg_.sweep_threshold)
+                  ? find_sweep(bufs_[info.buf], info)
+                  : find_binned(bufs_[info.buf], info, cfg_.max_bins);
+    if (!cfg_.spatial_splits || info.cap <= info.end) return s;
+    // Stich et al.: try spatial splits only where the object split's children overlap by
+    // more than alpha times the root area (or where no object split exists).
+    Box4 overlap{_mm_max_ps(s.left_box.lo, s.right_box.lo), _mm_min_ps(s.left_box.hi, s.right_box.hi)};
+    if (s.kind != SplitKind::none && half_area(overlap) <= cfg_.spatial_alpha * root_half_area_) return s;
+    Split sp = find_spatial(bufs_[info.buf], info, mesh_);
+    return sp.sah < s.sah ? sp : s;
   }
 
   /// Leaf if small enough and the SAH says a split does not pay (Embree's rule).
@@ -195,7 +209,14 @@ class Builder {
   }
 
   NodeRef make_leaf(Segment& seg, const PrimInfo& info) const {
-    const size_t n = info.size(), nb = (n + 3) / 4, first = seg.blocks.size();
+    // Spatial splits can bring two parts of one triangle into the same leaf: store it once.
+    uint32_t prims[32];
+    size_t n = 0;
+    for (size_t i = info.begin; i < info.end; ++i) {
+      const uint32_t p = bufs_[info.buf][i].prim();
+      if (!cfg_.spatial_splits || std::find(prims, prims + n, p) == prims + n) prims[n++] = p;
+    }
+    const size_t nb = (n + 3) / 4, first = seg.blocks.size();
     seg.blocks.resize(first + nb);  // value-initialised: unused slots get zero vertices
     for (size_t k = 0; k < nb * 4; ++k) {
       TriBlock4& b = seg.blocks[first + k / 4];
@@ -204,7 +225,7 @@ class Builder {
         b.prim[j] = invalid_prim;
         continue;
       }
-      const uint32_t prim = bufs_[info.buf][info.begin + k].prim();
+      const uint32_t prim = prims[k];
       const Vec3 v0 = mesh_.vertex(prim, 0), v1 = mesh_.vertex(prim, 1), v2 = mesh_.vertex(prim, 2);
       b.v0x[j] = v0.x, b.v0y[j] = v0.y, b.v0z[j] = v0.z;
       b.v1x[j] = v1.x, b.v1y[j] = v1.y, b.v1z[j] = v1.z;
@@ -217,6 +238,7 @@ class Builder {
   const TriangleMesh& mesh_;
   BuildConfig cfg_;
   PrimRef* bufs_[2];
+  double root_half_area_;
   tbb::task_group tasks_;
 };
 
@@ -304,8 +326,11 @@ Bvh8 build_bvh8(const TriangleMesh& mesh, const BuildConfig& cfg) {
   for (uint32_t i : mesh.indices) RS_CHECK(i < mesh.positions.size(), "vertex index out of range");
 
   const size_t ntri = mesh.indices.size() / 3;
-  HugeArray<PrimRef> prims(ntri), other(ntri);
+  // Spatial splits write the references they add into free space after each range.
+  const size_t capacity = cfg.spatial_splits ? ntri + size_t(double(ntri) * std::max(0.0f, cfg.spatial_max_growth - 1.0f)) : ntri;
+  HugeArray<PrimRef> prims(capacity), other(capacity);
   PrimInfo root = make_prim_refs(mesh, prims.get());
+  root.cap = cfg.spatial_splits ? capacity : root.end;
 
   Bvh8 bvh;
   bvh.bounds = root.geom.to_bbox();
@@ -315,7 +340,7 @@ Bvh8 build_bvh8(const TriangleMesh& mesh, const BuildConfig& cfg) {
   }
   Segment top;
   reserve(top, root.size());
-  Builder builder(mesh, cfg, prims.get(), other.get());
+  Builder builder(mesh, cfg, prims.get(), other.get(), half_area(root.geom));
   builder.build_node(top, Child{root, {}, false, false}, 0);
   builder.wait();
   assemble(top, bvh);

@@ -4,6 +4,7 @@
 #include <tbb/parallel_reduce.h>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 namespace rs::bvh_detail {
@@ -256,12 +257,14 @@ Split find_binned(const PrimRef* prims, const PrimInfo& info, int max_bins) {
     if (lane(m.scale, a) == 0.0f) continue;
     float r_cost[max_bins_cap];
     uint32_t r_count[max_bins_cap];
+    Box4 r_box[max_bins_cap];
     __m128 lo = bins.lo[nb - 1][a], hi = bins.hi[nb - 1][a];
     uint32_t rc = 0;
     for (int i = nb - 1; i > 0; --i) {
       lo = _mm_min_ps(lo, bins.lo[i][a]);
       hi = _mm_max_ps(hi, bins.hi[i][a]);
       rc += bins.count[i][a];
+      r_box[i] = Box4{lo, hi};
       r_cost[i] = scaled_half_area(lo, hi, sc) * float((rc + 3) >> 2);
       r_count[i] = rc;
     }
@@ -279,6 +282,8 @@ Split find_binned(const PrimRef* prims, const PrimInfo& info, int max_bins) {
         best.kind = SplitKind::binned;
         best.axis = a;
         best.pos = i;
+        best.left_box = Box4{lo, hi};
+        best.right_box = r_box[i];
       }
     }
   }
@@ -324,6 +329,22 @@ Split find_median(const PrimInfo& info) {
   s.kind = SplitKind::median;
   s.pos = int(info.size() / 2);
   return s;
+}
+
+void spread_free_space(PrimRef* const bufs[2], const PrimInfo& parent, PrimInfo& left, PrimInfo& right) {
+  left.cap = left.end;
+  right.cap = right.end;
+  if (parent.cap <= right.end) return;
+  const size_t extra = parent.cap - right.end;
+  const size_t extra_left = size_t(double(extra) * double(left.size()) / double(left.size() + right.size()));
+  if (extra_left) {
+    PrimRef* p = bufs[right.buf];
+    std::memmove(static_cast<void*>(p + right.begin + extra_left), p + right.begin, right.size() * sizeof(PrimRef));
+  }
+  left.cap = left.end + extra_left;
+  right.begin += extra_left;
+  right.end += extra_left;
+  right.cap = parent.cap;
 }
 
 void partition(PrimRef* const bufs[2], const PrimInfo& info, const Split& s, PrimInfo& left, PrimInfo& right) {

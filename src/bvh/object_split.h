@@ -33,7 +33,14 @@ struct Split {
   int pos = 0;          ///< binned: first bin of the right child; sweep/median: left count
   float plane = 0.0f;   ///< spatial: split coordinate
   BinMapping mapping;
+  Box4 left_box, right_box;    ///< binned and spatial: the children's bounds
+  uint32_t left_count = 0, right_count = 0;  ///< spatial: references on each side
 };
+
+/// After a partition of parent into left and right (adjacent, left first), moves right so
+/// that the free space of parent past its references (spatial splits need room for the
+/// references they duplicate) is shared between the children in proportion to their size.
+void spread_free_space(PrimRef* const bufs[2], const PrimInfo& parent, PrimInfo& left, PrimInfo& right);
 
 /// Blocks of 4 triangles needed for n references (Embree's sahBlockSize).
 inline double sah_blocks(size_t n) { return double((n + 3) >> 2); }

@@ -68,6 +68,7 @@ inline PrimRef make_prim_ref(const Box4& b, uint32_t prim) {
 struct PrimInfo {
   Box4 geom, cent;
   size_t begin = 0, end = 0;
+  size_t cap = 0;  ///< [end, cap) is free space for the references spatial splits add
   int buf = 0;
 
   size_t size() const { return end - begin; }

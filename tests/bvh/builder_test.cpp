@@ -229,3 +229,57 @@ TEST(Bvh8Builder, RejectsBadConfig) {
 
 }  // namespace
 }  // namespace rs
+
+namespace rs {
+namespace {
+
+/// Long thin diagonal triangles crossing a grid of small ones: where spatial splits pay.
+TriangleMesh sliver_scene() {
+  TriangleMesh m = test::random_soup(4000, 13, 1.0f, 0.01f);
+  for (int i = 0; i < 200; ++i) {
+    float y = i / 200.0f;
+    test::add_triangle(m, {0, y, 0}, {1, y + 0.01f, 1}, {1, y, 1});
+  }
+  return m;
+}
+
+TEST(Bvh8SpatialSplits, TreeIsValidAndCoversSplitTriangles) {
+  TriangleMesh m = sliver_scene();
+  BuildConfig cfg;
+  cfg.spatial_splits = true;
+  Bvh8 bvh = build_bvh8(m, cfg);
+  EXPECT_EQ(validate(bvh, m), "");
+  Bvh8Stats s = compute_stats(bvh);
+  EXPECT_GT(s.triangles_referenced, m.triangle_count());                    // some were split
+  EXPECT_LE(s.triangles_referenced, size_t(1.5 * double(m.triangle_count())));  // growth limit
+}
+
+TEST(Bvh8SpatialSplits, LowerSahCostOnSlivers) {
+  TriangleMesh m = sliver_scene();
+  BuildConfig cfg;
+  cfg.spatial_splits = true;
+  double with = compute_stats(build_bvh8(m, cfg)).sah_cost_blocks, without = compute_stats(build_bvh8(m)).sah_cost_blocks;
+  EXPECT_LT(with, without);
+}
+
+TEST(Bvh8SpatialSplits, IdenticalForOneAndTwoThreads) {
+  TriangleMesh m = test::random_soup(30000, 17, 1.0f, 0.05f);  // spawns tasks, bins in parallel
+  BuildConfig cfg;
+  cfg.spatial_splits = true;
+  Bvh8 a = build_with_threads(m, 1, cfg), b = build_with_threads(m, 2, cfg);
+  EXPECT_EQ(validate(a, m), "");
+  EXPECT_TRUE(identical(a, b));
+}
+
+TEST(Bvh8SpatialSplits, NoGrowthBudgetMeansNoDuplicates) {
+  TriangleMesh m = sliver_scene();
+  BuildConfig cfg;
+  cfg.spatial_splits = true;
+  cfg.spatial_max_growth = 1.0f;
+  Bvh8 bvh = build_bvh8(m, cfg);
+  EXPECT_EQ(validate(bvh, m), "");
+  EXPECT_EQ(compute_stats(bvh).triangles_referenced, m.triangle_count());
+}
+
+}  // namespace
+}  // namespace rs
