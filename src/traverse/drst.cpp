@@ -25,6 +25,8 @@ namespace {
 
 /// Ranges with fewer rays leave the stream (DRST falls back below 8 rays on its BVH2).
 uint32_t drst_min_rays = 8;
+/// Child ranges (first visits first) whose node or leaf is prefetched at a split.
+uint32_t drst_prefetch = 8;
 
 struct DrstItem {
   uint32_t ray;  ///< local ray index
@@ -58,7 +60,7 @@ RS_INLINE uint32_t visit_slot(uint32_t v) { return ((v >> 3) & 1) ? 7 - (v & 7) 
 /// Splits the live rays sc.live[0..k) at node n into child buckets above items[top] and
 /// pushes them, first visit on top.
 template <int W, bool Stats>
-RS_INLINE void drst_split(const Bvh8Node& n, DrstScratch& sc, uint32_t k, uint32_t top, TraversalStats& st) {
+RS_INLINE void drst_split(const Bvh8& bvh, const Bvh8Node& n, DrstScratch& sc, uint32_t k, uint32_t top, TraversalStats& st) {
   uint32_t hist[64] = {};
   uint32_t m = 0;  // rays with at least one hit child
   const StreamRay* rays = sc.rays.data();
@@ -135,6 +137,7 @@ RS_INLINE void drst_split(const Bvh8Node& n, DrstScratch& sc, uint32_t k, uint32
     for (uint32_t r = 0; r < count[i]; ++r) items[cursor[visit_index(r, (ord >> (4 * r)) & 15u)]++] = {ray, d[r]};
   }
   for (uint32_t g = ng; g-- > 0;) sc.stack.push_back(groups[g]);
+  for (uint32_t g = 0; g < ng && g < drst_prefetch; ++g) prefetch_ref(bvh, groups[g].ref);
 }
 
 template <int W, bool Any, bool Stats>
@@ -173,7 +176,7 @@ void drst_chunk(const Bvh8& bvh, DrstScratch& sc, uint32_t n, TraversalStats& st
       if constexpr (Stats) st.node_groups += st.node_visits - visits;
       continue;
     }
-    drst_split<W, Stats>(bvh.nodes[node_index(e.ref)], sc, k, e.begin + e.count, st);
+    drst_split<W, Stats>(bvh, bvh.nodes[node_index(e.ref)], sc, k, e.begin + e.count, st);
   }
 }
 
@@ -207,6 +210,7 @@ void drst_occluded(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, siz
 
 void register_drst_kernels(KernelTable& t) {
   if (const char* s = std::getenv("RS_DRST_MIN_RAYS")) drst_min_rays = uint32_t(std::atoi(s));
+  if (const char* s = std::getenv("RS_DRST_PREFETCH")) drst_prefetch = uint32_t(std::atoi(s));
 #if defined(RS_ISA_avx512)
   constexpr int w = 16;
 #else

@@ -13,6 +13,7 @@
 // GCC 12's AVX-512 intrinsics pass _mm512_undefined_ps() through, which -Wmaybe-uninitialized
 // flags once inlined (GCC PR 105593); the pragma must precede <immintrin.h>.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <bit>
 #include <cstdlib>
 #include <vector>
 #include "traverse/kernel_table.h"
@@ -24,6 +25,8 @@ namespace {
 
 /// Groups with fewer active rays leave the stream for single-ray traversal.
 uint32_t orst_min_rays = 4;
+/// Whether the children hit at a visit are prefetched.
+uint32_t orst_prefetch = 1;
 
 struct OrstEntry {
   NodeRef ref;
@@ -46,7 +49,7 @@ OrstScratch& orst_scratch() {
 /// Tests the k active rays ids[0, k) against the children of n (a level-d node), records their
 /// hit frames and pushes the children hit by any of them, farthest in `order` first.
 template <int W, bool Stats>
-RS_INLINE void orst_visit(const Bvh8Node& n, uint32_t d, uint32_t octant, OrstScratch& sc, const uint32_t* ids,
+RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32_t octant, OrstScratch& sc, const uint32_t* ids,
                           uint32_t k, uint32_t stream_n, TraversalStats& st) {
   if (sc.frames.size() < size_t(d + 1) * stream_n) sc.frames.resize(size_t(d + 2) * stream_n);
   uint8_t* frame = sc.frames.data() + size_t(d) * stream_n;
@@ -64,13 +67,15 @@ RS_INLINE void orst_visit(const Bvh8Node& n, uint32_t d, uint32_t octant, OrstSc
     const uint32_t s = (order >> (4 * j)) & 15u;
     if ((any_hit >> s) & 1u) sc.stack.push_back({n.child[s], s, d, k});
   }
+  if (orst_prefetch)
+    for (uint32_t b = any_hit; b; b &= b - 1) prefetch_ref(bvh, n.child[std::countr_zero(b)]);
 }
 
 template <int W, bool Any, bool Stats>
 void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t* ids, uint32_t count, uint32_t octant, uint32_t stream_n,
                 TraversalStats& st) {
   sc.stack.clear();
-  orst_visit<W, Stats>(bvh.nodes[0], 0, octant, sc, ids, count, stream_n, st);
+  orst_visit<W, Stats>(bvh, bvh.nodes[0], 0, octant, sc, ids, count, stream_n, st);
   const uint8_t* occluded = sc.occluded.data();
   while (!sc.stack.empty()) {
     const OrstEntry e = sc.stack.back();
@@ -96,7 +101,7 @@ void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t* ids, uint32_t count,
       if constexpr (Stats) st.node_groups += st.node_visits - visits;
       continue;
     }
-    orst_visit<W, Stats>(bvh.nodes[node_index(e.ref)], e.depth + 1, octant, sc, ids, k, stream_n, st);
+    orst_visit<W, Stats>(bvh, bvh.nodes[node_index(e.ref)], e.depth + 1, octant, sc, ids, k, stream_n, st);
   }
 }
 
@@ -146,6 +151,7 @@ void orst_occluded(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, siz
 
 void register_orst_kernels(KernelTable& t) {
   if (const char* s = std::getenv("RS_ORST_MIN_RAYS")) orst_min_rays = uint32_t(std::atoi(s));
+  if (const char* s = std::getenv("RS_ORST_PREFETCH")) orst_prefetch = uint32_t(std::atoi(s));
 #if defined(RS_ISA_avx512)
   constexpr int w = 16;
 #else

@@ -133,6 +133,17 @@ RS_INLINE void for_each_box_hits(const Bvh8Node& n, const StreamRay* rays, const
   }
 }
 
+/// Starts loading the node or leaf blocks behind ref (up to 4 cache lines). A stream knows
+/// every child it will visit when it splits a node, long before the visit; the single-ray
+/// kernel's leaf and node loads are latency-bound (perf: the first load of a TriBlock4).
+RS_INLINE void prefetch_ref(const Bvh8& bvh, NodeRef ref) {
+  const char* p;
+  if (is_inner(ref)) p = reinterpret_cast<const char*>(bvh.nodes.data() + node_index(ref));
+  else if (ref != bvh8_empty) p = reinterpret_cast<const char*>(bvh.blocks.data() + leaf_first_block(ref));
+  else return;
+  for (int l = 0; l < 4; ++l) _mm_prefetch(p + 64 * l, _MM_HINT_T0);
+}
+
 /// Per-thread scratch of a stream kernel, grown on demand and reused across calls.
 struct StreamScratch {
   aligned_vector<StreamRay> rays;
