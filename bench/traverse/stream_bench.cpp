@@ -6,13 +6,15 @@
 // interleaved within each repeat and the median is reported, with ratios to our single-ray
 // kernel and to Embree. Traversal statistics come from a separate single-threaded pass.
 //
-//   bench_stream [--rays N] [--repeats R] [--threads T] [--isa avx2|avx512] [--set NAME] [SCENE ...]
+//   bench_stream [--rays N] [--repeats R] [--threads T | --cpu] [--isa avx2|avx512] [--set NAME] [SCENE ...]
+// --cpu: one thread, each variant timed by the thread's CPU time instead of wall-clock.
 // SCENE: a path or builtin:NAME; default: every shared scene (RS_SCENES_DIR) + builtin:materials-100.
 #include <embree3/rtcore.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -39,8 +41,21 @@ struct Variant {
   std::function<void(size_t, size_t, TraversalStats*)> run;  ///< traces rays [b, e)
 };
 
+bool cpu_time = false;  ///< --cpu: one thread, timed by its CPU time (robust on a shared machine)
+
+double thread_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
 double seconds_of(const Variant& v, size_t n) {
   const size_t task = v.stream ? v.stream : 1024;
+  if (cpu_time) {
+    const double t0 = thread_seconds();
+    for (size_t b = 0; b < n; b += task) v.run(b, std::min(n, b + task), nullptr);
+    return thread_seconds() - t0;
+  }
   const auto t0 = std::chrono::steady_clock::now();
   tbb::parallel_for(size_t(0), (n + task - 1) / task,
                     [&](size_t c) { v.run(c * task, std::min(n, (c + 1) * task), nullptr); });
@@ -86,13 +101,15 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::stoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--isa") && i + 1 < argc) isa = parse_isa(argv[++i]);
     else if (!std::strcmp(argv[i], "--set") && i + 1 < argc) set_filter = argv[++i];
+    else if (!std::strcmp(argv[i], "--cpu")) cpu_time = true;
     else scenes.push_back(argv[i]);
   }
   if (scenes.empty()) scenes = default_scenes();
   std::unique_ptr<tbb::global_control> gc;
   if (threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
-  std::printf("rays per set %zu, repeats %d (median), ISA %s, threads %d\n\n", n, repeats, isa_name(isa),
-              threads > 0 ? threads : int(tbb::this_task_arena::max_concurrency()));
+  std::printf("rays per set %zu, repeats %d (median), ISA %s, %s\n\n", n, repeats, isa_name(isa),
+              cpu_time ? "1 thread, thread CPU time"
+                       : ("wall-clock, threads " + std::to_string(threads > 0 ? threads : int(tbb::this_task_arena::max_concurrency()))).c_str());
 
   for (const std::string& spec : scenes) {
     Scene scene = load_scene(spec);

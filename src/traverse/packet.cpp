@@ -20,6 +20,7 @@ template <int W> constexpr int single_switch = W == 16 ? 3 : 2;
 template <int W>
 struct PacketRays {
   vfloat<W> ox, oy, oz, dx, dy, dz, rdx, rdy, rdz, tnear;
+  vfloat<W> cnx, cny, cnz, cfx, cfy, cfz;  ///< fma slab offsets, as slab_offsets
   vmask<W> negx, negy, negz;
   // watertight setup per lane: masks selecting the axis of kx/ky/kz (== 0, == 1, else 2)
   vmask<W> kx0, kx1, ky0, ky1, kz0, kz1;
@@ -37,6 +38,14 @@ template <int W> RS_INLINE PacketRays<W> make_packet(vfloat<W> ox, vfloat<W> oy,
   PacketRays<W> p;
   p.ox = ox; p.oy = oy; p.oz = oz; p.dx = dx; p.dy = dy; p.dz = dz; p.tnear = tnear;
   p.rdx = F(1.0f) / dx; p.rdy = F(1.0f) / dy; p.rdz = F(1.0f) / dz;
+  auto offsets = [](F o, F rd, F& cn, F& cf) {
+    const F q = o * rd, e = vabs(q) * F(0x1p-22f);
+    cn = -q - e;
+    cf = -q + e;
+  };
+  offsets(ox, p.rdx, p.cnx, p.cfx);
+  offsets(oy, p.rdy, p.cny, p.cfy);
+  offsets(oz, p.rdz, p.cnz, p.cfz);
   const I sign(int32_t(0x80000000u));
   p.negx = (as_int(p.rdx) & sign) == sign;
   p.negy = (as_int(p.rdy) & sign) == sign;
@@ -59,15 +68,15 @@ template <int W> RS_INLINE PacketRays<W> make_packet(vfloat<W> ox, vfloat<W> oy,
 }
 
 /// Lanes of `active` whose padded slab interval of child c overlaps [tnear, tfar]; tn gets the
-/// entry distances. NaN slabs (0 * inf) count as inside, as in box_hits8.
+/// entry distances. Same one-fma slab test and NaN rule as box_hits8.
 template <int W>
 RS_INLINE vmask<W> packet_box(const Bvh8Node& n, int c, const PacketRays<W>& p, vfloat<W> tfar, vmask<W> active,
                               vfloat<W>& tn) {
   using F = vfloat<W>;
   const F lx(n.lo_x[c]), hx(n.hi_x[c]), ly(n.lo_y[c]), hy(n.hi_y[c]), lz(n.lo_z[c]), hz(n.hi_z[c]);
-  const F tnx = (select(p.negx, hx, lx) - p.ox) * p.rdx, tfx = (select(p.negx, lx, hx) - p.ox) * p.rdx;
-  const F tny = (select(p.negy, hy, ly) - p.oy) * p.rdy, tfy = (select(p.negy, ly, hy) - p.oy) * p.rdy;
-  const F tnz = (select(p.negz, hz, lz) - p.oz) * p.rdz, tfz = (select(p.negz, lz, hz) - p.oz) * p.rdz;
+  const F tnx = fmadd(select(p.negx, hx, lx), p.rdx, p.cnx), tfx = fmadd(select(p.negx, lx, hx), p.rdx, p.cfx);
+  const F tny = fmadd(select(p.negy, hy, ly), p.rdy, p.cny), tfy = fmadd(select(p.negy, ly, hy), p.rdy, p.cfy);
+  const F tnz = fmadd(select(p.negz, hz, lz), p.rdz, p.cnz), tfz = fmadd(select(p.negz, lz, hz), p.rdz, p.cfz);
   tn = vmax(tnx, vmax(tny, vmax(tnz, p.tnear)));
   const F tf = vmin(tfx, vmin(tfy, vmin(tfz, tfar)));
   return active & (tn * F(box_round_down) <= tf * F(box_round_up));
@@ -83,9 +92,9 @@ RS_INLINE vmask<W> packet_tri(const TriBlock4& b, int s, const PacketRays<W>& p,
   const F c0 = F(b.v2x[s]) - p.ox, c1 = F(b.v2y[s]) - p.oy, c2 = F(b.v2z[s]) - p.oz;
   const F a_kz = sel3<W>(p.kz0, p.kz1, a0, a1, a2), b_kz = sel3<W>(p.kz0, p.kz1, b0, b1, b2),
           c_kz = sel3<W>(p.kz0, p.kz1, c0, c1, c2);
-  const F ax = sel3<W>(p.kx0, p.kx1, a0, a1, a2) - p.sx * a_kz, ay = sel3<W>(p.ky0, p.ky1, a0, a1, a2) - p.sy * a_kz;
-  const F bx = sel3<W>(p.kx0, p.kx1, b0, b1, b2) - p.sx * b_kz, by = sel3<W>(p.ky0, p.ky1, b0, b1, b2) - p.sy * b_kz;
-  const F cx = sel3<W>(p.kx0, p.kx1, c0, c1, c2) - p.sx * c_kz, cy = sel3<W>(p.ky0, p.ky1, c0, c1, c2) - p.sy * c_kz;
+  const F ax = fnmadd(p.sx, a_kz, sel3<W>(p.kx0, p.kx1, a0, a1, a2)), ay = fnmadd(p.sy, a_kz, sel3<W>(p.ky0, p.ky1, a0, a1, a2));
+  const F bx = fnmadd(p.sx, b_kz, sel3<W>(p.kx0, p.kx1, b0, b1, b2)), by = fnmadd(p.sy, b_kz, sel3<W>(p.ky0, p.ky1, b0, b1, b2));
+  const F cx = fnmadd(p.sx, c_kz, sel3<W>(p.kx0, p.kx1, c0, c1, c2)), cy = fnmadd(p.sy, c_kz, sel3<W>(p.ky0, p.ky1, c0, c1, c2));
   F u = cx * by - cy * bx, v = ax * cy - ay * cx, w = bx * ay - by * ax;
   const F zero(0.0f);
   if (uint32_t z = movemask(active & ((u == zero) | (v == zero) | (w == zero))); RS_UNLIKELY(z)) {
@@ -98,12 +107,13 @@ RS_INLINE vmask<W> packet_tri(const TriBlock4& b, int s, const PacketRays<W>& p,
     }
     u = F::loadu(f[6]); v = F::loadu(f[7]); w = F::loadu(f[8]);
   }
-  const vmask<W> inside = (vmin(vmin(u, v), w) >= zero) | (vmax(vmax(u, v), w) <= zero);
   const F det = u + v + w;
-  t = (u * (p.sz * a_kz) + v * (p.sz * b_kz) + w * (p.sz * c_kz)) / det;
+  const vmask<W> cand = active & ((vmin(vmin(u, v), w) >= zero) | (vmax(vmax(u, v), w) <= zero)) & (det != zero);
+  if (none(cand)) return cand;
+  t = fmadd(u, p.sz * a_kz, fmadd(v, p.sz * b_kz, w * (p.sz * c_kz))) / det;
   bu = v / det;
   bv = w / det;
-  return active & inside & (det != zero) & (t >= p.tnear) & (t <= tfar);
+  return cand & (t >= p.tnear) & (t <= tfar);
 }
 
 template <int W, bool Any, bool Stats>

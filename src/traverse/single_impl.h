@@ -14,11 +14,11 @@ namespace rs::RS_ISA {
 /// Traversal stack entries (node, entry distance); 7 pushes per level, so 64 levels deep.
 constexpr int single_stack_size = 7 * 64;
 
-/// A ray prepared for traversal: broadcast origin and reciprocal direction for the box test,
-/// byte offsets of the near planes inside Bvh8Node, and the watertight-test setup.
+/// A ray prepared for traversal: reciprocal direction and the fma offsets of the box test
+/// (slab_offsets), byte offsets of the near planes inside Bvh8Node, and the watertight setup.
 struct TravRay1 {
-  vfloat8 org_x, org_y, org_z;
   vfloat8 rdir_x, rdir_y, rdir_z;
+  vfloat8 cnear_x, cnear_y, cnear_z, cfar_x, cfar_y, cfar_z;
   vfloat8 org_kx, org_ky, org_kz;
   uint32_t near_x, near_y, near_z;
   uint32_t octant;
@@ -26,14 +26,29 @@ struct TravRay1 {
   float tnear;
 };
 
+/// Offsets c for the one-fma slab distance t = fma(plane, rdir, c) ~ (plane - org) * rdir.
+/// Unlike (plane - org) * rdir, the fma form has an absolute error of up to 2 ulps of
+/// |org * rdir| (from rounding org * rdir); moving c by 4 ulps of it, outwards (down for near
+/// planes, up for far planes), keeps the test conservative; the 3-ulp scaling in box_hits8
+/// covers the relative error. With rdir = inf, c is inf or NaN and the axis is ignored
+/// (conservative too).
+RS_INLINE void slab_offsets(float org, float rdir, vfloat8& cnear, vfloat8& cfar) {
+  const float q = org * rdir;
+  const float e = std::fabs(q) * 0x1p-22f;
+  cnear = -q - e;
+  cfar = -q + e;
+}
+
 RS_INLINE TravRay1 make_trav_ray1(const Ray& ray) {
   TravRay1 r;
   // 1/0 = +-inf on purpose: the box test's NaN-aware max/min (see box_hits8) then treats an
   // origin exactly on a slab plane as inside, instead of Embree's tiny-epsilon direction
   // that would reject a ray running inside the plane of a box face.
   Vec3 rd{1.0f / ray.dir.x, 1.0f / ray.dir.y, 1.0f / ray.dir.z};
-  r.org_x = ray.org.x; r.org_y = ray.org.y; r.org_z = ray.org.z;
   r.rdir_x = rd.x; r.rdir_y = rd.y; r.rdir_z = rd.z;
+  slab_offsets(ray.org.x, rd.x, r.cnear_x, r.cfar_x);
+  slab_offsets(ray.org.y, rd.y, r.cnear_y, r.cfar_y);
+  slab_offsets(ray.org.z, rd.z, r.cnear_z, r.cfar_z);
   bool nx = std::signbit(rd.x), ny = std::signbit(rd.y), nz = std::signbit(rd.z);
   r.near_x = nx ? 32u : 0u;
   r.near_y = ny ? 96u : 64u;
@@ -51,15 +66,14 @@ RS_INLINE vfloat8 node_plane(const Bvh8Node& n, uint32_t byte_offset) {
 
 /// Bits of the children whose (padded) slab interval overlaps [tnear, tfar]; tn gets their
 /// entry distances. _mm256_max_ps/min_ps return the second operand when the first is NaN:
-/// a slab axis giving 0 * inf = NaN (origin on the plane, direction 0 along it) is thereby
-/// ignored, i.e. counted as inside.
+/// a slab axis giving NaN (direction 0 along it, rdir = inf) is thereby ignored.
 RS_INLINE uint32_t box_hits8(const Bvh8Node& n, const TravRay1& r, float tnear, float tfar, vfloat8& tn) {
-  const vfloat8 tnx = (node_plane(n, r.near_x) - r.org_x) * r.rdir_x;
-  const vfloat8 tny = (node_plane(n, r.near_y) - r.org_y) * r.rdir_y;
-  const vfloat8 tnz = (node_plane(n, r.near_z) - r.org_z) * r.rdir_z;
-  const vfloat8 tfx = (node_plane(n, r.near_x ^ 32u) - r.org_x) * r.rdir_x;
-  const vfloat8 tfy = (node_plane(n, r.near_y ^ 32u) - r.org_y) * r.rdir_y;
-  const vfloat8 tfz = (node_plane(n, r.near_z ^ 32u) - r.org_z) * r.rdir_z;
+  const vfloat8 tnx = fmadd(node_plane(n, r.near_x), r.rdir_x, r.cnear_x);
+  const vfloat8 tny = fmadd(node_plane(n, r.near_y), r.rdir_y, r.cnear_y);
+  const vfloat8 tnz = fmadd(node_plane(n, r.near_z), r.rdir_z, r.cnear_z);
+  const vfloat8 tfx = fmadd(node_plane(n, r.near_x ^ 32u), r.rdir_x, r.cfar_x);
+  const vfloat8 tfy = fmadd(node_plane(n, r.near_y ^ 32u), r.rdir_y, r.cfar_y);
+  const vfloat8 tfz = fmadd(node_plane(n, r.near_z ^ 32u), r.rdir_z, r.cfar_z);
   tn = vmax(tnx, vmax(tny, vmax(tnz, vfloat8(tnear))));
   const vfloat8 tf = vmin(tfx, vmin(tfy, vmin(tfz, vfloat8(tfar))));
 #if defined(RS_ISA_avx512)
@@ -88,8 +102,11 @@ RS_INLINE vint8 compress_slots(vint8 perm, uint32_t bits) {
 #endif
 }
 
+/// 4 floats of each block in the two halves; for a lone block (Pair = false) one broadcast.
+template <bool Pair>
 RS_INLINE vfloat8 load_pair(const float* lo, const float* hi) {
-  return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_load_ps(lo)), _mm_load_ps(hi), 1);
+  if constexpr (Pair) return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_load_ps(lo)), _mm_load_ps(hi), 1);
+  else return _mm256_broadcast_ps(reinterpret_cast<const __m128*>(lo));
 }
 
 /// Result of the watertight test on 8 triangles: hit bits plus per-lane t and edge values.
@@ -102,16 +119,19 @@ struct Tri8Result {
 /// (b1 may alias b0; only lanes in `valid` count). Hit iff inside all three edges (ties on an
 /// edge resolved in double) and tnear <= t <= tfar. Needs -ffp-contract=off: U of a shared
 /// edge must come out exactly negated in the neighbouring triangle.
+template <bool Pair>
 RS_INLINE Tri8Result intersect_tri8(const TriBlock4& b0, const TriBlock4& b1, uint32_t valid, const TravRay1& r,
                                     float tnear, float tfar) {
   const float* p0 = b0.v0x;
   const float* p1 = b1.v0x;
-  auto comp = [&](int vtx, int axis) { return load_pair(p0 + (vtx * 3 + axis) * 4, p1 + (vtx * 3 + axis) * 4); };
+  auto comp = [&](int vtx, int axis) { return load_pair<Pair>(p0 + (vtx * 3 + axis) * 4, p1 + (vtx * 3 + axis) * 4); };
   const vfloat8 sx(r.w.sx), sy(r.w.sy), sz(r.w.sz);
   const vfloat8 a_kz = comp(0, r.w.kz) - r.org_kz, b_kz = comp(1, r.w.kz) - r.org_kz, c_kz = comp(2, r.w.kz) - r.org_kz;
-  const vfloat8 ax = (comp(0, r.w.kx) - r.org_kx) - sx * a_kz, ay = (comp(0, r.w.ky) - r.org_ky) - sy * a_kz;
-  const vfloat8 bx = (comp(1, r.w.kx) - r.org_kx) - sx * b_kz, by = (comp(1, r.w.ky) - r.org_ky) - sy * b_kz;
-  const vfloat8 cx = (comp(2, r.w.kx) - r.org_kx) - sx * c_kz, cy = (comp(2, r.w.ky) - r.org_ky) - sy * c_kz;
+  // The shear may use fma: it maps each vertex the same way in every triangle, so shared
+  // vertices stay bit-identical. Only the edge functions below must avoid fma.
+  const vfloat8 ax = fnmadd(sx, a_kz, comp(0, r.w.kx) - r.org_kx), ay = fnmadd(sy, a_kz, comp(0, r.w.ky) - r.org_ky);
+  const vfloat8 bx = fnmadd(sx, b_kz, comp(1, r.w.kx) - r.org_kx), by = fnmadd(sy, b_kz, comp(1, r.w.ky) - r.org_ky);
+  const vfloat8 cx = fnmadd(sx, c_kz, comp(2, r.w.kx) - r.org_kx), cy = fnmadd(sy, c_kz, comp(2, r.w.ky) - r.org_ky);
   vfloat8 u = cx * by - cy * bx;
   vfloat8 v = ax * cy - ay * cx;
   vfloat8 w = bx * ay - by * ax;
@@ -126,19 +146,23 @@ RS_INLINE Tri8Result intersect_tri8(const TriBlock4& b0, const TriBlock4& b1, ui
     }
     u = vfloat8::load(f[6]); v = vfloat8::load(f[7]); w = vfloat8::load(f[8]);
   }
-  const vmask8 inside = (vmin(vmin(u, v), w) >= zero) | (vmax(vmax(u, v), w) <= zero);
   const vfloat8 det = u + v + w;
-  const vfloat8 t_scaled = u * (sz * a_kz) + v * (sz * b_kz) + w * (sz * c_kz);
+  const vmask8 inside = ((vmin(vmin(u, v), w) >= zero) | (vmax(vmax(u, v), w) <= zero)) & (det != zero);
+  // Most tests end here: t (and its division) only for rays through the triangle's prism.
+  const uint32_t cand = movemask(inside) & valid;
+  if (cand == 0) return {0, det, v, w, det};
+  const vfloat8 t_scaled = fmadd(u, sz * a_kz, fmadd(v, sz * b_kz, w * (sz * c_kz)));
   const vfloat8 t = t_scaled / det;
-  const vmask8 ok = inside & (det != zero) & (t >= vfloat8(tnear)) & (t <= vfloat8(tfar));
-  return {movemask(ok) & valid, t, v, w, det};
+  const vmask8 ok = (t >= vfloat8(tnear)) & (t <= vfloat8(tfar));
+  return {movemask(ok) & cand, t, v, w, det};
 }
 
 /// Valid-slot bits of blocks b0, b1 (lanes 4..7 only when b1 is a distinct block).
-RS_INLINE uint32_t valid_slots(const TriBlock4& b0, const TriBlock4& b1, bool pair) {
-  const vint8 prim = _mm256_castps_si256(load_pair(reinterpret_cast<const float*>(b0.prim),
-                                                    reinterpret_cast<const float*>(b1.prim)));
-  return movemask(prim != vint8(int32_t(invalid_prim))) & (pair ? 0xFFu : 0x0Fu);
+template <bool Pair>
+RS_INLINE uint32_t valid_slots(const TriBlock4& b0, const TriBlock4& b1) {
+  const vint8 prim = _mm256_castps_si256(load_pair<Pair>(reinterpret_cast<const float*>(b0.prim),
+                                                          reinterpret_cast<const float*>(b1.prim)));
+  return movemask(prim != vint8(int32_t(invalid_prim))) & (Pair ? 0xFFu : 0x0Fu);
 }
 
 /// Traverses the subtree at `root` for one ray. Closest hit (Any = false): shrinks tfar and
@@ -158,7 +182,8 @@ RS_INLINE bool traverse1(const Bvh8& bvh, const TravRay1& r, NodeRef root, float
     // pop; entries farther than the closest hit so far are culled
     --sp;
     NodeRef ref = stack_ref[sp];
-    if (stack_dist[sp] > tfar) continue;
+    if constexpr (!Any)
+      if (stack_dist[sp] > tfar) continue;  // any hit: tfar never shrinks, nothing to cull
 
     // descend inner nodes, nearest child first
     while (is_inner(ref)) {
@@ -169,6 +194,31 @@ RS_INLINE bool traverse1(const Bvh8& bvh, const TravRay1& r, NodeRef root, float
       if (bits == 0) goto next;
       if ((bits & (bits - 1)) == 0) {
         ref = n.child[__builtin_ctz(bits)];
+        continue;
+      }
+      if constexpr (Any) {
+        // any hit: no distances to keep (tfar never shrinks); the node's octant order still
+        // puts the likely blocker first
+        RS_CHECK(sp + 8 <= single_stack_size, "BVH8 deeper than the traversal stack");
+        const vint8 slots = compress_slots(far_to_near(n.order[r.octant]), bits);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(stack_ref + sp),
+                            _mm256_permutevar8x32_epi32(vint8::load(reinterpret_cast<const int32_t*>(n.child)), slots));
+        sp += __builtin_popcount(bits) - 1;
+        ref = stack_ref[sp];
+        continue;
+      }
+      if (__builtin_popcount(bits) == 2) {
+        // two children: compare their distances, push the far one (cheaper than the compress)
+        alignas(32) float d[8];
+        tn.store(d);
+        const int c0 = __builtin_ctz(bits), c1 = __builtin_ctz(bits & (bits - 1));
+        const bool swap = d[c1] < d[c0];
+        const int near = swap ? c1 : c0, far = swap ? c0 : c1;
+        RS_CHECK(sp + 8 <= single_stack_size, "BVH8 deeper than the traversal stack");
+        stack_ref[sp] = n.child[far];
+        stack_dist[sp] = d[far];
+        ++sp;
+        ref = n.child[near];
         continue;
       }
       const vint8 slots = compress_slots(far_to_near(n.order[r.octant]), bits);
@@ -190,9 +240,10 @@ RS_INLINE bool traverse1(const Bvh8& bvh, const TravRay1& r, NodeRef root, float
         const bool pair = b + 1 < count;
         const TriBlock4& b0 = blocks[first + b];
         const TriBlock4& b1 = pair ? blocks[first + b + 1] : b0;
-        const uint32_t valid = valid_slots(b0, b1, pair);
+        const uint32_t valid = pair ? valid_slots<true>(b0, b1) : valid_slots<false>(b0, b1);
         if constexpr (Stats) st.tri_tests += __builtin_popcount(valid);
-        const Tri8Result res = intersect_tri8(b0, b1, valid, r, tnear, tfar);
+        const Tri8Result res =
+            pair ? intersect_tri8<true>(b0, b1, valid, r, tnear, tfar) : intersect_tri8<false>(b0, b1, valid, r, tnear, tfar);
         if (res.bits == 0) continue;
         if constexpr (Any) return true;
         const vfloat8 tm = select(vmask8::from_bits(res.bits), res.t, vfloat8(inf));

@@ -1,0 +1,214 @@
+// Traversal benchmark: Mrays/s of every kernel (single avx2/avx512, packet8, packet16) against
+// Embree 3 (default BVH8 + Moeller, non-robust, MEDIUM) rtcIntersect1/rtcOccluded1 and
+// rtcIntersect8/16 with coherent and incoherent contexts, on the same rays in the same run.
+// All threads (TBB), median of repeats, variants interleaved within each repeat.
+//
+//   bench_traverse [--rays N] [--repeats R] [--threads T] [--filter KERNEL] [--set camera|diffuse|shadow]
+//                  [--max-leaf N] [--spatial] [SCENE ...]
+// SCENE: a path or builtin:NAME; default: every shared scene (RS_SCENES_DIR) + builtin:materials-100.
+#include <embree3/rtcore.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+#include "bvh/builder.h"
+#include "bvh/stats.h"
+#include "scene/load_scene.h"
+#include "traverse/embree_oracle.h"
+#include "traverse/ray_sets.h"
+#include "traverse/traverse.h"
+
+using namespace rs;
+using namespace rs::test;
+
+namespace {
+
+constexpr size_t chunk = 1024;  // rays per parallel task (a multiple of 16)
+
+struct Variant {
+  std::string name;
+  bool occlusion;
+  std::function<void(size_t, size_t)> run;  // traces rays [b, e)
+};
+
+double seconds_of(const std::function<void(size_t, size_t)>& fn, size_t n) {
+  auto t0 = std::chrono::steady_clock::now();
+  tbb::parallel_for(size_t(0), (n + chunk - 1) / chunk, [&](size_t c) { fn(c * chunk, std::min(n, (c + 1) * chunk)); });
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+template <int K, class RayHitK, class RayK>
+void embree_packets(RTCScene scene, const RayBatch& rb, size_t b, size_t e, bool coherent, bool occlusion, float* out_t) {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  for (size_t base = b; base < e; base += K) {
+    alignas(64) int valid[K];
+    alignas(64) RayHitK rh;
+    RayK& r = [&]() -> RayK& {
+      if constexpr (std::is_same_v<RayHitK, RayK>) return rh; else return rh.ray;
+    }();
+    for (int i = 0; i < K; ++i) {
+      const size_t k = std::min(base + i, e - 1);
+      valid[i] = base + i < e ? -1 : 0;
+      r.org_x[i] = rb.ox[k]; r.org_y[i] = rb.oy[k]; r.org_z[i] = rb.oz[k]; r.tnear[i] = rb.tn[k];
+      r.dir_x[i] = rb.dx[k]; r.dir_y[i] = rb.dy[k]; r.dir_z[i] = rb.dz[k]; r.tfar[i] = rb.tf[k];
+      r.time[i] = 0.0f; r.mask[i] = 0xFFFFFFFFu; r.id[i] = 0; r.flags[i] = 0;
+    }
+    if constexpr (std::is_same_v<RayHitK, RayK>) {
+      if constexpr (K == 8) rtcOccluded8(valid, scene, &ctx, &r); else rtcOccluded16(valid, scene, &ctx, &r);
+    } else {
+      for (int i = 0; i < K; ++i) rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+      if constexpr (K == 8) rtcIntersect8(valid, scene, &ctx, &rh); else rtcIntersect16(valid, scene, &ctx, &rh);
+    }
+    (void)occlusion;
+    for (int i = 0; i < K && base + i < e; ++i) out_t[base + i] = r.tfar[i];
+  }
+}
+
+std::vector<std::string> default_scenes() {
+  std::vector<std::string> out;
+  if (std::filesystem::exists(RS_SCENES_DIR))
+    for (const auto& d : std::filesystem::directory_iterator(RS_SCENES_DIR))
+      if (d.is_directory()) {
+        auto glb = d.path() / (d.path().filename().string() + ".glb");
+        if (std::filesystem::exists(glb)) out.push_back(glb.string());
+      }
+  std::sort(out.begin(), out.end());
+  out.push_back("builtin:materials-100");
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  size_t n = 1 << 20;
+  int repeats = 5, threads = 0;
+  std::vector<std::string> scenes;
+  std::string filter, set_filter;
+  BuildConfig build;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--filter") && i + 1 < argc) { filter = argv[++i]; continue; }
+    if (!std::strcmp(argv[i], "--set") && i + 1 < argc) { set_filter = argv[++i]; continue; }
+    if (!std::strcmp(argv[i], "--max-leaf") && i + 1 < argc) { build.max_leaf_size = std::stoi(argv[++i]); continue; }
+    if (!std::strcmp(argv[i], "--spatial")) { build.spatial_splits = true; continue; }
+    if (!std::strcmp(argv[i], "--rays") && i + 1 < argc) n = std::stoul(argv[++i]);
+    else if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::stoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::stoi(argv[++i]);
+    else scenes.push_back(argv[i]);
+  }
+  if (scenes.empty()) scenes = default_scenes();
+  std::unique_ptr<tbb::global_control> gc;
+  if (threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
+
+  std::printf("| scene | rays | kernel | Mrays/s (median) | x Embree 1 | Mrays/s (best) | x Embree 1 (best) | nodes/ray | tris/ray |\n"
+              "|---|---|---|---:|---:|---:|---:|---:|---:|\n");
+  for (const std::string& spec : scenes) {
+    Scene scene = load_scene(spec);
+    const std::string name = std::filesystem::path(spec).stem().string();
+    const Bvh8 bvh = build_bvh8(scene.mesh, build);
+    const EmbreeScene emb(scene.mesh, /*robust=*/false, RTC_BUILD_QUALITY_MEDIUM);
+    const Bbox3 bounds = mesh_bounds(scene.mesh);
+    const float eps = 1e-4f * length(bounds.extent());
+    std::vector<std::pair<std::string, RayBatch>> sets(3);
+    sets[0].first = "camera";
+    sets[0].second.rays = camera_rays(scene.camera, n, 1);
+    const std::vector<SurfacePoint> pts = first_hits(emb, scene.mesh, sets[0].second.rays);
+    sets[1].first = "diffuse";
+    sets[1].second.rays = diffuse_rays(pts, n, eps, 2);
+    sets[2].first = "shadow";
+    sets[2].second.rays = shadow_rays(pts, &scene, bounds, n, eps, 3);
+    for (auto& [set_name, rb] : sets) {
+      rb.finish();
+      if (rb.size() == 0 || (!set_filter.empty() && set_name != set_filter)) continue;
+      const size_t m = rb.size();
+      HitBatch hb(m);
+      std::vector<uint8_t> occ(m);
+      std::vector<float> tout(m);
+      const RaySoA rs = rb.soa();
+      std::vector<Variant> vs;
+      auto ours = [&](const char* label, Kernel k, Isa isa) {
+        if (!kernel_available(k, isa)) return;
+        vs.push_back({std::string(label), false, [&, k, isa](size_t b, size_t e) {
+                        HitSoA h = hb.soa();
+                        RaySoA r{rs.org_x + b, rs.org_y + b, rs.org_z + b, rs.dir_x + b, rs.dir_y + b, rs.dir_z + b,
+                                 rs.tnear + b, rs.tfar + b};
+                        intersect_stream(k, isa, bvh, r, nullptr, e - b, HitSoA{h.t + b, h.u + b, h.v + b, h.prim + b});
+                      }});
+        vs.push_back({std::string(label) + " occl", true, [&, k, isa](size_t b, size_t e) {
+                        RaySoA r{rs.org_x + b, rs.org_y + b, rs.org_z + b, rs.dir_x + b, rs.dir_y + b, rs.dir_z + b,
+                                 rs.tnear + b, rs.tfar + b};
+                        occluded_stream(k, isa, bvh, r, nullptr, e - b, occ.data() + b);
+                      }});
+      };
+      vs.push_back({"embree Intersect1", false, [&](size_t b, size_t e) {
+                      for (size_t i = b; i < e; ++i) tout[i] = emb.intersect(rb.rays[i]).t;
+                    }});
+      vs.push_back({"embree Occluded1", true, [&](size_t b, size_t e) {
+                      for (size_t i = b; i < e; ++i) occ[i] = emb.occluded(rb.rays[i]);
+                    }});
+      for (bool coherent : {false, true}) {
+        const std::string ctx = coherent ? " coherent" : " incoherent";
+        vs.push_back({"embree Intersect8" + ctx, false, [&, coherent](size_t b, size_t e) {
+                        embree_packets<8, RTCRayHit8, RTCRay8>(emb.scene(), rb, b, e, coherent, false, tout.data());
+                      }});
+        vs.push_back({"embree Intersect16" + ctx, false, [&, coherent](size_t b, size_t e) {
+                        embree_packets<16, RTCRayHit16, RTCRay16>(emb.scene(), rb, b, e, coherent, false, tout.data());
+                      }});
+      }
+      vs.push_back({"embree Occluded16 incoherent", true, [&](size_t b, size_t e) {
+                      embree_packets<16, RTCRay16, RTCRay16>(emb.scene(), rb, b, e, false, true, tout.data());
+                    }});
+      ours("single avx2", Kernel::single, Isa::avx2);
+      ours("single avx512", Kernel::single, Isa::avx512);
+      ours("packet8 avx2", Kernel::packet8, Isa::avx2);
+      ours("packet16 avx512", Kernel::packet16, Isa::avx512);
+
+      if (!filter.empty()) {
+        // keep the two Embree single-ray references (ratios) plus the matching variants
+        std::vector<Variant> kept(vs.begin(), vs.begin() + 2);
+        for (size_t v = 2; v < vs.size(); ++v)
+          if (vs[v].name.find(filter) != std::string::npos) kept.push_back(vs[v]);
+        vs = kept;
+      }
+      std::vector<std::vector<double>> secs(vs.size());
+      for (size_t v = 0; v < vs.size(); ++v) seconds_of(vs[v].run, std::min(m, size_t(65536)));  // warm up
+      for (int r = 0; r < repeats; ++r)
+        for (size_t v = 0; v < vs.size(); ++v) secs[v].push_back(seconds_of(vs[v].run, m));
+      auto median = [](std::vector<double> x) { std::sort(x.begin(), x.end()); return x[x.size() / 2]; };
+      TraversalStats st_i, st_o;
+      for (size_t b = 0; b < m; b += chunk) {
+        const size_t e = std::min(m, b + chunk);
+        HitSoA h = hb.soa();
+        RaySoA r{rs.org_x + b, rs.org_y + b, rs.org_z + b, rs.dir_x + b, rs.dir_y + b, rs.dir_z + b, rs.tnear + b, rs.tfar + b};
+        intersect_stream(Kernel::single, bvh, r, nullptr, e - b, HitSoA{h.t + b, h.u + b, h.v + b, h.prim + b}, &st_i);
+        occluded_stream(Kernel::single, bvh, r, nullptr, e - b, occ.data() + b, &st_o);
+      }
+      auto best = [](const std::vector<double>& x) { return *std::min_element(x.begin(), x.end()); };
+      const double ref_i = median(secs[0]), ref_o = median(secs[1]);
+      const double best_i = best(secs[0]), best_o = best(secs[1]);
+      for (size_t v = 0; v < vs.size(); ++v) {
+        const double s = median(secs[v]);
+        const bool single = vs[v].name.rfind("single", 0) == 0;
+        const TraversalStats& st = vs[v].occlusion ? st_o : st_i;
+        char nodes[32] = "", tris[32] = "";
+        if (single) {
+          std::snprintf(nodes, sizeof nodes, "%.1f", st.nodes_per_ray());
+          std::snprintf(tris, sizeof tris, "%.1f", st.tris_per_ray());
+        }
+        const double sb = best(secs[v]);
+        std::printf("| %s | %s | %s | %.2f | %.2f | %.2f | %.2f | %s | %s |\n", name.c_str(), set_name.c_str(),
+                    vs[v].name.c_str(), double(m) / s * 1e-6, (vs[v].occlusion ? ref_o : ref_i) / s, double(m) / sb * 1e-6,
+                    (vs[v].occlusion ? best_o : best_i) / sb, nodes, tris);
+      }
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
