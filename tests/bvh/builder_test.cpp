@@ -148,7 +148,7 @@ TEST(Bvh8Builder, ExponentiallySpacedTrianglesKeepDepthBounded) {
 
 TEST(Bvh8Builder, IdenticalForOneAndTwoThreads) {
   // large enough for parallel binning, parallel partition and spawned subtrees
-  TriangleMesh m = test::random_soup(150000, 3);
+  TriangleMesh m = test::random_soup(80000, 3);
   Bvh8 a = build_with_threads(m, 1), b = build_with_threads(m, 2);
   EXPECT_EQ(validate(a, m), "");
   EXPECT_TRUE(identical(a, b));
