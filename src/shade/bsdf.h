@@ -37,57 +37,55 @@ struct Bsdf {
   }
   bool opaque() const { return type != MaterialType::dielectric; }
 
-  /// f * |cos wi| in the local frame. Opaque kinds mirror both directions to wo.z >= 0.
-  RS_INLINE Vec3v<W> eval_local(Vec3v<W> wo, Vec3v<W> wi) const {
+  /// f * |cos wi| and the pdf of sampling wi, in the local frame, sharing the microfacet
+  /// terms. Opaque kinds mirror both directions to wo.z >= 0.
+  RS_INLINE void eval_pdf_local(Vec3v<W> wo, Vec3v<W> wi, Vec3v<W>& f, vfloat<W>& pdf) const {
     using F = vfloat<W>;
     if (opaque()) flip_to_front(wo, wi);
+    F dg, pg;
     switch (type) {
-      case MaterialType::diffuse: return lambert_eval(albedo, wo, wi);
+      case MaterialType::diffuse:
+        f = lambert_eval(albedo, wo, wi);
+        pdf = lambert_pdf(wo, wi);
+        return;
       case MaterialType::conductor: {
-        if (smooth) return Vec3v<W>(F(0.0f));
+        if (smooth) break;
         Vec3v<W> wm = half_vector(wo, wi);
-        return conductor_fresnel<W>(complex_ior, f0, eta, k, dot(wo, wm)) * ggx_reflect_dg(wo, wi, wm, alpha);
+        ggx_reflect(wo, wi, wm, alpha, dg, pg);
+        f = conductor_fresnel<W>(complex_ior, f0, eta, k, dot(wo, wm)) * dg;
+        pdf = pg;
+        return;
       }
       case MaterialType::plastic: {
-        Vec3v<W> f = plastic_base_eval(albedo, f0, wo, wi);
-        if (smooth) return f;
-        Vec3v<W> wm = half_vector(wo, wi);
-        return f + fresnel_schlick<W>(f0, dot(wo, wm)) * ggx_reflect_dg(wo, wi, wm, alpha);
-      }
-      case MaterialType::dielectric: {
-        if (smooth) return Vec3v<W>(F(0.0f));
-        Vec3v<W> f;
-        F pdf;
-        dielectric_rough_eval_pdf<W>(albedo, ior, alpha, wo, wi, f, pdf);
-        return f;
-      }
-    }
-    return Vec3v<W>(F(0.0f));
-  }
-
-  RS_INLINE vfloat<W> pdf_local(Vec3v<W> wo, Vec3v<W> wi) const {
-    using F = vfloat<W>;
-    if (opaque()) flip_to_front(wo, wi);
-    switch (type) {
-      case MaterialType::diffuse: return lambert_pdf(wo, wi);
-      case MaterialType::conductor:
-        if (smooth) return F(0.0f);
-        return ggx_reflect_pdf(wo, wi, half_vector(wo, wi), alpha);
-      case MaterialType::plastic: {
+        f = plastic_base_eval(albedo, f0, wo, wi);
         F pc = plastic_coat_prob(albedo, f0, wo.z);
-        F pd = (F(1.0f) - pc) * lambert_pdf(wo, wi);
-        if (smooth) return pd;
-        return fmadd(pc, ggx_reflect_pdf(wo, wi, half_vector(wo, wi), alpha), pd);
+        pdf = (F(1.0f) - pc) * lambert_pdf(wo, wi);
+        if (smooth) return;
+        Vec3v<W> wm = half_vector(wo, wi);
+        ggx_reflect(wo, wi, wm, alpha, dg, pg);
+        f = f + fresnel_schlick<W>(f0, dot(wo, wm)) * dg;
+        pdf = fmadd(pc, pg, pdf);
+        return;
       }
-      case MaterialType::dielectric: {
-        if (smooth) return F(0.0f);
-        Vec3v<W> f;
-        F pdf;
+      case MaterialType::dielectric:
+        if (smooth) break;
         dielectric_rough_eval_pdf<W>(albedo, ior, alpha, wo, wi, f, pdf);
-        return pdf;
-      }
+        return;
     }
-    return F(0.0f);
+    f = Vec3v<W>(F(0.0f));  // delta lobes only
+    pdf = F(0.0f);
+  }
+  RS_INLINE Vec3v<W> eval_local(const Vec3v<W>& wo, const Vec3v<W>& wi) const {
+    Vec3v<W> f;
+    vfloat<W> p;
+    eval_pdf_local(wo, wi, f, p);
+    return f;
+  }
+  RS_INLINE vfloat<W> pdf_local(const Vec3v<W>& wo, const Vec3v<W>& wi) const {
+    Vec3v<W> f;
+    vfloat<W> p;
+    eval_pdf_local(wo, wi, f, p);
+    return p;
   }
 
   /// Samples wi for wo (local frame); ul picks the lobe, (u1, u2) the direction.
@@ -112,8 +110,9 @@ struct Bsdf {
         } else {
           Vec3v<W> wm = ggx_sample_visible<W>(wo, alpha, u1, u2);
           s.wi = reflect(wo, wm);
-          s.f = conductor_fresnel<W>(complex_ior, f0, eta, k, dot(wo, wm)) * ggx_reflect_dg(wo, s.wi, wm, alpha);
-          s.pdf = ggx_reflect_pdf(wo, s.wi, wm, alpha);
+          F dg;
+          ggx_reflect(wo, s.wi, wm, alpha, dg, s.pdf);
+          s.f = conductor_fresnel<W>(complex_ior, f0, eta, k, dot(wo, wm)) * dg;
           s.valid = s.pdf > F(0.0f);
           s.delta = M(false);
         }
@@ -134,9 +133,10 @@ struct Bsdf {
         } else {
           s.wi = select(coat, reflect(wo, wm), wd);
           Vec3v<W> wh = half_vector(wo, s.wi);
-          s.f = plastic_base_eval(albedo, f0, wo, s.wi) + fresnel_schlick<W>(f0, dot(wo, wh)) *
-                                                             ggx_reflect_dg(wo, s.wi, wh, alpha);
-          s.pdf = fmadd(pc, ggx_reflect_pdf(wo, s.wi, wh, alpha), (F(1.0f) - pc) * lambert_pdf(wo, s.wi));
+          F dg, pg;
+          ggx_reflect(wo, s.wi, wh, alpha, dg, pg);
+          s.f = plastic_base_eval(albedo, f0, wo, s.wi) + fresnel_schlick<W>(f0, dot(wo, wh)) * dg;
+          s.pdf = fmadd(pc, pg, (F(1.0f) - pc) * lambert_pdf(wo, s.wi));
           s.delta = M(false);
         }
         s.valid = (s.pdf > F(0.0f)) & (wo.z > F(0.0f)) & (s.wi.z > F(0.0f));
@@ -161,6 +161,13 @@ struct Bsdf {
   }
   RS_INLINE vfloat<W> pdf(const Vec3v<W>& wo, const Vec3v<W>& wi) const {
     return select(side_ok(wo, wi), pdf_local(frame.to_local(wo), frame.to_local(wi)), vfloat<W>(0.0f));
+  }
+  /// eval() and pdf() together (what next-event estimation needs), sharing the work.
+  RS_INLINE void eval_pdf(const Vec3v<W>& wo, const Vec3v<W>& wi, Vec3v<W>& f, vfloat<W>& pdf) const {
+    eval_pdf_local(frame.to_local(wo), frame.to_local(wi), f, pdf);
+    vmask<W> ok = side_ok(wo, wi);
+    f = select(ok, f, Vec3v<W>(vfloat<W>(0.0f)));
+    pdf = select(ok, pdf, vfloat<W>(0.0f));
   }
   RS_INLINE BsdfSample<W> sample(const Vec3v<W>& wo, vfloat<W> ul, vfloat<W> u1, vfloat<W> u2) const {
     using F = vfloat<W>;

@@ -29,12 +29,13 @@ template <int W> RS_INLINE vfloat<W> lambert_pdf(const Vec3v<W>& wo, const Vec3v
   using F = vfloat<W>;
   return select((wo.z > F(0.0f)) & (wi.z > F(0.0f)), wi.z * F(inv_pi_f), F(0.0f));
 }
-/// Cosine-weighted direction in the upper hemisphere (pdf = z / pi).
+/// Cosine-weighted direction in the upper hemisphere (pdf = z / pi). u1 sets the azimuth as in
+/// ggx_sample_visible, so a lobe choice between the two shares one sincos.
 template <int W> RS_INLINE Vec3v<W> sample_cosine_hemisphere(vfloat<W> u1, vfloat<W> u2) {
   using F = vfloat<W>;
-  F r = vsqrt(u1), s, c;
-  vsincos<W>(F(2.0f * pi_f) * u2, s, c);
-  return {r * c, r * s, vsqrt(vmax(F(1.0f) - u1, F(0.0f)))};
+  F r = vsqrt(u2), s, c;
+  vsincos<W>(F(2.0f * pi_f) * u1, s, c);
+  return {r * c, r * s, vsqrt(vmax(F(1.0f) - u2, F(0.0f)))};
 }
 template <int W>
 RS_INLINE LobeSample<W> lambert_sample(const Vec3v<W>& albedo, const Vec3v<W>& wo, vfloat<W> u1, vfloat<W> u2) {
@@ -49,20 +50,18 @@ RS_INLINE LobeSample<W> lambert_sample(const Vec3v<W>& albedo, const Vec3v<W>& w
 
 // ---- GGX microfacet reflection (conductor, plastic coat) with Fresnel values supplied ----
 
-/// D G / (4 cos_o) without Fresnel: f*cos of a reflecting microfacet lobe is this times F(wo . wm).
+/// GGX reflection lobe without Fresnel, evaluated once for both uses: dg = D G / (4 cos_o)
+/// (f*cos of the lobe is dg times F(wo . wm)) and pdf = G1(wo) D / (4 cos_o), the
+/// visible-normal density of wm times the reflection Jacobian 1 / (4 wo . wm).
 template <int W>
-RS_INLINE vfloat<W> ggx_reflect_dg(const Vec3v<W>& wo, const Vec3v<W>& wi, const Vec3v<W>& wm, vfloat<W> alpha) {
+RS_INLINE void ggx_reflect(const Vec3v<W>& wo, const Vec3v<W>& wi, const Vec3v<W>& wm, vfloat<W> alpha,
+                           vfloat<W>& dg, vfloat<W>& pdf) {
   using F = vfloat<W>;
   auto ok = (wo.z > F(0.0f)) & (wi.z > F(0.0f));
-  F v = ggx_d(wm, alpha) * ggx_g(wo, wi, alpha) / (F(4.0f) * vmax(wo.z, F(1e-8f)));
-  return select(ok, v, F(0.0f));
-}
-template <int W>
-RS_INLINE vfloat<W> ggx_reflect_pdf(const Vec3v<W>& wo, const Vec3v<W>& wi, const Vec3v<W>& wm, vfloat<W> alpha) {
-  using F = vfloat<W>;
-  auto ok = (wo.z > F(0.0f)) & (wi.z > F(0.0f));
-  F v = ggx_visible_pdf(wo, wm, alpha) / (F(4.0f) * vmax(vabs(dot(wo, wm)), F(1e-8f)));
-  return select(ok, v, F(0.0f));
+  F dq = ggx_d(wm, alpha) * rcp(F(4.0f) * vmax(wo.z, F(1e-8f)));
+  F lo = ggx_lambda(wo, alpha), li = ggx_lambda(wi, alpha);
+  dg = select(ok, dq / (F(1.0f) + lo + li), F(0.0f));
+  pdf = select(ok, dq / (F(1.0f) + lo), F(0.0f));
 }
 template <int W> RS_INLINE Vec3v<W> half_vector(const Vec3v<W>& wo, const Vec3v<W>& wi) {
   Vec3v<W> h = wo + wi;

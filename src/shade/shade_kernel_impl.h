@@ -91,8 +91,9 @@ RS_INLINE void shade_lanes(const ShadingContext& ctx, const ShadeConfig& cfg, co
     F cos_l = -dot(wi, ls.n);
     M facing = select(ls.two_sided, cos_l != zero, cos_l > zero);
     F pdf_l = ls.pdf_area * dist2 / vmax(vabs(cos_l), F(1e-8f));
-    V f = bsdf.eval(sp.wo, wi);
-    F pdf_b = bsdf.pdf(sp.wo, wi);
+    V f;
+    F pdf_b;
+    bsdf.eval_pdf(sp.wo, wi, f, pdf_b);
     F w = power_heuristic<W>(pdf_l, pdf_b) * rcp(vmax(pdf_l, F(1e-30f)));
     V c = tp * f * ls.emission * w;
     M ok = alive & facing & (dist2 > F(1e-20f)) & (max_component(c) > zero) & is_finite_(c.x + c.y + c.z);
