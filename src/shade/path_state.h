@@ -100,6 +100,11 @@ struct ShadeOutBuffers {
   aligned_vector<uint32_t> sh_path;
   aligned_vector<uint32_t> fin_path;
   ShadeOutputs out;  ///< views into the storage above, passed to shade()
+  ShadeOutBuffers() = default;
+  ShadeOutBuffers(ShadeOutBuffers&&) = default;  // vector moves keep their storage: views stay valid
+  ShadeOutBuffers& operator=(ShadeOutBuffers&&) = default;
+  ShadeOutBuffers(const ShadeOutBuffers&) = delete;  // a copy's views would point into the original
+  ShadeOutBuffers& operator=(const ShadeOutBuffers&) = delete;
   /// Allocates for n appends per stream and sets counts to 0.
   void resize(size_t n);
   /// Sets all counts to 0 (keeps storage).

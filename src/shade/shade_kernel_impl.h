@@ -100,11 +100,15 @@ RS_INLINE void shade_lanes(const ShadingContext& ctx, const ShadeConfig& cfg, co
     if (any(ok)) {
       ShadowStreamOut& sh = out.shadow;
       const size_t k = sh.count;
-      for (int a = 0; a < 3; ++a) {
-        compress_store(ok, sh.org[a] + k, a == 0 ? org.x : (a == 1 ? org.y : org.z));
-        compress_store(ok, sh.dir[a] + k, a == 0 ? wi.x : (a == 1 ? wi.y : wi.z));
-        compress_store(ok, sh.contrib[a] + k, a == 0 ? c.x : (a == 1 ? c.y : c.z));
-      }
+      compress_store(ok, sh.org[0] + k, org.x);
+      compress_store(ok, sh.org[1] + k, org.y);
+      compress_store(ok, sh.org[2] + k, org.z);
+      compress_store(ok, sh.dir[0] + k, wi.x);
+      compress_store(ok, sh.dir[1] + k, wi.y);
+      compress_store(ok, sh.dir[2] + k, wi.z);
+      compress_store(ok, sh.contrib[0] + k, c.x);
+      compress_store(ok, sh.contrib[1] + k, c.y);
+      compress_store(ok, sh.contrib[2] + k, c.z);
       compress_store(ok, sh.tfar + k, dist * F(1.0f - 1e-3f));
       sh.count += compress_store(ok, reinterpret_cast<int32_t*>(sh.path) + k, path);
     }
