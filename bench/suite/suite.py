@@ -1,0 +1,182 @@
+#!/usr/bin/env python3
+"""The raystream benchmark suite (called by bench/run.sh): runs the eight sections of issue 8 and
+writes RESULTS.md, CSV files and gnuplot PNGs. Python standard library only."""
+import argparse
+import os
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import goals  # noqa: E402
+import machine  # noqa: E402
+import micro_suite  # noqa: E402
+import report_micro  # noqa: E402
+import report_render  # noqa: E402
+import render_suite  # noqa: E402
+from common import log, md_table, save_json  # noqa: E402
+from render_suite import scene_name  # noqa: E402
+
+MODES = ["single", "packet", "stream"]
+TRAVERSALS = ["single", "drst", "orst"]
+
+# Presets. Full: about 20 minutes on 2 busy cores. Quick: under 3 minutes (CI smoke run).
+FULL = dict(builtins=["builtin:cornell", "builtin:default", "builtin:materials-100"], shared=True, res="320x180",
+            spp=8, repeats=3, mat_counts=[1, 2, 4, 8, 16, 32, 64, 128, 256], mat_res="192x108", mat_spp=4,
+            mat_repeats=2, sweep_scene="sponza-dabrovic", sweep_sizes=[256, 1024, 2048, 4096, 8192, 16384],
+            sweep_res="256x144", sweep_spp=4, sweep_repeats=2,
+            thread_scenes=["builtin:materials-100", "sponza-dabrovic"], thread_res="320x180",
+            thread_spp=8, thread_repeats=3, trav_rays=65536, trav_runs=1, trav_repeats=3, trav_scenes=None,
+            bvh_repeats=3, shade_repeats=3, shade_min_time=0.1)
+QUICK = dict(builtins=["builtin:cornell"], shared=["cornell-box"], res="96x64", spp=2, repeats=2,
+             mat_counts=[1, 256], mat_res="64x48", mat_spp=1, mat_repeats=1, sweep_scene="builtin:cornell",
+             sweep_sizes=[256, 2048, 16384], sweep_res="64x48", sweep_spp=2, sweep_repeats=2,
+             thread_scenes=["builtin:cornell"], thread_res="96x64", thread_spp=2, thread_repeats=2, trav_rays=16384,
+             trav_runs=2, trav_repeats=1, trav_scenes=["builtin:cornell"], bvh_repeats=1, shade_repeats=1,
+             shade_min_time=0.01)
+
+
+def find_scenes(scenes_dir, only):
+    """(specs, notes): <dir>/<name>/<name>.glb (else .obj) for every sub-folder; only: names to keep or True."""
+    specs, notes = [], []
+    if not scenes_dir or not os.path.isdir(scenes_dir):
+        notes.append(f"shared scenes folder {scenes_dir!r} not found: only builtin scenes were run")
+        return specs, notes
+    for d in sorted(os.listdir(scenes_dir)):
+        p = os.path.join(scenes_dir, d)
+        if not os.path.isdir(p) or (only is not True and d not in only):
+            continue
+        for ext in (".glb", ".gltf", ".obj"):
+            f = os.path.join(p, d + ext)
+            if os.path.isfile(f):
+                specs.append(f)
+                break
+        else:
+            notes.append(f"{d}: no {d}.glb/.gltf/.obj, skipped")
+    if only is not True:
+        for d in only:
+            if not any(scene_name(s) == d for s in specs):
+                notes.append(f"{d}: not in {scenes_dir}, skipped")
+    return specs, notes
+
+
+def loads(raystream, specs, notes):
+    """The specs that `raystream info` can load (a broken scene is skipped with a note)."""
+    ok = []
+    for s in specs:
+        try:
+            from common import run
+            run([raystream, "info", s, "--json"], timeout=600)
+            ok.append(s)
+        except Exception as e:
+            notes.append(f"{scene_name(s)}: does not load ({str(e)[-200:]}), skipped")
+    return ok
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--build", required=True)
+    ap.add_argument("--scenes", default="")
+    ap.add_argument("--threads", default="1,2")
+    ap.add_argument("--out", required=True, help="folder for RESULTS.md; CSVs and plots go to OUT/results")
+    ap.add_argument("--sections", default="1,2,3,4,5,6,7,8", help="subset to run, e.g. 1,6")
+    ap.add_argument("--repo", default=os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+    a = ap.parse_args()
+    P = QUICK if a.quick else FULL
+    sections = {int(x) for x in a.sections.split(",") if x}
+    thread_counts = [int(x) for x in a.threads.split(",") if x]
+    tmax = max(thread_counts)
+    raystream = os.path.join(a.build, "raystream")
+    res_dir = os.path.join(a.out, "results")
+    os.makedirs(res_dir, exist_ok=True)
+    for f in os.listdir(res_dir):  # stale figures of an earlier run would be misread as this run's
+        if f.split(".")[-1] in ("png", "csv", "dat", "gp"):
+            os.remove(os.path.join(res_dir, f))
+    t_start = time.time()
+    mach = machine.collect(a.repo, a.build, raystream, thread_counts)
+    log(f"machine: {mach['cpu']}, ISA {mach['isa']}, load {mach['load_start']}")
+
+    notes = []
+    shared, n2 = find_scenes(a.scenes, P["shared"])
+    notes += n2
+    scenes = P["builtins"] + shared
+    by_name = {scene_name(s): s for s in scenes}
+    tmp = tempfile.mkdtemp(prefix="rs-bench-")
+    rd = render_suite.Renderer(raystream, tmp)
+    errors = rd.errors
+    cfg = lambda res, spp, th: f"{res}, {spp} spp, {th} thr"  # noqa: E731
+    body, raw, timings = {}, {}, {}
+
+    def timed(key, fn):
+        t0 = time.time()
+        r = fn()
+        timings[key] = time.time() - t0
+        return r
+
+    main_data = mat_data = sweep_data = thr_data = None
+    if sections & {1, 2, 3}:
+        main_data = timed("1-3", lambda: render_suite.run_modes(rd, scenes, MODES, P["repeats"], P["res"], P["spp"], tmax,
+                                                               "modes"))
+        raw["modes"] = {f"{scene_name(s)}|{m}": v for (s, m), v in main_data.items()}
+        c = cfg(P["res"], P["spp"], tmax)
+        body[1] = report_render.perf(main_data, scenes, MODES, res_dir, c)
+        body[2] = report_render.utilization(main_data, scenes, MODES, res_dir)
+        body[3] = report_render.breakdown(main_data, scenes, MODES, res_dir)
+    if 4 in sections:
+        ms = [f"builtin:materials-{n}" for n in P["mat_counts"]]
+        mat_data = timed("4", lambda: render_suite.run_modes(rd, ms, MODES, P["mat_repeats"], P["mat_res"], P["mat_spp"],
+                                                            tmax, "materials"))
+        raw["materials"] = {f"{s}|{m}": v for (s, m), v in mat_data.items()}
+        body[4] = report_render.materials(mat_data, P["mat_counts"], MODES, res_dir, cfg(P["mat_res"], P["mat_spp"], tmax))
+    if 5 in sections:
+        sw = by_name.get(P["sweep_scene"], P["sweep_scene"] if P["sweep_scene"].startswith("builtin:") else None)
+        sw = sw or next((s for s in scenes if s == "builtin:materials-100"), "builtin:materials-100")
+        sweep_data = timed("5", lambda: render_suite.run_sweep(rd, sw, P["sweep_sizes"], TRAVERSALS, P["sweep_repeats"],
+                                                              P["sweep_res"], P["sweep_spp"], tmax))
+        raw["sweep"] = {f"{n}|{g}|{t}": v for (n, g, t), v in sweep_data.items()}
+        body[5] = report_render.sweep(sweep_data, sw, P["sweep_sizes"], TRAVERSALS, res_dir,
+                                      cfg(P["sweep_res"], P["sweep_spp"], tmax))
+    if 8 in sections:
+        ts = [by_name[n] if n in by_name else n for n in P["thread_scenes"] if n in by_name or n.startswith("builtin:")]
+        thr_data = timed("8", lambda: render_suite.run_threads(rd, ts, thread_counts, P["thread_repeats"], P["thread_res"],
+                                                              P["thread_spp"]))
+        raw["threads"] = {f"{scene_name(s)}|{t}": v for (s, t), v in thr_data.items()}
+        body[8] = report_render.threads(thr_data, ts, thread_counts, res_dir, cfg(P["thread_res"], P["thread_spp"], "T"))
+    if 6 in sections:
+        tsc = scenes if P["trav_scenes"] is None else [s for s in scenes if s in P["trav_scenes"]]
+        rows = timed("6", lambda: micro_suite.traversal(a.build, tsc, P["trav_rays"], P["trav_runs"], P["trav_repeats"],
+                                                                tmax, errors))
+        raw["traversal"] = rows
+        body[6], _ = report_micro.traversal(rows, [scene_name(s) for s in tsc], res_dir,
+                                            f"{P['trav_rays']} rays/set, {tmax} thr")
+        shade_rows = timed("6b", lambda: micro_suite.shading(a.build, P["shade_repeats"], P["shade_min_time"], errors))
+        raw["shade"] = shade_rows
+        body["6b"] = report_micro.shading(shade_rows, res_dir)
+    if 7 in sections:
+        bsc = scenes if not a.quick else [s for s in scenes if s.startswith("builtin:")]
+        rows = timed("7", lambda: micro_suite.bvh_build(a.build, bsc, P["bvh_repeats"], thread_counts, errors))
+        raw["bvh"] = rows
+        body[7] = report_micro.bvh(rows, res_dir, f"median of {P['bvh_repeats']} runs")
+    mach["load_end"] = machine.load_now()
+    save_json(os.path.join(res_dir, "raw.json"), {"machine": mach, "preset": P, "data": raw, "errors": errors,
+                                                  "notes": notes})
+
+    goal_md, goal_notes = "", []
+    if main_data:
+        cheap = set(goals.CHEAP_SCENES)
+        paper = [s for s in scenes if scene_name(s) not in cheap]
+        goal_md, goal_notes = goals.check(main_data, scenes, mat_data or {}, P["mat_counts"], sweep_data or {},
+                                          thr_data or {}, thread_counts, paper)
+    import report
+    text = report.assemble(mach, P, a, scenes, notes, errors, body, goal_md, goal_notes, timings, time.time() - t_start,
+                           thread_counts)
+    with open(os.path.join(a.out, "RESULTS.md"), "w") as f:
+        f.write(text)
+    log(f"wrote {os.path.join(a.out, 'RESULTS.md')} in {time.time() - t_start:.0f} s; {len(errors)} errors")
+    return 1 if not body else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
