@@ -97,6 +97,8 @@ ShadingData::ShadingData(const Scene& scene) {
   ctx_.material_count = uint32_t(materials_.size());
   ctx_.textures = textures_.data();
   const TriangleMesh& mesh = scene.mesh;
+  RS_CHECK(!mesh.has_normals() || mesh.normals.size() == mesh.positions.size(), "normals / positions size mismatch");
+  RS_CHECK(!mesh.has_uvs() || mesh.uvs.size() == mesh.positions.size(), "uvs / positions size mismatch");
   static_assert(sizeof(Vec3) == 3 * sizeof(float) && sizeof(Vec2) == 2 * sizeof(float));
   ctx_.geom.positions = &mesh.positions.data()->x;
   ctx_.geom.normals = mesh.has_normals() ? &mesh.normals.data()->x : nullptr;
