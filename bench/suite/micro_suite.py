@@ -37,6 +37,7 @@ def traversal(build, scenes, rays, runs, repeats, threads, errors):
                             rows.append({"scene": name, "set": row["rays"], "kernel": row["kernel"], "stream": 1,
                                          "run": r, "mrays": num(row["Mrays/s (median)"]),
                                          "x_embree1": num(row["x Embree 1"]), "best": num(row.get("Mrays/s (best)")),
+                                         "x_embree1_best": num(row.get("x Embree 1 (best)")),
                                          "nodes": num(row["nodes/ray"]),
                                          "tris": num(row["tris/ray"]), "source": "bench_traverse"})
                 except Exception as e:

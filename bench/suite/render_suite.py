@@ -3,7 +3,6 @@ repeated with the order of the compared configurations alternating between repea
 are taken between runs made side by side."""
 import json
 import os
-import tempfile
 import time
 
 from common import log, run

@@ -33,11 +33,13 @@ INTRO = {
         "(`--traversal single|drst|orst`, without regeneration). The single-"
         "mode baseline ran inside every repeat. `stream KiB/thread` is `stream_bytes_per_thread`."),
     6: ("`bench/traverse` executables (`bench_traverse`: single AVX2 / AVX-512, packet8 / packet16, Embree "
-        "rtcIntersect1 / 8 / 16; `bench_stream`: drst / orst and Embree rtcIntersect1M at stream sizes 256 … 16K), "
-        "each run once per repeat with all variants interleaved on the same rays; the figures are the medians over "
-        "the runs and every ratio is taken inside one run. Camera rays: one per pixel; diffuse: cosine bounces from the "
-        "first hits (incoherent); shadow: first hits to the lights (occlusion queries, ratios to rtcOccluded1). "
-        "Embree 3.13 (Debian), BVH8 + Möller, build quality MEDIUM, coherent / incoherent context flags."),
+        "rtcIntersect1 / 8 / 16; `bench_stream`: drst / orst and Embree rtcIntersect1M at stream sizes 256 … 16K). "
+        "Each executable interleaves all its variants on the same rays within every repeat and reports the median "
+        "over its repeats; ratios are taken inside one run (and, with several runs, the median over runs is shown). "
+        "`6_traversal_raw.csv` also has the best-of-repeats figures, which are the least disturbed by other "
+        "processes. Camera rays: one per pixel; diffuse: cosine bounces from the first hits (incoherent); shadow: "
+        "first hits to the lights (occlusion queries, ratios to rtcOccluded1). Embree 3.13 (Debian), BVH8 + Möller, "
+        "build quality MEDIUM, coherent / incoherent context flags."),
     7: ("`bench_bvh_build` (bench/bvh): our binned-SAH BVH8 build, and with spatial splits (SBVH), against Embree "
         "`rtcCommitScene` at RTC_BUILD_QUALITY_MEDIUM / HIGH on the same triangles, per thread count; median (min–max) "
         "over the runs, ratios inside each run (> 1: ours is faster). SAH cost of our BVH (without / with spatial "

@@ -34,9 +34,9 @@ def traversal(rows, scenes, res_dir, cfg):
     csv_rows = []
     for r in rows:
         csv_rows.append([r["scene"], r["set"], r["kernel"], r["stream"], r["source"], r["run"], r["mrays"],
-                         r.get("best"), r["x_embree1"], r.get("x_single"), r.get("util"), r.get("nodes"), r.get("tris")])
+                         r.get("best"), r["x_embree1"], r.get("x_embree1_best"), r.get("x_single"), r.get("util"), r.get("nodes"), r.get("tris")])
     write_csv(os.path.join(res_dir, "6_traversal_raw.csv"),
-              ["scene", "set", "kernel", "stream", "source", "run", "mrays", "mrays_best", "x_embree1", "x_single",
+              ["scene", "set", "kernel", "stream", "source", "run", "mrays", "mrays_best", "x_embree1", "x_embree1_best", "x_single",
                "rays_per_node_visit", "nodes_per_ray", "tris_per_ray"], csv_rows)
     out, summ = "", []
     for set_name in SETS:

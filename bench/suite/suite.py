@@ -3,6 +3,7 @@
 writes RESULTS.md, CSV files and gnuplot PNGs. Python standard library only."""
 import argparse
 import os
+import shutil
 import sys
 import tempfile
 import time
@@ -15,7 +16,7 @@ import micro_suite  # noqa: E402
 import report_micro  # noqa: E402
 import report_render  # noqa: E402
 import render_suite  # noqa: E402
-from common import log, md_table, save_json  # noqa: E402
+from common import log, save_json  # noqa: E402
 from render_suite import scene_name  # noqa: E402
 
 MODES = ["single", "packet", "stream"]
@@ -27,7 +28,8 @@ FULL = dict(builtins=["builtin:cornell", "builtin:default", "builtin:materials-1
             mat_repeats=2, sweep_scene="sponza-dabrovic", sweep_sizes=[256, 1024, 2048, 4096, 8192, 16384],
             sweep_res="256x144", sweep_spp=4, sweep_repeats=2,
             thread_scenes=["builtin:materials-100", "sponza-dabrovic"], thread_res="320x180",
-            thread_spp=8, thread_repeats=3, trav_rays=65536, trav_runs=1, trav_repeats=3, trav_scenes=None,
+            thread_spp=8, thread_repeats=3, trav_rays=131072, trav_runs=1, trav_repeats=5,
+            trav_scenes=["builtin:materials-100", "cornell-box", "sponza-dabrovic", "stanford-bunny", "breakfast-room"],
             bvh_repeats=3, shade_repeats=3, shade_min_time=0.1)
 QUICK = dict(builtins=["builtin:cornell"], shared=["cornell-box"], res="96x64", spp=2, repeats=2,
              mat_counts=[1, 256], mat_res="64x48", mat_spp=1, mat_repeats=1, sweep_scene="builtin:cornell",
@@ -59,19 +61,6 @@ def find_scenes(scenes_dir, only):
             if not any(scene_name(s) == d for s in specs):
                 notes.append(f"{d}: not in {scenes_dir}, skipped")
     return specs, notes
-
-
-def loads(raystream, specs, notes):
-    """The specs that `raystream info` can load (a broken scene is skipped with a note)."""
-    ok = []
-    for s in specs:
-        try:
-            from common import run
-            run([raystream, "info", s, "--json"], timeout=600)
-            ok.append(s)
-        except Exception as e:
-            notes.append(f"{scene_name(s)}: does not load ({str(e)[-200:]}), skipped")
-    return ok
 
 
 def main():
@@ -145,7 +134,10 @@ def main():
         raw["threads"] = {f"{scene_name(s)}|{t}": v for (s, t), v in thr_data.items()}
         body[8] = report_render.threads(thr_data, ts, thread_counts, res_dir, cfg(P["thread_res"], P["thread_spp"], "T"))
     if 6 in sections:
-        tsc = scenes if P["trav_scenes"] is None else [s for s in scenes if s in P["trav_scenes"]]
+        tsc = scenes if P["trav_scenes"] is None else [s for s in scenes if scene_name(s) in P["trav_scenes"]]
+        if len(tsc) < len(scenes):
+            notes.append("section 6 (traversal alone) ran on " + ", ".join(scene_name(s) for s in tsc) +
+                         " only, to fit the time budget (more rays and repeats per scene instead of more scenes)")
         rows = timed("6", lambda: micro_suite.traversal(a.build, tsc, P["trav_rays"], P["trav_runs"], P["trav_repeats"],
                                                                 tmax, errors))
         raw["traversal"] = rows
@@ -160,6 +152,7 @@ def main():
         raw["bvh"] = rows
         body[7] = report_micro.bvh(rows, res_dir, f"median of {P['bvh_repeats']} runs")
     mach["load_end"] = machine.load_now()
+    shutil.rmtree(tmp, ignore_errors=True)
     save_json(os.path.join(res_dir, "raw.json"), {"machine": mach, "preset": P, "data": raw, "errors": errors,
                                                   "notes": notes})
 
