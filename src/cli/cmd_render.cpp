@@ -8,7 +8,10 @@
 #include <nlohmann/json.hpp>
 #include "bvh/builder.h"
 #include "cli/commands.h"
+#include "cli/memory_limits.h"
+#include "cli/part_header.h"
 #include "cli/progress.h"
+#include "cli/signals.h"
 #include "core/error.h"
 #include "core/timer.h"
 #include "image/exr_io.h"
@@ -25,12 +28,20 @@ CLI::App* add_render(CLI::App& app, RenderArgs& a) {
       "  raystream render -o default.exr --png default.png\n"
       "  raystream render builtin:cornell --spp 64 --res 512x512 --png cornell.png\n"
       "  raystream render scene.glb --mode packet --simd 8 -o out.exr --stats stats.json\n"
-      "  raystream render builtin:materials-100 --mode stream --traversal orst --stream-size 4096 -o m.exr");
+      "  raystream render builtin:materials-100 --mode stream --traversal orst --stream-size 4096 -o m.exr\n"
+      "  raystream render scene.glb --res 1920x1080 --region 0,0,960,540 -o part0.exr   (one crop; see merge)\n"
+      "  raystream render scene.glb --sample-range 0,256 -o slice0.exr                  (one sample slice)\n"
+      "  raystream render scene.glb --time-limit 60 -o out.exr   (as many spp as fit in a minute)\n"
+      "Ctrl-C (SIGINT) or SIGTERM finishes the samples in flight, writes the image with the spp reached\n"
+      "(rs.spp in the EXR header) and exits with code 130; a second Ctrl-C quits at once.");
   c->add_option("scene", a.scene, "Scene file (.gltf, .glb, .obj) or builtin:NAME (cornell, default, materials-N)")
       ->capture_default_str();
   c->add_option("-o,--output", a.exr_out, "Output EXR file (a .png name writes PNG instead)");
   c->add_option("--png", a.png_out, "Also (or only) write an 8-bit sRGB PNG here");
-  c->add_option("--spp", a.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 20))->capture_default_str();
+  CLI::Option* spp = c->add_option("--spp", a.spp, "Samples per pixel")
+                         ->check(CLI::Range(1, max_spp))
+                         ->capture_default_str()
+                         ->each([&a](const std::string&) { a.spp_given = true; });
   c->add_option("--res", a.res, "Resolution WxH")->capture_default_str();
   c->add_option("--max-depth", a.max_depth, "Maximum bounces")->check(CLI::Range(1, 1024))->capture_default_str();
   c->add_option("--seed", a.seed, "Random seed")->capture_default_str();
@@ -53,13 +64,64 @@ CLI::App* add_render(CLI::App& app, RenderArgs& a) {
   c->add_flag("--half", a.half, "Write the EXR as 16-bit half floats");
   c->add_option("--stats", a.stats_out, "Write render statistics as JSON here");
   c->add_flag("-q,--quiet", a.quiet, "No progress bar or summary");
+  c->add_option("--region", a.region,
+                "Render only the crop x0,y0,x1,y1 of the full frame (pixels, x1 and y1 exclusive); the EXR keeps "
+                "the full display window with the crop as data window");
+  c->add_option("--sample-range", a.sample_range,
+                "Render samples S0..S1-1 of every pixel (S0,S1; instead of --spp): slices merge into one render")
+      ->excludes(spp);
+  c->add_option("--time-limit", a.time_limit,
+                "Render progressive passes until SECONDS have passed (and at most --spp, default unbounded), then "
+                "write")
+      ->check(CLI::PositiveNumber);
   return c;
+}
+
+/// Parses comma-separated integers of flag; throws InputError naming flag and the expected form.
+static std::vector<long> parse_ints(const std::string& s, const std::string& flag, size_t count, const char* form) {
+  std::vector<long> v;
+  size_t start = 0;
+  while (start <= s.size()) {
+    size_t end = s.find(',', start);
+    if (end == std::string::npos) end = s.size();
+    const std::string item = s.substr(start, end - start);
+    size_t used = 0;
+    long x = 0;
+    try {
+      x = std::stol(item, &used);
+    } catch (const std::exception&) {
+      used = std::string::npos;
+    }
+    if (item.empty() || used != item.size() || x < 0 || x > (1l << 30))
+      throw InputError(flag + " '" + s + "': expected " + form + " (non-negative integers)");
+    v.push_back(x);
+    start = end + 1;
+  }
+  if (v.size() != count) throw InputError(flag + " '" + s + "': expected " + form);
+  return v;
 }
 
 static RenderSettings make_settings(const RenderArgs& a) {
   RenderSettings s;
   parse_resolution(a.res, s.width, s.height);
-  s.spp = a.spp;
+  // With a time limit and no --spp, render until the limit.
+  s.spp = a.time_limit > 0 && !a.spp_given ? max_spp : a.spp;
+  if (!a.region.empty()) {
+    const std::vector<long> r = parse_ints(a.region, "--region", 4, "x0,y0,x1,y1");
+    const Region reg{int(r[0]), int(r[1]), int(r[2]), int(r[3])};
+    if (reg.x0 >= reg.x1 || reg.y0 >= reg.y1 || reg.x1 > s.width || reg.y1 > s.height)
+      throw InputError("--region '" + a.region + "': must lie inside the " + std::to_string(s.width) + "x" +
+                       std::to_string(s.height) + " frame with x0 < x1 and y0 < y1");
+    s.region = reg;
+  }
+  if (!a.sample_range.empty()) {
+    const std::vector<long> r = parse_ints(a.sample_range, "--sample-range", 2, "S0,S1");
+    if (r[0] >= r[1] || r[1] - r[0] > max_spp)
+      throw InputError("--sample-range '" + a.sample_range + "': need S0 < S1 and at most " +
+                       std::to_string(max_spp) + " samples");
+    s.sample_begin = int(r[0]);
+    s.spp = int(r[1] - r[0]);
+  }
   s.max_depth = a.max_depth;
   s.seed = a.seed;
   s.threads = a.threads;
@@ -108,14 +170,29 @@ static void write_stats(const std::string& path, const RenderArgs& a, const Rend
   out << j.dump(2) << "\n";
 }
 
+/// Bytes a render of `pixels` pixels holds at once: the float sum and film (12 B each), the half
+/// copy for --half and the 8-bit PNG with its encoder buffer.
+static size_t framebuffer_bytes(size_t pixels, bool half, bool png) {
+  return pixels * (24 + (half ? 6 : 0) + (png ? 8 : 0));
+}
+
+// The BVH build holds references, bounds and nodes per triangle; measured near 100 B on the
+// builtin scenes, this keeps a margin so a refusal comes before the allocation, not during it.
+constexpr size_t bvh_bytes_per_triangle = 192;
+
 int run_render(const RenderArgs& a) {
   std::string exr = a.exr_out, png = a.png_out;
   if (!exr.empty() && std::filesystem::path(exr).extension() == ".png" && png.empty()) std::swap(exr, png);
   if (exr.empty() && png.empty())
     throw InputError("render: no output named (use -o out.exr and/or --png out.png)");
   RenderSettings s = make_settings(a);
+  const Region region = s.region.value_or(Region{0, 0, s.width, s.height});
+  require_memory(framebuffer_bytes(size_t(region.width()) * size_t(region.height()), a.half, !png.empty()),
+                 "render: a " + std::to_string(region.width()) + "x" + std::to_string(region.height()) +
+                     " framebuffer");
   const int threads = a.threads > 0 ? a.threads : tbb::this_task_arena::max_concurrency();
   tbb::global_control gc(tbb::global_control::max_allowed_parallelism, size_t(threads));
+  InterruptGuard interrupt;
 
   Stopwatch total;
   Scene scene = load_scene(a.scene);
@@ -124,31 +201,50 @@ int run_render(const RenderArgs& a) {
     scene.camera = parse_camera(a.camera);
     scene.has_camera = true;
   }
+  require_memory(scene.mesh.triangle_count() * bvh_bytes_per_triangle,
+                 "render: the BVH of " + std::to_string(scene.mesh.triangle_count()) + " triangles");
+  if (interrupt.interrupted()) return interrupted_exit_code;  // nothing rendered yet: nothing to write
   Bvh8 bvh = build_bvh8(scene.mesh);
+  if (interrupt.interrupted()) return interrupted_exit_code;
 
   Progress progress(!a.quiet);
-  RenderOutput out = render(scene, bvh, s, [&](double f, uint64_t rays) { progress.update(f, rays); });
+  RenderOutput out = render(scene, bvh, s, [&](double f, uint64_t rays) { progress.update(f, rays); }, &interrupt.flag());
   progress.finish();
   const RenderStats& st = out.stats;
+  const bool interrupted = interrupt.interrupted();
+  if (st.spp_done == 0) {
+    std::fprintf(stderr, "raystream: interrupted before the first samples were done; nothing written\n");
+    return interrupted_exit_code;
+  }
   if (st.env_default_white && !a.quiet)
     std::fprintf(stderr, "raystream: note: the scene has no light; lit by a uniform white environment\n");
 
-  ExrMetadata meta;
-  meta.strings["scene"] = a.scene;
-  meta.strings["mode"] = mode_name(s.mode);
-  meta.numbers["spp"] = st.spp_done;
-  meta.numbers["render_seconds"] = st.render_seconds;
-  meta.numbers["seed"] = s.seed;
-  if (!exr.empty()) write_exr(exr, out.film, meta, a.half);
+  PartHeader part;
+  part.scene = a.scene;
+  part.mode = mode_name(s.mode);
+  part.scene_hash = frame_hash(a.scene, a.camera, s);
+  part.seed = s.seed;
+  part.full_width = s.width;
+  part.full_height = s.height;
+  part.region = region;
+  part.sample_begin = s.sample_begin;
+  part.spp = st.spp_done;
+  part.spp_requested = s.spp;
+  part.interrupted = interrupted;
+  part.render_seconds = st.render_seconds;
+  if (!exr.empty()) write_exr(exr, out.film, part.to_meta(), a.half, ExrWindow{s.width, s.height, region.x0, region.y0});
   if (!png.empty()) write_png(png, out.film, a.tonemap == "clamp" ? Tonemap::clamp : Tonemap::aces, a.exposure);
   if (!a.stats_out.empty()) write_stats(a.stats_out, a, s, st, threads);
-  if (!a.quiet) {
+  if (interrupted)
+    std::fprintf(stderr, "raystream: interrupted: wrote %d of %d spp%s%s%s%s\n", st.spp_done, s.spp,
+                 exr.empty() ? "" : " to ", exr.c_str(), png.empty() ? "" : (exr.empty() ? " to " : ", "), png.c_str());
+  else if (!a.quiet) {
     const double mrays = st.render_seconds > 0 ? double(st.total_rays()) / st.render_seconds * 1e-6 : 0.0;
     std::fprintf(stderr, "raystream: %s %dx%d %d spp, mode %s: render %.2f s, %.2f Mray/s, total %.2f s -> %s%s%s\n",
-                 a.scene.c_str(), s.width, s.height, st.spp_done, mode_name(s.mode), st.render_seconds, mrays,
-                 total.seconds(), exr.c_str(), (!exr.empty() && !png.empty()) ? ", " : "", png.c_str());
+                 a.scene.c_str(), region.width(), region.height(), st.spp_done, mode_name(s.mode), st.render_seconds,
+                 mrays, total.seconds(), exr.c_str(), (!exr.empty() && !png.empty()) ? ", " : "", png.c_str());
   }
-  return 0;
+  return interrupted ? interrupted_exit_code : 0;
 }
 
 }  // namespace rs::cli

@@ -2,6 +2,7 @@
 #pragma once
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 #include "integrator/render.h"
 
 namespace rs::cli {
@@ -19,6 +20,16 @@ struct RenderArgs {
   float exposure = 0.0f, env_scale = 1.0f;
   std::string env;
   double time_limit = 0.0;
+  bool spp_given = false;  ///< --spp was on the command line (else --time-limit renders until the limit)
+};
+
+/// Upper bound of --spp and of a --sample-range slice.
+constexpr int max_spp = 1 << 20;
+
+struct MergeArgs {
+  std::string out;
+  std::vector<std::string> parts;
+  bool half = false, quiet = false;
 };
 
 struct InfoArgs {
@@ -37,11 +48,13 @@ struct TraceArgs {
 CLI::App* add_render(CLI::App& app, RenderArgs& a);
 CLI::App* add_info(CLI::App& app, InfoArgs& a);
 CLI::App* add_trace(CLI::App& app, TraceArgs& a);
+CLI::App* add_merge(CLI::App& app, MergeArgs& a);
 
 /// Each returns the process exit code; bad input throws InputError (exit 2 in main).
 int run_render(const RenderArgs& a);
 int run_info(const InfoArgs& a);
 int run_trace(const TraceArgs& a);
+int run_merge(const MergeArgs& a);
 
 /// Parses "WxH" (both in 1..16384).
 void parse_resolution(const std::string& s, int& w, int& h);

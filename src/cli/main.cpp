@@ -1,4 +1,4 @@
-// raystream command line: render, info, trace.
+// raystream command line: render, info, trace, merge.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -12,9 +12,11 @@ int main(int argc, char** argv) {
   rs::cli::RenderArgs render_args;
   rs::cli::InfoArgs info_args;
   rs::cli::TraceArgs trace_args;
+  rs::cli::MergeArgs merge_args;
   CLI::App* render = rs::cli::add_render(app, render_args);
   CLI::App* info = rs::cli::add_info(app, info_args);
   CLI::App* trace = rs::cli::add_trace(app, trace_args);
+  CLI::App* merge = rs::cli::add_merge(app, merge_args);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -31,6 +33,7 @@ int main(int argc, char** argv) {
     if (render->parsed()) return rs::cli::run_render(render_args);
     if (info->parsed()) return rs::cli::run_info(info_args);
     if (trace->parsed()) return rs::cli::run_trace(trace_args);
+    if (merge->parsed()) return rs::cli::run_merge(merge_args);
   } catch (const rs::InputError& e) {
     std::fprintf(stderr, "raystream: error: %s\n", e.what());
     return 2;
