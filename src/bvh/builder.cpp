@@ -7,6 +7,7 @@
 #include "bvh/builder.h"
 #include <tbb/parallel_for.h>
 #include <tbb/task_group.h>
+#include <algorithm>
 #include <memory>
 #include <mutex>
 #include <string>

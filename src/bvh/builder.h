@@ -12,6 +12,8 @@ struct BuildConfig {
   /// A node with more primitives is always split. 1..32 (a leaf holds at most 8 TriBlock4).
   int max_leaf_size = 4;
   /// A node with this many primitives or fewer is always a leaf (clamped to max_leaf_size).
+  /// With traversal_cost >= intersection_cost a node that fits one block is a leaf anyway
+  /// (no split can lower its SAH cost), so values up to 4 change nothing but speed.
   int min_leaf_size = 1;
   /// SAH cost of traversing one inner node, relative to intersection_cost.
   float traversal_cost = 1.0f;
@@ -27,7 +29,7 @@ struct BuildConfig {
   /// With spatial_splits: a spatial split is tried only where the overlap of the best object
   /// split's children exceeds alpha times the root area (Stich et al.'s alpha).
   float spatial_alpha = 1e-5f;
-  /// With spatial_splits: at most this many references per valid triangle on average.
+  /// With spatial_splits: room for at most this many references per triangle (>= 1).
   float spatial_max_growth = 1.5f;
   /// Exact SAH by sorting (full sweep) instead of binning for nodes with at most
   /// sweep_threshold primitives.
@@ -41,7 +43,10 @@ struct BuildConfig {
 /// Builds a BVH8 over the valid triangles of mesh (valid[i] == 0 is skipped; TriBlock4::prim
 /// keeps the original triangle index). Uses the current TBB arena's threads; the result is
 /// identical for any thread count. Never throws for degenerate geometry (0 or 1 triangles,
-/// zero-area triangles, coincident centroids); throws InputError for a bad config.
+/// zero-area triangles, coincident centroids, non-finite vertices: skipped); throws
+/// InputError for a bad config. Thread-safe. Keeps up to 256 MiB of reference arrays and
+/// 256 MiB of node scratch for the next build (touching fresh memory costs more than
+/// building on some machines).
 [[nodiscard]] Bvh8 build_bvh8(const TriangleMesh& mesh, const BuildConfig& cfg = {});
 
 }  // namespace rs

@@ -28,7 +28,7 @@ inline void advise_huge_pages(void* p, size_t bytes) {
 /// Thread-safe.
 class ScratchCache {
  public:
-  static constexpr size_t cache_limit = size_t(512) << 20;
+  static constexpr size_t cache_limit = size_t(256) << 20;
   static ScratchCache& instance() {
     static ScratchCache cache;
     return cache;
