@@ -64,17 +64,17 @@ def traversal(build, scenes, rays, runs, repeats, threads, errors):
     return rows
 
 
-def bvh_build(build, scenes, repeats, thread_counts, errors):
+def bvh_build(build, scenes, runs, repeats, thread_counts, errors):
     """Rows per (scene, threads, run) from bench_bvh_build."""
     exe = _exe(build, "bench_bvh_build")
     if not exe:
         errors.append("bench_bvh_build not built: section 7 is empty")
         return []
     rows = []
-    for r in range(repeats):
-        log(f"BVH build: repeat {r + 1}/{repeats}")
+    for r in range(runs):
+        log(f"BVH build: run {r + 1}/{runs}")
         try:
-            out, err = run([exe, "--repeats", "1", "--threads", ",".join(map(str, thread_counts))] + scenes, timeout=1800)
+            out, err = run([exe, "--repeats", str(repeats), "--threads", ",".join(map(str, thread_counts))] + scenes, timeout=1800)
             for line in err.splitlines():
                 if line.startswith("skip") and r == 0:
                     errors.append(f"bench_bvh_build: {line}")

@@ -41,8 +41,8 @@ INTRO = {
         "first hits to the lights (occlusion queries, ratios to rtcOccluded1). Embree 3.13 (Debian), BVH8 + Möller, "
         "build quality MEDIUM, coherent / incoherent context flags."),
     7: ("`bench_bvh_build` (bench/bvh): our binned-SAH BVH8 build, and with spatial splits (SBVH), against Embree "
-        "`rtcCommitScene` at RTC_BUILD_QUALITY_MEDIUM / HIGH on the same triangles, per thread count; median (min–max) "
-        "over the runs, ratios inside each run (> 1: ours is faster). SAH cost of our BVH (without / with spatial "
+        "`rtcCommitScene` at RTC_BUILD_QUALITY_MEDIUM / HIGH on the same triangles, per thread count; the executable reports the median "
+        "of its repeats, shown as median (min–max) over the runs; ratios inside each run (> 1: ours is faster). SAH cost of our BVH (without / with spatial "
         "splits) and its memory (nodes + triangle blocks). Embree's memory is not reported by the benchmark."),
     8: ("Stream mode on the given thread counts (`--threads`); speed-up over the first count inside each repeat "
         "(thread counts alternate between repeats). Efficiency = speed-up ÷ thread ratio."),
@@ -70,7 +70,7 @@ def assemble(m, P, a, scenes, notes, errors, body, goal_md, goal_notes, timings,
            f"\nPreset: {'quick' if a.quick else 'full'} — renders {P['res']} at {P['spp']} spp × {P['repeats']} repeats; "
            f"materials sweep {P['mat_res']} at {P['mat_spp']} spp × {P['mat_repeats']}; stream sweep on "
            f"`{P['sweep_scene']}` {P['sweep_res']} at {P['sweep_spp']} spp × {P['sweep_repeats']}; traversal "
-           f"{P['trav_rays']} rays per set, {P['trav_runs']} run(s) of {P['trav_repeats']} interleaved repeats; BVH build × {P['bvh_repeats']} runs.\n",
+           f"{P['trav_rays']} rays per set, {P['trav_runs']} run(s) of {P['trav_repeats']} interleaved repeats; BVH build {P['bvh_runs']} run(s) × {P['bvh_repeats']} repeats.\n",
            f"\nScenes ({len(scenes)}): " + ", ".join(f"`{scene_name(s)}`" for s in scenes) + ".\n"]
     if notes:
         out.append("\nSkipped / notes:\n\n" + "".join(f"- {n}\n" for n in notes))

@@ -30,13 +30,13 @@ FULL = dict(builtins=["builtin:cornell", "builtin:default", "builtin:materials-1
             thread_scenes=["builtin:materials-100", "sponza-dabrovic"], thread_res="320x180",
             thread_spp=8, thread_repeats=3, trav_rays=131072, trav_runs=1, trav_repeats=5,
             trav_scenes=["builtin:materials-100", "cornell-box", "sponza-dabrovic", "stanford-bunny", "breakfast-room"],
-            bvh_repeats=3, shade_repeats=3, shade_min_time=0.1)
+            bvh_runs=1, bvh_repeats=3, shade_repeats=3, shade_min_time=0.1)
 QUICK = dict(builtins=["builtin:cornell"], shared=["cornell-box"], res="96x64", spp=2, repeats=2,
              mat_counts=[1, 256], mat_res="64x48", mat_spp=1, mat_repeats=1, sweep_scene="builtin:cornell",
              sweep_sizes=[256, 2048, 16384], sweep_res="64x48", sweep_spp=2, sweep_repeats=2,
              thread_scenes=["builtin:cornell"], thread_res="96x64", thread_spp=2, thread_repeats=2, trav_rays=16384,
-             trav_runs=2, trav_repeats=1, trav_scenes=["builtin:cornell"], bvh_repeats=1, shade_repeats=1,
-             shade_min_time=0.01)
+             trav_runs=2, trav_repeats=1, trav_scenes=["builtin:cornell"], bvh_runs=2, bvh_repeats=1,
+             shade_repeats=1, shade_min_time=0.01)
 
 
 def find_scenes(scenes_dir, only):
@@ -148,9 +148,10 @@ def main():
         body["6b"] = report_micro.shading(shade_rows, res_dir)
     if 7 in sections:
         bsc = scenes if not a.quick else [s for s in scenes if s.startswith("builtin:")]
-        rows = timed("7", lambda: micro_suite.bvh_build(a.build, bsc, P["bvh_repeats"], thread_counts, errors))
+        rows = timed("7", lambda: micro_suite.bvh_build(a.build, bsc, P["bvh_runs"], P["bvh_repeats"], thread_counts,
+                                                               errors))
         raw["bvh"] = rows
-        body[7] = report_micro.bvh(rows, res_dir, f"median of {P['bvh_repeats']} runs")
+        body[7] = report_micro.bvh(rows, res_dir, f"{P['bvh_runs']} run(s) × {P['bvh_repeats']} repeats")
     mach["load_end"] = machine.load_now()
     shutil.rmtree(tmp, ignore_errors=True)
     save_json(os.path.join(res_dir, "raw.json"), {"machine": mach, "preset": P, "data": raw, "errors": errors,
