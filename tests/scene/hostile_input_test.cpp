@@ -2,6 +2,7 @@
 // The tests write every hostile file themselves.
 #include <gtest/gtest.h>
 #include <cmath>
+#include <sys/stat.h>
 #include "scene/io/gltf_loader.h"
 #include "scene/io/obj_loader.h"
 #include "scene/load_scene.h"
@@ -37,6 +38,20 @@ TEST(HostileInput, MissingFileAndDirectory) {
   std::filesystem::create_directories(dir.path("folder.gltf"));
   expect_input_error([&] { load_gltf(dir.path("folder.gltf")); }, "folder.gltf", "directory");
   expect_input_error([&] { load_obj(dir.path("folder.gltf")); }, "folder.gltf", "directory");
+}
+
+TEST(HostileInput, FifosAreRefusedNotRead) {
+  TempDir dir;
+  for (const char* name : {"pipe.gltf", "pipe.glb", "pipe.obj", "pipe.mtl", "pipe.png"})
+    ASSERT_EQ(::mkfifo(dir.path(name).c_str(), 0600), 0) << name;
+  for (const char* name : {"pipe.gltf", "pipe.glb", "pipe.obj"})
+    expect_input_error([&] { load_scene(dir.path(name)); }, name, "regular file");
+  write_file(dir.path("fifo_mtl.obj"), "mtllib pipe.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  expect_input_error([&] { load_scene(dir.path("fifo_mtl.obj")); }, "fifo_mtl.obj", "pipe.mtl");
+  write_file(dir.path("t.mtl"), "newmtl t\nmap_Kd pipe.png\n");
+  write_file(dir.path("fifo_tex.obj"), "mtllib t.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl t\nf 1 2 3\n");
+  Scene s = load_scene(dir.path("fifo_tex.obj"));  // a texture problem only warns
+  EXPECT_EQ(s.materials[0].base_color_texture, -1);
 }
 
 TEST(HostileInput, UnknownExtension) {

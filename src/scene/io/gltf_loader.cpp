@@ -45,6 +45,8 @@ std::string one_line(std::string s) {
 std::vector<unsigned char> read_file(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) fail(path, "is a directory, not a glTF file");
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    fail(path, "not a regular file");  // a FIFO or device would block or never end
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open file");
   std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

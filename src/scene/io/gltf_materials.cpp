@@ -113,7 +113,11 @@ void convert_materials(const tinygltf::Model& model, const std::string& path, Sc
   std::unordered_map<int, int> texture_of_image;  // glTF image index -> Scene::textures index
   for (size_t i = 0; i < model.materials.size(); ++i) {
     Material m = convert(model.materials[i], i);
-    const int tex = model.materials[i].pbrMetallicRoughness.baseColorTexture.index;
+    const tinygltf::TextureInfo& info = model.materials[i].pbrMetallicRoughness.baseColorTexture;
+    const int tex = info.index;
+    if (tex >= 0 && info.texCoord != 0)
+      scene->warnings.push_back("material '" + m.name + "': base colour texture uses TEXCOORD_" +
+                                std::to_string(info.texCoord) + "; only TEXCOORD_0 is loaded");
     if (tex >= 0) {
       if (size_t(tex) >= model.textures.size())
         throw InputError(path + ": material " + std::to_string(i) + ": texture " + std::to_string(tex) +

@@ -2,6 +2,7 @@
 #include <array>
 #include <climits>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <vector>
@@ -57,6 +58,15 @@ bool decode_texture(const unsigned char* bytes, size_t size, Texture* out, std::
 }
 
 bool load_texture_file(const std::string& path, Texture* out, std::string* error) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    *error = "file not found";
+    return false;
+  }
+  if (!std::filesystem::is_regular_file(path, ec)) {  // a FIFO or device would block or never end
+    *error = "not a regular file";
+    return false;
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     *error = "cannot open image file";

@@ -29,10 +29,28 @@ std::string first_line(const std::string& s) {
   return line;
 }
 
+/// tinyobjloader reads an MTL to its end; refuse anything but regular files (or absent ones,
+/// which it reports as a warning).
+void check_mtllib(const std::string& path, const std::string& names) {
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  size_t s = 0;
+  while ((s = names.find_first_not_of(" \t\r", s)) != std::string::npos) {
+    size_t e = names.find_first_of(" \t\r", s);
+    if (e == std::string::npos) e = names.size();
+    const std::filesystem::path mtl = std::filesystem::path(dir) / names.substr(s, e - s);
+    std::error_code ec;
+    if (std::filesystem::exists(mtl, ec) && !std::filesystem::is_regular_file(mtl, ec))
+      fail(path, "mtllib " + names.substr(s, e - s) + " is not a regular file");
+    s = e;
+  }
+}
+
 /// Opens the file and refuses faces with absurd corner counts (one linear scan).
 void prescan(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) fail(path, "is a directory, not an OBJ file");
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    fail(path, "not a regular file");  // a FIFO or device would block or never end
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open file");
   std::string line;
@@ -40,6 +58,7 @@ void prescan(const std::string& path) {
   while (std::getline(in, line)) {
     ++line_no;
     size_t i = line.find_first_not_of(" \t");
+    if (i != std::string::npos && line.compare(i, 7, "mtllib ") == 0) check_mtllib(path, line.substr(i + 7));
     if (i == std::string::npos || line[i] != 'f' || i + 1 >= line.size() || (line[i + 1] != ' ' && line[i + 1] != '\t'))
       continue;
     size_t corners = 0;
