@@ -108,8 +108,8 @@ def bvh(rows, res_dir, cfg):
         g = {f: summary([r[f] for r in sel]) for f in ("ours_ms", "ours_mtris", "medium_ms", "x_medium", "sbvh_ms",
                                                        "high_ms", "x_high", "sah", "sah_sbvh", "mib")}
         tris = sel[0]["tris"]
-        table.append([sc, tris, th, fmt_range(*g["ours_ms"], 1), fmt(g["ours_mtris"][0]), fmt_range(*g["medium_ms"], 1),
-                      fmt_range(*g["x_medium"]), fmt(g["sbvh_ms"][0], 1), fmt(g["high_ms"][0], 1),
+        table.append([sc, tris, th, fmt_range(*g["ours_ms"]), fmt(g["ours_mtris"][0]), fmt_range(*g["medium_ms"]),
+                      fmt_range(*g["x_medium"]), fmt(g["sbvh_ms"][0]), fmt(g["high_ms"][0]),
                       fmt_range(*g["x_high"]), fmt(g["sah"][0]), fmt(g["sah_sbvh"][0]), fmt(g["mib"][0], 1)])
         csv_rows.append([sc, tris, th] + [v for f in g for v in g[f]])
         if th == tmax and tris:
