@@ -49,6 +49,30 @@ TEST(GltfLoader, LoadsNonIndexedPrimitive) {
   expect_vec(s.mesh.vertex(1, 2), {0, 1, 1});
 }
 
+TEST(GltfLoader, ReadsInterleavedAttributesAndNormalizedTexcoords) {
+  TempDir dir;
+  GltfBuilder b;
+  // One view, stride 24: position then normal per vertex.
+  std::vector<float> inter = {0, 0, 0, 0, 0, 1, 2, 0, 0, 0, 0, 1, 0, 2, 0, 0, 0, 1};
+  int view = b.add_view(inter.data(), inter.size() * 4);
+  b.doc["bufferViews"][view]["byteStride"] = 24;
+  int pos = b.add_accessor(view, 5126, 3, "VEC3");
+  int nrm = b.add_accessor(view, 5126, 3, "VEC3");
+  b.doc["accessors"][nrm]["byteOffset"] = 12;
+  const uint16_t uv16[] = {0, 65535, 65535, 0, 32768, 32768};
+  int uv = b.add_accessor(b.add_view(uv16, sizeof uv16), 5123, 3, "VEC2");
+  b.doc["accessors"][uv]["normalized"] = true;
+  b.add_node({{"mesh", b.add_mesh(pos, -1, -1, -1, nrm, uv)}});
+  Scene s = load_gltf(b.write_gltf(dir, "interleaved.gltf"));
+  ASSERT_EQ(s.mesh.triangle_count(), 1u);
+  expect_vec(s.mesh.vertex(0, 1), {2, 0, 0});
+  expect_vec(s.mesh.vertex(0, 2), {0, 2, 0});
+  expect_vec(s.mesh.normals[s.mesh.indices[1]], {0, 0, 1});
+  EXPECT_FLOAT_EQ(s.mesh.uvs[s.mesh.indices[0]].y, 1.0f);
+  EXPECT_FLOAT_EQ(s.mesh.uvs[s.mesh.indices[1]].x, 1.0f);
+  EXPECT_NEAR(s.mesh.uvs[s.mesh.indices[2]].x, 0.5f, 1e-4);
+}
+
 TEST(GltfLoader, TriangleStripAndFanFollowTheSpecOrder) {
   TempDir dir;
   // Five vertices on the x axis with distinct x so corners identify themselves.

@@ -314,8 +314,11 @@ TEST(HostileInput, ObjNonFiniteVerticesAreDropped) {
   TempDir dir;
   write_file(dir.path("inf.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1e999 0 0\nf 1 2 3\nf 1 4 3\n");
   Scene s = load_scene(dir.path("inf.obj"));
-  ASSERT_EQ(s.mesh.triangle_count(), 2u);
-  EXPECT_EQ(s.mesh.valid[0], 1);
+  ASSERT_EQ(s.mesh.triangle_count(), 2u);  // the dropped triangle keeps its number
+  EXPECT_EQ(s.mesh.valid, (std::vector<uint8_t>{1, 0}));
+  bool warned = false;
+  for (const auto& w : s.warnings) warned |= w.find("1 triangles with NaN/Inf") != std::string::npos;
+  EXPECT_TRUE(warned);
 }
 
 }  // namespace
