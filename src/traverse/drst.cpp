@@ -58,8 +58,8 @@ RS_INLINE uint32_t visit_index(uint32_t rank, uint32_t slot) { return rank * 8 +
 RS_INLINE uint32_t visit_slot(uint32_t v) { return ((v >> 3) & 1) ? 7 - (v & 7) : (v & 7); }
 
 /// Splits the live rays sc.live[0..k) at node n into child buckets above items[top] and
-/// pushes them, first visit on top.
-template <int W, bool Stats>
+/// pushes them, first visit on top. Any hit keeps no order: one bucket per child.
+template <int W, bool Any, bool Stats>
 RS_INLINE void drst_split(const Bvh8& bvh, const Bvh8Node& n, DrstScratch& sc, uint32_t k, uint32_t top, TraversalStats& st) {
   uint32_t hist[64] = {};
   uint32_t m = 0;  // rays with at least one hit child
@@ -76,11 +76,15 @@ RS_INLINE void drst_split(const Bvh8& bvh, const Bvh8Node& n, DrstScratch& sc, u
     const uint32_t c = uint32_t(std::popcount(bits));
     uint32_t ord = 0;
     float* d = dist + m * 8;
-    if (c == 1) {
-      const uint32_t s = uint32_t(std::countr_zero(bits));
-      ord = s;
-      d[0] = tn[s];
-      ++hist[visit_index(0, s)];
+    if (Any || c == 1) {
+      // one hit, or any hit (DRST's unordered occlusion variant): rank 0 for every child
+      uint32_t r = 0;
+      for (uint32_t b = bits; b; b &= b - 1, ++r) {
+        const uint32_t s = uint32_t(std::countr_zero(b));
+        ord |= s << (4 * r);
+        d[r] = tn[s];
+        ++hist[visit_index(0, s)];
+      }
     } else {
       uint32_t key[8];
       uint32_t j = 0;
@@ -134,7 +138,10 @@ RS_INLINE void drst_split(const Bvh8& bvh, const Bvh8Node& n, DrstScratch& sc, u
   for (uint32_t i = 0; i < m; ++i) {
     const uint32_t ord = order[i], ray = live[i];
     const float* d = dist + i * 8;
-    for (uint32_t r = 0; r < count[i]; ++r) items[cursor[visit_index(r, (ord >> (4 * r)) & 15u)]++] = {ray, d[r]};
+    for (uint32_t r = 0; r < count[i]; ++r) {
+      const uint32_t s = (ord >> (4 * r)) & 15u;
+      items[cursor[visit_index(Any ? 0 : r, s)]++] = {ray, d[r]};
+    }
   }
   for (uint32_t g = ng; g-- > 0;) sc.stack.push_back(groups[g]);
   for (uint32_t g = 0; g < ng && g < drst_prefetch; ++g) prefetch_ref(bvh, groups[g].ref);
@@ -176,7 +183,7 @@ void drst_chunk(const Bvh8& bvh, DrstScratch& sc, uint32_t n, TraversalStats& st
       if constexpr (Stats) st.node_groups += st.node_visits - visits;
       continue;
     }
-    drst_split<W, Stats>(bvh, bvh.nodes[node_index(e.ref)], sc, k, e.begin + e.count, st);
+    drst_split<W, Any, Stats>(bvh, bvh.nodes[node_index(e.ref)], sc, k, e.begin + e.count, st);
   }
 }
 
