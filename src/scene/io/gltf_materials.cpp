@@ -110,7 +110,12 @@ bool stash_image_bytes(tinygltf::Image* image, const int index, std::string* err
 }
 
 void convert_materials(const tinygltf::Model& model, const std::string& path, Scene* scene) {
-  std::unordered_map<int, int> texture_of_image;  // glTF image index -> Scene::textures index
+  // Pass 1: materials, validating their texture references; images to decode are collected
+  // in first-use order so that Scene::textures is deterministic.
+  std::unordered_map<int, size_t> job_of_image;  // glTF image index -> jobs index
+  std::vector<TextureJob> jobs;
+  std::vector<int> image_of_job;
+  std::vector<int> job_of_material(model.materials.size(), -1);
   for (size_t i = 0; i < model.materials.size(); ++i) {
     Material m = convert(model.materials[i], i);
     const tinygltf::TextureInfo& info = model.materials[i].pbrMetallicRoughness.baseColorTexture;
@@ -126,31 +131,55 @@ void convert_materials(const tinygltf::Model& model, const std::string& path, Sc
       if (src >= 0 && size_t(src) >= model.images.size())
         throw InputError(path + ": texture " + std::to_string(tex) + ": image " + std::to_string(src) +
                          " out of range (" + std::to_string(model.images.size()) + " images)");
-      auto it = src >= 0 ? texture_of_image.find(src) : texture_of_image.end();
-      if (it != texture_of_image.end()) {
-        m.base_color_texture = it->second;
-      } else if (src < 0) {
+      if (src < 0) {
         scene->warnings.push_back("material '" + m.name + "': texture " + std::to_string(tex) +
                                   " has no image; using the base colour factor");
       } else {
-        const tinygltf::Image& img = model.images[size_t(src)];
-        const std::string name = img.uri.empty() ? (img.name.empty() ? "image" + std::to_string(src) : img.name)
-                                                 : img.uri;
-        Texture t;
-        t.name = name;
-        std::string why = "image file missing or unreadable";
-        if (!img.image.empty() && decode_texture(img.image.data(), img.image.size(), &t, &why)) {
-          m.base_color_texture = int(scene->textures.size());
-          scene->textures.push_back(std::move(t));
-        } else {
-          scene->warnings.push_back("material '" + m.name + "': texture '" + name + "': " + why +
-                                    "; using the base colour factor");
+        auto [it, inserted] = job_of_image.try_emplace(src, jobs.size());
+        if (inserted) {
+          const tinygltf::Image& img = model.images[size_t(src)];
+          TextureJob job;
+          job.bytes = img.image.data();
+          job.size = img.image.size();
+          if (img.image.empty()) {
+            job.bytes = nullptr;  // nothing to decode: tinygltf could not read the file
+            job.error = "image file missing or unreadable";
+          }
+          jobs.push_back(std::move(job));
+          image_of_job.push_back(src);
         }
-        texture_of_image[src] = m.base_color_texture;  // -1 remembered too: warn once per image
+        job_of_material[i] = int(it->second);
       }
     }
     scene->materials.push_back(std::move(m));
   }
+
+  // Pass 2: decode (in parallel), then hand out texture indices in job order.
+  std::vector<TextureJob> todo;
+  std::vector<size_t> todo_job;
+  for (size_t j = 0; j < jobs.size(); ++j)
+    if (jobs[j].bytes) {
+      todo.push_back(std::move(jobs[j]));
+      todo_job.push_back(j);
+    }
+  decode_textures(&todo);
+  for (size_t k = 0; k < todo.size(); ++k) jobs[todo_job[k]] = std::move(todo[k]);
+  std::vector<int> texture_of_job(jobs.size(), -1);
+  for (size_t j = 0; j < jobs.size(); ++j) {
+    const tinygltf::Image& img = model.images[size_t(image_of_job[j])];
+    const std::string name = !img.uri.empty() ? img.uri
+                             : !img.name.empty() ? img.name
+                                                 : "image" + std::to_string(image_of_job[j]);
+    if (jobs[j].ok) {
+      texture_of_job[j] = int(scene->textures.size());
+      jobs[j].result.name = name;
+      scene->textures.push_back(std::move(jobs[j].result));
+    } else {
+      scene->warnings.push_back("texture '" + name + "': " + jobs[j].error + "; using the base colour factor");
+    }
+  }
+  for (size_t i = 0; i < job_of_material.size(); ++i)
+    if (job_of_material[i] >= 0) scene->materials[i].base_color_texture = texture_of_job[size_t(job_of_material[i])];
 }
 
 }  // namespace rs::gltf

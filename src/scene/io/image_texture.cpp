@@ -1,10 +1,13 @@
 #include "scene/io/image_texture.h"
+#include <algorithm>
 #include <array>
+#include <atomic>
 #include <climits>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <thread>
 #include <vector>
 #include <stb_image.h>
 
@@ -78,6 +81,30 @@ bool load_texture_file(const std::string& path, Texture* out, std::string* error
     return false;
   }
   return decode_texture(bytes.data(), bytes.size(), out, error);
+}
+
+void decode_textures(std::vector<TextureJob>* jobs) {
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t i; (i = next.fetch_add(1)) < jobs->size();) {
+      TextureJob& j = (*jobs)[i];
+      try {
+        j.ok = j.bytes ? decode_texture(j.bytes, j.size, &j.result, &j.error)
+                       : load_texture_file(j.file, &j.result, &j.error);
+      } catch (const std::exception&) {  // bad_alloc on a huge (but allowed) image
+        j.ok = false;
+        j.error = "out of memory decoding the image";
+      }
+    }
+  };
+  const size_t threads = std::min<size_t>(jobs->size(), std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  try {
+    for (size_t t = 1; t < threads; ++t) pool.emplace_back(work);
+  } catch (const std::system_error&) {  // no threads available: the caller's thread does it all
+  }
+  work();
+  for (std::thread& t : pool) t.join();
 }
 
 }  // namespace rs

@@ -2,6 +2,7 @@
 #pragma once
 #include <cstddef>
 #include <string>
+#include <vector>
 #include "scene/texture.h"
 
 namespace rs {
@@ -17,6 +18,20 @@ bool decode_texture(const unsigned char* bytes, size_t size, Texture* out, std::
 
 /// Reads and decodes an image file; false and *error (no file name) on failure.
 bool load_texture_file(const std::string& path, Texture* out, std::string* error);
+
+/// One image to decode: encoded bytes in memory (bytes != nullptr) or else the file `file`.
+struct TextureJob {
+  const unsigned char* bytes = nullptr;
+  size_t size = 0;
+  std::string file;
+  Texture result;     ///< decoded texture when ok (result.name is left to the caller)
+  std::string error;  ///< why it failed otherwise
+  bool ok = false;
+};
+
+/// Runs every job, several at once on separate threads (decoding large JPEGs dominates the
+/// load time of textured scenes). Never throws; failures land in each job's error.
+void decode_textures(std::vector<TextureJob>* jobs);
 
 /// sRGB transfer function decode of one 8-bit channel value.
 float srgb8_to_linear(unsigned char v);

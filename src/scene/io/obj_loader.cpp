@@ -160,33 +160,39 @@ Scene load_obj(const std::string& path) {
     if (!w.empty() && w != ".") scene.warnings.push_back(w);
   }
 
-  // Materials and their map_Kd textures (paths relative to the OBJ's folder).
-  std::unordered_map<std::string, int> texture_of_file;
+  // Materials and their map_Kd textures (paths relative to the OBJ's folder), decoded in
+  // parallel; textures are numbered in first-use order.
+  std::unordered_map<std::string, size_t> job_of_file;
+  std::vector<TextureJob> jobs;
+  std::vector<std::string> job_names;
+  std::vector<int> job_of_material;
   for (const tinyobj::material_t& t : reader.GetMaterials()) {
-    Material m = convert(t);
-    if (!t.diffuse_texname.empty()) {
-      std::string name = t.diffuse_texname;
-      std::replace(name.begin(), name.end(), '\\', '/');
-      const std::string file = (std::filesystem::path(dir) / name).string();
-      auto it = texture_of_file.find(file);
-      if (it == texture_of_file.end()) {
-        Texture tex;
-        tex.name = name;
-        std::string why;
-        int index = -1;
-        if (load_texture_file(file, &tex, &why)) {
-          index = int(scene.textures.size());
-          scene.textures.push_back(std::move(tex));
-        } else {
-          scene.warnings.push_back("material '" + m.name + "': texture '" + name + "': " + why +
-                                   "; using Kd");
-        }
-        it = texture_of_file.emplace(file, index).first;
-      }
-      m.base_color_texture = it->second;
+    scene.materials.push_back(convert(t));
+    job_of_material.push_back(-1);
+    if (t.diffuse_texname.empty()) continue;
+    std::string name = t.diffuse_texname;
+    std::replace(name.begin(), name.end(), '\\', '/');
+    std::string file = (std::filesystem::path(dir) / name).string();
+    auto [it, inserted] = job_of_file.try_emplace(file, jobs.size());
+    if (inserted) {
+      jobs.emplace_back().file = std::move(file);
+      job_names.push_back(name);
     }
-    scene.materials.push_back(std::move(m));
+    job_of_material.back() = int(it->second);
   }
+  decode_textures(&jobs);
+  std::vector<int> texture_of_job(jobs.size(), -1);
+  for (size_t j = 0; j < jobs.size(); ++j) {
+    if (jobs[j].ok) {
+      texture_of_job[j] = int(scene.textures.size());
+      jobs[j].result.name = job_names[j];
+      scene.textures.push_back(std::move(jobs[j].result));
+    } else {
+      scene.warnings.push_back("texture '" + job_names[j] + "': " + jobs[j].error + "; using Kd");
+    }
+  }
+  for (size_t i = 0; i < job_of_material.size(); ++i)
+    if (job_of_material[i] >= 0) scene.materials[i].base_color_texture = texture_of_job[size_t(job_of_material[i])];
   int default_material = -1;
 
   const tinyobj::attrib_t& a = reader.GetAttrib();
