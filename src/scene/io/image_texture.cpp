@@ -24,6 +24,11 @@ std::array<float, 256> make_srgb_table() {
   return t;
 }
 
+std::string stb_reason() {
+  const char* r = stbi_failure_reason();
+  return std::string("cannot decode image (") + (r ? r : "unknown format") + ")";
+}
+
 }  // namespace
 
 float srgb8_to_linear(unsigned char v) {
@@ -39,7 +44,7 @@ bool decode_texture(const unsigned char* bytes, size_t size, Texture* out, std::
   // Read the header first so a hostile size never reaches the allocation.
   int w = 0, h = 0, comp = 0;
   if (!stbi_info_from_memory(bytes, int(size), &w, &h, &comp)) {
-    *error = std::string("cannot decode image (") + stbi_failure_reason() + ")";
+    *error = stb_reason();
     return false;
   }
   if (w <= 0 || h <= 0 || size_t(w) * size_t(h) > max_texture_pixels) {
@@ -48,7 +53,7 @@ bool decode_texture(const unsigned char* bytes, size_t size, Texture* out, std::
   }
   unsigned char* pixels = stbi_load_from_memory(bytes, int(size), &w, &h, &comp, 3);
   if (!pixels) {
-    *error = std::string("cannot decode image (") + stbi_failure_reason() + ")";
+    *error = stb_reason();
     return false;
   }
   const size_t n = size_t(w) * size_t(h) * 3;
