@@ -15,9 +15,10 @@ namespace rs::fuzz {
 /// Separates the main file from the side file in an input (and in the seed corpus).
 inline constexpr std::string_view side_separator = "\n@@SIDE@@\n";
 
-/// The harness's temporary folder, created once per process and removed at exit.
+/// The harness's temporary folder, created once per process and removed at exit. Never
+/// destroyed, so the atexit cleanup can still use it.
 inline const std::string& work_dir() {
-  static const std::string dir = [] {
+  static const std::string* dir = new std::string([] {
     const char* base = std::getenv("TMPDIR");
     std::string templ = std::string(base && *base ? base : "/tmp") + "/rs-fuzz-XXXXXX";
     if (!::mkdtemp(templ.data())) {
@@ -25,8 +26,8 @@ inline const std::string& work_dir() {
       std::abort();
     }
     return templ;
-  }();
-  return dir;
+  }());
+  return *dir;
 }
 
 inline void write_bytes(const std::string& path, const uint8_t* data, size_t size) {

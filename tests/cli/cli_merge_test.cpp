@@ -101,19 +101,28 @@ TEST(CliMerge, RefusesPartsThatDoNotBelongTogether) {
   TempDir dir;
   const std::string base = render_part(dir, "base.exr", {"--sample-range", "0,2"});
   const std::string seed = render_part(dir, "seed.exr", {"--sample-range", "2,4", "--seed", "7"});
-  const std::string depth = render_part(dir, "depth.exr", {"--sample-range", "2,4", "--max-depth", "5"});
   const std::string over = render_part(dir, "over.exr", {"--sample-range", "1,3"});
   const std::string crop_over = render_part(dir, "crop.exr", {"--sample-range", "1,2", "--region", "30,20,40,28"});
   const std::string crop_ok = render_part(dir, "crop_ok.exr", {"--sample-range", "2,3", "--region", "30,20,40,28"});
   std::vector<std::string> args = {"render", "builtin:cornell", "--res", "40x30", "--max-depth", "4", "-q",
                                    "--sample-range", "2,4", "-o", dir.path("res.exr")};
   ASSERT_EQ(run_cli(args).code, 0);
-  args = {"render", "builtin:default", "--res", "40x28", "--max-depth", "4", "-q", "--sample-range", "2,4", "-o",
-          dir.path("scene.exr")};
+  args = {"render", "builtin:cornell", "--res", "40x28", "--max-depth", "5", "-q", "--sample-range", "2,4", "-o",
+          dir.path("depth.exr")};
   ASSERT_EQ(run_cli(args).code, 0);
+  // An OBJ scene: the hash covers the file's bytes, not its name.
+  const std::string quad = "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3 4\n";
+  write_file(dir.path("quad.obj"), quad);
+  write_file(dir.path("same.obj"), quad);
+  write_file(dir.path("moved.obj"), "v -1 -1 0\nv 1 -1 0\nv 1 1 0.5\nv -1 1 0\nf 1 2 3 4\n");
+  for (const char* name : {"quad", "same", "moved"}) {
+    args = {"render", dir.path(std::string(name) + ".obj"), "--res", "40x28", "-q", "--sample-range",
+            std::string(name) == "quad" ? "0,2" : "2,4", "-o", dir.path(std::string(name) + ".exr")};
+    ASSERT_EQ(run_cli(args).code, 0) << name;
+  }
   write_exr(dir.path("foreign.exr"), Film(40, 28));
 
-  const std::string out = dir.path("out.exr");
+  std::string out = dir.path("out.exr");
   auto refused = [&](const std::vector<std::string>& parts, const std::vector<std::string>& fragments) {
     std::vector<std::string> a = {"merge", out};
     a.insert(a.end(), parts.begin(), parts.end());
@@ -121,8 +130,10 @@ TEST(CliMerge, RefusesPartsThatDoNotBelongTogether) {
     EXPECT_FALSE(std::filesystem::exists(out));
   };
   refused({base, seed}, {"seed.exr", "scene hash"});
-  refused({base, depth}, {"depth.exr", "scene hash"});
-  refused({base, dir.path("scene.exr")}, {"scene.exr", "scene hash"});
+  refused({base, dir.path("depth.exr")}, {"depth.exr", "scene hash"});
+  refused({base, dir.path("quad.exr")}, {"quad.exr", "scene hash"});
+  refused({dir.path("quad.exr"), dir.path("moved.exr")}, {"moved.exr", "scene hash"});
+  EXPECT_EQ(merge(dir.path("quads.exr"), {dir.path("quad.exr"), dir.path("same.exr")}).code, 0);
   refused({base, dir.path("res.exr")}, {"res.exr", "resolution", "40x30"});
   refused({base, over}, {"over.exr", "overlaps", "[1, 2)"});
   refused({base, crop_over}, {"crop.exr", "overlaps"});
@@ -136,7 +147,9 @@ TEST(CliMerge, RefusesPartsThatDoNotBelongTogether) {
   ExrMetadata meta;
   read_exr(out, &meta);
   EXPECT_EQ(meta.numbers["nonuniform"], 1);
-  refused({out, over}, {"different sample sets"});
+  const std::string merged = out;
+  out = dir.path("out2.exr");
+  refused({merged, over}, {"different sample sets"});
 }
 
 }  // namespace
