@@ -58,7 +58,7 @@ RS_INLINE uint32_t visit_index(uint32_t rank, uint32_t slot) { return rank * 8 +
 RS_INLINE uint32_t visit_slot(uint32_t v) { return ((v >> 3) & 1) ? 7 - (v & 7) : (v & 7); }
 
 /// Splits the live rays sc.live[0..k) at node n into child buckets above items[top] and
-/// pushes them, first visit on top. Any hit keeps no order: one bucket per child.
+/// pushes them, first visit on top. Any hit keeps no per-ray order: one bucket per child.
 template <int W, bool Any, bool Stats>
 RS_INLINE void drst_split(const Bvh8& bvh, const Bvh8Node& n, DrstScratch& sc, uint32_t k, uint32_t top, TraversalStats& st) {
   uint32_t hist[64] = {};
@@ -68,6 +68,18 @@ RS_INLINE void drst_split(const Bvh8& bvh, const Bvh8Node& n, DrstScratch& sc, u
   uint32_t* order = sc.order.data();
   float* dist = sc.dist.data();
   uint8_t* count = sc.count.data();
+  // Any hit visits the children in the node's order look-up for the octant of the range's
+  // first ray (ORST's preferred order): pos[slot] is the bucket, slot_at[bucket] the child.
+  uint32_t pos[8], slot_at[64];
+  if constexpr (Any) {
+    const uint32_t ord = n.order[rays[live[0]].octant];
+    for (uint32_t j = 0; j < 8; ++j) {
+      slot_at[j] = (ord >> (4 * j)) & 7u;
+      pos[slot_at[j]] = j;
+    }
+  } else {
+    for (uint32_t v = 0; v < 64; ++v) slot_at[v] = visit_slot(v);
+  }
 
   // test and order: sort keys are the entry distance's bits (t >= 0) with the slot in the
   // low 3 bits, so ties and near-ties (3 mantissa bits) fall back to slot order.
@@ -83,7 +95,7 @@ RS_INLINE void drst_split(const Bvh8& bvh, const Bvh8Node& n, DrstScratch& sc, u
         const uint32_t s = uint32_t(std::countr_zero(b));
         ord |= s << (4 * r);
         d[r] = tn[s];
-        ++hist[visit_index(0, s)];
+        ++hist[Any ? pos[s] : visit_index(0, s)];
       }
     } else {
       uint32_t key[8];
@@ -124,7 +136,7 @@ RS_INLINE void drst_split(const Bvh8& bvh, const Bvh8Node& n, DrstScratch& sc, u
     if (hist[v] == 0) continue;
     end -= hist[v];
     cursor[v] = end;
-    const NodeRef child = n.child[visit_slot(v)];
+    const NodeRef child = n.child[slot_at[v]];
     if (ng > 0 && groups[ng - 1].ref == child) {
       groups[ng - 1].begin = end;  // same child as the previous bucket: one range
       groups[ng - 1].count += hist[v];
@@ -140,7 +152,7 @@ RS_INLINE void drst_split(const Bvh8& bvh, const Bvh8Node& n, DrstScratch& sc, u
     const float* d = dist + i * 8;
     for (uint32_t r = 0; r < count[i]; ++r) {
       const uint32_t s = (ord >> (4 * r)) & 15u;
-      items[cursor[visit_index(Any ? 0 : r, s)]++] = {ray, d[r]};
+      items[cursor[Any ? pos[s] : visit_index(r, s)]++] = {ray, d[r]};
     }
   }
   for (uint32_t g = ng; g-- > 0;) sc.stack.push_back(groups[g]);
