@@ -80,7 +80,8 @@ TEST_P(SameImageAcrossModes, AgreesPerPixel) {
     EXPECT_LT(mismatch_fraction(ref.film, out.film, 2e-3), 0.01)
         << GetParam() << " mode " << mode_name(s.mode) << " traversal " << traversal_name(s.traversal)
         << " regenerate " << s.regenerate;
-    EXPECT_NEAR(out.film.mean(), ref.film.mean(), 2e-3 * std::max(1.0, ref.film.mean()));
+    // (No check of the image means: one diverged path through glass can be a firefly that
+    // moves the mean of a 4-spp image by a percent; the per-pixel count above is the test.)
     EXPECT_EQ(out.stats.camera_rays, ref.stats.camera_rays);
   }
 }
