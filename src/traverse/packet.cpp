@@ -61,9 +61,9 @@ template <int W> RS_INLINE PacketRays<W> make_packet(vfloat<W> ox, vfloat<W> oy,
   p.kx0 = kx2 == I(0); p.kx1 = kx2 == I(1);
   p.ky0 = ky2 == I(0); p.ky1 = ky2 == I(1);
   p.kz0 = kz == I(0); p.kz1 = kz == I(1);
-  p.sx = sel3<W>(p.kx0, p.kx1, dx, dy, dz) / dkz;
-  p.sy = sel3<W>(p.ky0, p.ky1, dx, dy, dz) / dkz;
-  p.sz = F(1.0f) / dkz;
+  p.sz = F(1.0f) / dkz;  // as woop_setup, so packet and single-ray tests agree bit for bit
+  p.sx = sel3<W>(p.kx0, p.kx1, dx, dy, dz) * p.sz;
+  p.sy = sel3<W>(p.ky0, p.ky1, dx, dy, dz) * p.sz;
   return p;
 }
 

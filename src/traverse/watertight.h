@@ -22,9 +22,10 @@ RS_INLINE WoopSetup woop_setup(Vec3 d) {
   s.kx = s.kz == 2 ? 0 : s.kz + 1;
   s.ky = s.kx == 2 ? 0 : s.kx + 1;
   if (d[s.kz] < 0.0f) std::swap(s.kx, s.ky);
-  s.sx = d[s.kx] / d[s.kz];
-  s.sy = d[s.ky] / d[s.kz];
+  // one division: the shear only has to be the same for every triangle the ray meets
   s.sz = 1.0f / d[s.kz];
+  s.sx = d[s.kx] * s.sz;
+  s.sy = d[s.ky] * s.sz;
   return s;
 }
 

@@ -41,6 +41,16 @@ inline void trace_occluded(const KernelVariant& kv, const Bvh8& bvh, const RayBa
   });
 }
 
+/// Closest hit of one ray with the same kernel variant (for the occlusion tie analysis).
+inline Hit closest_with(const KernelVariant& kv, const Bvh8& bvh, const Ray& r) {
+  RayBatch rb;
+  rb.rays = {r};
+  rb.finish();
+  HitBatch hb(1);
+  intersect_stream(kv.kernel, kv.isa, bvh, rb.soa(), nullptr, 1, hb.soa());
+  return hb.at(0);
+}
+
 struct NamedRays {
   std::string name;
   std::vector<Ray> rays;
@@ -89,7 +99,7 @@ inline void run_oracle_suite(const std::string& label, const TriangleMesh& mesh,
       std::vector<uint8_t> occ;
       trace_occluded(kv, bvh, rb, occ);
       const SetReport ro = compare_occluded(rb.rays, occ, ref_occ, mesh, emb,
-                                            [&](const Ray& r) { return intersect1(kv.isa, bvh, r); });
+                                            [&](const Ray& r) { return closest_with(kv, bvh, r); });
       std::printf("[oracle] %-16s %-12s %-15s %7zu rays hits %7zu same-t %5zu ties %4zu mism %zu | occl %7zu ties %4zu mism %zu\n",
                   label.c_str(), set.name.c_str(), kv.name.c_str(), rh.rays, rh.hits, rh.prim_ties, rh.ties,
                   rh.mismatches, ro.hits, ro.ties, ro.mismatches);
