@@ -81,7 +81,7 @@ def assemble(m, P, a, scenes, notes, errors, body, goal_md, goal_notes, timings,
         out.append("Claims 1–3 are judged on the scenes with more than five materials (`builtin:materials-100` and the "
                    "multi-material shared scenes), as in the paper, which reports them for complex scenes.\n\n")
         out.append(goal_md)
-        out += [f"\n- {n}" for n in goal_notes]
+        out += [f"\n- {n}" for n in goal_notes] + ["\n"]
         discussion = os.path.join(a.out, "results", "discussion.md")
         if os.path.isfile(discussion):
             with open(discussion) as f:

@@ -1,0 +1,28 @@
+set terminal pngcairo size 900,480 font "sans,10"
+set output "5_stream_sweep_utilization.png"
+set title "sponza-dabrovic: shading utilization vs stream size" noenhanced
+set ylabel "utilization (%)" noenhanced
+set key outside right top noenhanced
+set grid ytics
+set linetype 1 lc rgb "#1f77b4" lw 1.5 pt 1
+set linetype 2 lc rgb "#ff7f0e" lw 1.5 pt 2
+set linetype 3 lc rgb "#2ca02c" lw 1.5 pt 3
+set linetype 4 lc rgb "#d62728" lw 1.5 pt 4
+set linetype 5 lc rgb "#9467bd" lw 1.5 pt 5
+set linetype 6 lc rgb "#8c564b" lw 1.5 pt 6
+set linetype 7 lc rgb "#e377c2" lw 1.5 pt 7
+set linetype 8 lc rgb "#7f7f7f" lw 1.5 pt 1
+set linetype 9 lc rgb "#bcbd22" lw 1.5 pt 2
+set linetype 10 lc rgb "#17becf" lw 1.5 pt 3
+set linetype 11 lc rgb "#393b79" lw 1.5 pt 4
+set linetype 12 lc rgb "#e7ba52" lw 1.5 pt 5
+set linetype 13 lc rgb "#843c39" lw 1.5 pt 6
+set linetype 14 lc rgb "#5254a3" lw 1.5 pt 7
+set linetype cycle 14
+set xlabel "rays per local stream"
+set datafile missing "NaN"
+set offsets graph 0.04, graph 0.04, 0, 0
+set yrange [0:*]
+set logscale x 2
+set xtics ("256" 256, "1024" 1024, "2048" 2048, "4096" 4096, "8192" 8192, "16384" 16384)
+plot "5_stream_sweep_utilization.dat" index 0 using 1:2:3:4 with yerrorlines lw 2 title "single", "5_stream_sweep_utilization.dat" index 1 using 1:2:3:4 with yerrorlines lw 2 title "drst", "5_stream_sweep_utilization.dat" index 2 using 1:2:3:4 with yerrorlines lw 2 title "orst", "5_stream_sweep_utilization.dat" index 3 using 1:2:3:4 with yerrorlines lw 2 title "single +regen"
