@@ -223,7 +223,8 @@ void obj_seeds(const std::filesystem::path& dir) {
        "newmtl glass\nKd 1 1 1\nNi 1.5\nd 0.2\nTr 0.8\nillum 7\n");
   save(dir / "misc.obj",
        "v 0 0 0 1\nv 1 0 0\nv 0 1 0\nv 1 1 1 0.5 0.5 0.5\nl 1 2\np 3\n"
-       "f 1 2 \\\n 3\nf 1 2 4\nf 4 4 4\nv nan 0 0\nf 5 1 2\n");
+       "f 1 2 3\nf 1 2 4\nf 4 4 4\nv nan 0 0\nf 5 1 2\n");
+  save(dir / "continued.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 \\\n 3\n");
   save(dir / "nomtl.obj", "mtllib missing.mtl\nusemtl x\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
 }
 
