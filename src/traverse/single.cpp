@@ -1,5 +1,6 @@
 // Per-ISA TU: single-ray kernels (intersect1, occluded1) and their stream entry points.
 #include "traverse/kernel_table.h"
+#include "traverse/stream_single_loop.h"
 #include "traverse/single_impl.h"
 
 namespace rs::RS_ISA {
@@ -42,34 +43,15 @@ bool occluded1_fn(const Bvh8& bvh, const Ray& ray, TraversalStats* stats) {
   return stats ? occluded1_impl<true>(bvh, ray, stats) : occluded1_impl<false>(bvh, ray, stats);
 }
 
-RS_INLINE Ray load_ray(const RaySoA& rs, uint32_t id) {
-  Ray r;
-  r.org = {rs.org_x[id], rs.org_y[id], rs.org_z[id]};
-  r.dir = {rs.dir_x[id], rs.dir_y[id], rs.dir_z[id]};
-  r.tnear = rs.tnear[id];
-  r.tfar = rs.tfar[id];
-  return r;
-}
 
 void intersect_stream_single(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t count,
                              const HitSoA& hits, TraversalStats* stats) {
-  for (size_t i = 0; i < count; ++i) {
-    const uint32_t id = ids ? ids[i] : uint32_t(i);
-    Hit h;
-    intersect1_fn(bvh, load_ray(rays, id), h, stats);
-    hits.t[id] = h.t;
-    hits.u[id] = h.u;
-    hits.v[id] = h.v;
-    hits.prim[id] = h.prim;
-  }
+  intersect_each(intersect1_fn, bvh, rays, ids, count, hits, stats);
 }
 
 void occluded_stream_single(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t count,
                             uint8_t* occluded, TraversalStats* stats) {
-  for (size_t i = 0; i < count; ++i) {
-    const uint32_t id = ids ? ids[i] : uint32_t(i);
-    occluded[id] = occluded1_fn(bvh, load_ray(rays, id), stats) ? 1 : 0;
-  }
+  occluded_each(occluded1_fn, bvh, rays, ids, count, occluded, stats);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <utility>
 #include "core/error.h"
 #include "traverse/kernel_table.h"
+#include "traverse/stream_single_loop.h"
 #include "traverse/watertight.h"
 
 namespace rs {
@@ -124,30 +125,15 @@ bool occluded1_scalar(const Bvh8& bvh, const Ray& ray, TraversalStats* stats) {
   return traverse<true>(bvh, ray, unused, stats);
 }
 
-Ray load_ray(const RaySoA& rs, uint32_t id) {
-  return Ray{{rs.org_x[id], rs.org_y[id], rs.org_z[id]}, rs.tnear[id], {rs.dir_x[id], rs.dir_y[id], rs.dir_z[id]},
-             rs.tfar[id]};
-}
 
 void intersect_stream_scalar(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t count,
                              const HitSoA& hits, TraversalStats* stats) {
-  for (size_t i = 0; i < count; ++i) {
-    const uint32_t id = ids ? ids[i] : uint32_t(i);
-    Hit h;
-    intersect1_scalar(bvh, load_ray(rays, id), h, stats);
-    hits.t[id] = h.t;
-    hits.u[id] = h.u;
-    hits.v[id] = h.v;
-    hits.prim[id] = h.prim;
-  }
+  intersect_each(intersect1_scalar, bvh, rays, ids, count, hits, stats);
 }
 
 void occluded_stream_scalar(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t count,
                             uint8_t* occluded, TraversalStats* stats) {
-  for (size_t i = 0; i < count; ++i) {
-    const uint32_t id = ids ? ids[i] : uint32_t(i);
-    occluded[id] = occluded1_scalar(bvh, load_ray(rays, id), stats) ? 1 : 0;
-  }
+  occluded_each(occluded1_scalar, bvh, rays, ids, count, occluded, stats);
 }
 
 }  // namespace
