@@ -1,10 +1,11 @@
 // Environment light seen by rays that leave the scene: a constant colour or an
-// equirectangular (latitude-longitude) EXR map. Reached only by BSDF-sampled rays (no
-// next-event estimation for the environment), so its MIS weight is 1.
+// equirectangular (latitude-longitude) EXR map, read here (the image layer) and handed to the
+// shade layer's EnvLight, which also importance-samples it for next-event estimation.
 #pragma once
 #include <string>
+#include <vector>
 #include "core/vec3.h"
-#include "image/film.h"
+#include "shade/env_light.h"
 
 namespace rs {
 
@@ -12,22 +13,23 @@ class Environment {
  public:
   /// No environment: black.
   Environment() = default;
-  /// Uniform radiance.
+  /// Uniform radiance; throws InputError for negative or non-finite values.
   static Environment constant(Vec3 radiance);
-  /// Equirectangular map from an EXR file, scaled; +y is up, u = 0 at -z... see radiance().
-  /// Throws InputError for unreadable files.
+  /// Equirectangular map from an EXR file, scaled (row 0 at the zenith, +y up; see
+  /// EnvLight for the mapping). Throws InputError for unreadable files or bad pixels / scale.
   static Environment from_exr(const std::string& path, float scale);
+  /// Wraps pixels already in memory (width x height RGB, row 0 at the zenith), scaled.
+  static Environment from_pixels(int width, int height, std::vector<float> rgb, float scale = 1.0f);
 
-  bool black() const { return !map_ && color_.x == 0.0f && color_.y == 0.0f && color_.z == 0.0f; }
-  /// Radiance arriving from direction -d... i.e. seen looking along d (d need not be normalised).
-  /// Map lookup: u = atan2(d.x, -d.z) / 2pi + 0.5, v = acos(d.y) / pi (v = 0 at the zenith).
-  Vec3 radiance(Vec3 d) const;
+  bool black() const { return light_.black(); }
+  /// Radiance seen looking along d (d need not be normalised).
+  Vec3 radiance(Vec3 d) const { return light_.radiance(d); }
+  /// The light for ShadingData (next-event estimation), or null when black. Points into this
+  /// Environment, which must outlive the ShadingData.
+  const EnvLight* light() const { return black() ? nullptr : &light_; }
 
  private:
-  Vec3 color_{0.0f};
-  bool map_ = false;
-  Film image_;
-  float scale_ = 1.0f;
+  EnvLight light_;
 };
 
 }  // namespace rs

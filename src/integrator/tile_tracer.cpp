@@ -155,14 +155,24 @@ void TileTracer::trace_and_shade() {
   }
   counters_.shading += stats;
 
-  // Misses see the environment (weight 1: it is reached only by BSDF sampling) and end.
+  // Misses see the environment and end. A BSDF-sampled ray (prev_pdf > 0) is weighted by the
+  // power heuristic against next-event estimation of the environment (ctx.env.select_prob > 0);
+  // camera rays and delta bounces get weight 1.
   StageScope scope(counters_.timers, Stage::accumulation);
   FinishedOut& fin = out_.out.finished;
+  const EnvLightView& ev = ctx.env;
   for (size_t k = 0; k < misses; ++k) {
     const uint32_t i = miss_ids_[k], p = cur_.path[i];
     if (!env_.black()) {
-      const Vec3 le = env_.radiance({cur_.dir[0][i], cur_.dir[1][i], cur_.dir[2][i]});
-      for (int c = 0; c < 3; ++c) paths_.radiance[c][p] += paths_.throughput[c][p] * le[c];
+      const Vec3 d{cur_.dir[0][i], cur_.dir[1][i], cur_.dir[2][i]};
+      const Vec3 le = env_.radiance(d);
+      float w = 1.0f;
+      const float prev_pdf = paths_.prev_pdf[p];
+      if (prev_pdf > 0.0f && ev.select_prob > 0.0f) {
+        const float pdf_light = ev.select_prob * env_pdf(ev, d);
+        w = prev_pdf * prev_pdf / (prev_pdf * prev_pdf + pdf_light * pdf_light);
+      }
+      for (int c = 0; c < 3; ++c) paths_.radiance[c][p] += paths_.throughput[c][p] * le[c] * w;
     }
     fin.path[fin.count++] = p;
   }

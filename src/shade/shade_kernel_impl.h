@@ -6,6 +6,7 @@
 #pragma once
 #include <algorithm>
 #include "core/rng.h"
+#include "shade/env_sample.h"
 #include "shade/light_sample.h"
 #include "shade/shade.h"
 #include "shade/shader.h"
@@ -39,6 +40,51 @@ RS_INLINE void scatter3(vmask<W> m, float* const* base, vint<W> idx, const Vec3v
   scatter(m, base[0], idx, v.x);
   scatter(m, base[1], idx, v.y);
   scatter(m, base[2], idx, v.z);
+}
+
+/// One next-event-estimation candidate: shadow ray (org, wi, tfar), radiance and its
+/// solid-angle pdf (selection included); valid lanes can contribute if unoccluded.
+template <int W>
+struct NeeSample {
+  Vec3v<W> org, wi, le;
+  vfloat<W> pdf, tfar;
+  vmask<W> valid;
+};
+
+/// A point on an area light (shadow ray stops just short of it).
+template <int W>
+RS_INLINE NeeSample<W> nee_area(const ShadingContext& ctx, const SurfacePoint<W>& sp, vfloat<W> u_sel, vfloat<W> u1,
+                                vfloat<W> u2) {
+  using F = vfloat<W>;
+  const F zero(0.0f);
+  LightSample<W> ls = sample_light<W>(ctx.lights, ctx.geom, u_sel, u1, u2);
+  NeeSample<W> s;
+  s.org = offset_origin<W>(sp.p, sp.ng, ls.p - sp.p);
+  Vec3v<W> d = ls.p - s.org;
+  F dist2 = dot(d, d);
+  F dist = vsqrt(dist2);
+  s.wi = d * rcp(vmax(dist, F(1e-30f)));
+  F cos_l = -dot(s.wi, ls.n);
+  s.valid = select(ls.two_sided, cos_l != zero, cos_l > zero) & (dist2 > F(1e-20f));
+  s.pdf = ls.pdf_area * dist2 / vmax(vabs(cos_l), F(1e-8f));
+  s.le = ls.emission;
+  s.tfar = dist * F(1.0f - 1e-3f);
+  return s;
+}
+
+/// A direction importance-sampled from the environment map (shadow ray to infinity).
+template <int W>
+RS_INLINE NeeSample<W> nee_env(const EnvLightView& env, const SurfacePoint<W>& sp, vfloat<W> u1, vfloat<W> u2) {
+  using F = vfloat<W>;
+  EnvSample<W> es = sample_env<W>(env, u1, u2);
+  NeeSample<W> s;
+  s.org = offset_origin<W>(sp.p, sp.ng, es.dir);
+  s.wi = es.dir;
+  s.le = es.radiance;
+  s.pdf = es.pdf * F(env.select_prob);
+  s.tfar = F(inf);
+  s.valid = s.pdf > F(0.0f);
+  return s;
 }
 
 /// Shades the `active` lanes (ray ids rid) with material m. Inactive lanes hold valid ids.
@@ -78,38 +124,46 @@ RS_INLINE void shade_lanes(const ShadingContext& ctx, const ShadeConfig& cfg, co
   }
   M alive = active & (as_int(bounce) < I(int32_t(cfg.max_depth)));
 
-  // next-event estimation: one light sample, shadow ray appended if it can contribute
-  if (ctx.lights.count > 0 && !bsdf.all_delta() && any(alive)) {
-    LightSample<W> ls = sample_light<W>(ctx.lights, ctx.geom, rnd(shade_dim::light_select), rnd(shade_dim::light_u),
-                                        rnd(shade_dim::light_v));
-    V wi0 = ls.p - sp.p;
-    V org = offset_origin<W>(sp.p, sp.ng, wi0);
-    V d = ls.p - org;
-    F dist2 = dot(d, d);
-    F dist = vsqrt(dist2);
-    V wi = d * rcp(vmax(dist, F(1e-30f)));
-    F cos_l = -dot(wi, ls.n);
-    M facing = select(ls.two_sided, cos_l != zero, cos_l > zero);
-    F pdf_l = ls.pdf_area * dist2 / vmax(vabs(cos_l), F(1e-8f));
+  // next-event estimation: one light sample (the environment with probability
+  // ctx.env.select_prob, else an area light), shadow ray appended if it can contribute
+  const float p_env = ctx.env.select_prob;
+  if ((ctx.lights.count > 0 || p_env > 0.0f) && !bsdf.all_delta() && any(alive)) {
+    const F u_sel = rnd(shade_dim::light_select), u1 = rnd(shade_dim::light_u), u2 = rnd(shade_dim::light_v);
+    const M to_env = u_sel < F(p_env);
+    NeeSample<W> ns = {};
+    if (ctx.lights.count > 0 && any(andnot(to_env, alive))) {
+      // reuse the selection number for the area lights (unchanged when p_env = 0)
+      const F u_area = vmin((u_sel - F(p_env)) / F(1.0f - p_env), F(0x1.fffffep-1f));
+      ns = nee_area<W>(ctx, sp, u_area, u1, u2);
+    }
+    if (p_env > 0.0f && any(to_env & alive)) {
+      const NeeSample<W> e = nee_env<W>(ctx.env, sp, u1, u2);
+      ns.org = select(to_env, e.org, ns.org);
+      ns.wi = select(to_env, e.wi, ns.wi);
+      ns.le = select(to_env, e.le, ns.le);
+      ns.pdf = select(to_env, e.pdf, ns.pdf);
+      ns.tfar = select(to_env, e.tfar, ns.tfar);
+      ns.valid = select(to_env, e.valid, ns.valid);
+    }
     V f;
     F pdf_b;
-    bsdf.eval_pdf(sp.wo, wi, f, pdf_b);
-    F w = power_heuristic<W>(pdf_l, pdf_b) * rcp(vmax(pdf_l, F(1e-30f)));
-    V c = tp * f * ls.emission * w;
-    M ok = alive & facing & (dist2 > F(1e-20f)) & (max_component(c) > zero) & is_finite_(c.x + c.y + c.z);
+    bsdf.eval_pdf(sp.wo, ns.wi, f, pdf_b);
+    F w = power_heuristic<W>(ns.pdf, pdf_b) * rcp(vmax(ns.pdf, F(1e-30f)));
+    V c = tp * f * ns.le * w;
+    M ok = alive & ns.valid & (max_component(c) > zero) & is_finite_(c.x + c.y + c.z);
     if (any(ok)) {
       ShadowStreamOut& sh = out.shadow;
       const size_t k = sh.count;
-      compress_store(ok, sh.org[0] + k, org.x);
-      compress_store(ok, sh.org[1] + k, org.y);
-      compress_store(ok, sh.org[2] + k, org.z);
-      compress_store(ok, sh.dir[0] + k, wi.x);
-      compress_store(ok, sh.dir[1] + k, wi.y);
-      compress_store(ok, sh.dir[2] + k, wi.z);
+      compress_store(ok, sh.org[0] + k, ns.org.x);
+      compress_store(ok, sh.org[1] + k, ns.org.y);
+      compress_store(ok, sh.org[2] + k, ns.org.z);
+      compress_store(ok, sh.dir[0] + k, ns.wi.x);
+      compress_store(ok, sh.dir[1] + k, ns.wi.y);
+      compress_store(ok, sh.dir[2] + k, ns.wi.z);
       compress_store(ok, sh.contrib[0] + k, c.x);
       compress_store(ok, sh.contrib[1] + k, c.y);
       compress_store(ok, sh.contrib[2] + k, c.z);
-      compress_store(ok, sh.tfar + k, dist * F(1.0f - 1e-3f));
+      compress_store(ok, sh.tfar + k, ns.tfar);
       sh.count += compress_store(ok, reinterpret_cast<int32_t*>(sh.path) + k, path);
     }
   }

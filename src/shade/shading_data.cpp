@@ -1,6 +1,7 @@
 #include "shade/shading_data.h"
 #include <algorithm>
 #include <cmath>
+#include "core/bbox.h"
 #include "core/error.h"
 
 namespace rs {
@@ -58,7 +59,14 @@ static void build_alias(const std::vector<double>& w, std::vector<float>& prob, 
   for (uint32_t i : large) prob[i] = 1.0f;
 }
 
-ShadingData::ShadingData(const Scene& scene) {
+float env_select_prob(double area_power, double env_radiance_integral, double scene_radius) {
+  if (!(env_radiance_integral > 0.0)) return 0.0f;
+  if (!(area_power > 0.0)) return 1.0f;
+  const double env_power = env_radiance_integral * scene_radius * scene_radius;
+  return float(std::clamp(env_power / (env_power + area_power), 0.25, 0.75));
+}
+
+ShadingData::ShadingData(const Scene& scene, const EnvLight* env) {
   materials_.reserve(scene.materials.size());
   for (const Material& m : scene.materials) materials_.push_back(make_material_desc(m));
   for (const Texture& t : scene.textures) {
@@ -80,16 +88,26 @@ ShadingData::ShadingData(const Scene& scene) {
     for (int c = 0; c < 3; ++c) light_emission_[c].push_back(l.emission[c]);
     light_two_sided_.push_back(scene.materials[scene.mesh.material[l.prim]].two_sided_emission);
   }
+  if (env && !env->black()) {
+    Bbox3 box;
+    for (const Vec3& p : scene.mesh.positions) box.extend(p);
+    double radius = box.empty() ? 1.0 : 0.5 * double(length(box.extent()));
+    if (!std::isfinite(radius)) radius = 1.0;
+    ctx_.env = env->view();
+    ctx_.env.select_prob = env_select_prob(total, env->radiance_integral(), radius);
+  }
   if (!power.empty()) {
     build_alias(power, light_prob_, light_alias_);
+    // Area pdfs count the probability of choosing an area light rather than the environment.
+    const double area_share = 1.0 - double(ctx_.env.select_prob);
     for (size_t i = 0; i < power.size(); ++i) {
       float avg = (light_emission_[0][i] + light_emission_[1][i] + light_emission_[2][i]) / 3.0f;
-      light_pdf_.push_back(float(avg / total));
+      light_pdf_.push_back(float(avg / total * area_share));
     }
     for (size_t m = 0; m < materials_.size(); ++m) {
       const Vec3 e = materials_[m].emission;
       float avg = (e.x + e.y + e.z) / 3.0f;
-      if (avg > 0.0f) materials_[m].light_pdf_area = float(avg / total);
+      if (avg > 0.0f) materials_[m].light_pdf_area = float(avg / total * area_share);
     }
   }
 

@@ -1,12 +1,14 @@
 // Flat, ISA-neutral views of the scene that the shading kernels read: per-material shader
 // parameters, textures, mesh attributes and the light table (alias method, lights chosen by
-// power, points uniform on the triangle). Built once per scene in baseline code.
+// power, points uniform on the triangle) and the environment light. Built once per scene in
+// baseline code.
 #pragma once
 #include <cstdint>
 #include <vector>
 #include "core/aligned.h"
 #include "scene/material.h"
 #include "scene/scene.h"
+#include "shade/env_light.h"
 
 namespace rs {
 
@@ -23,7 +25,8 @@ struct MaterialDesc {
   float alpha = 1.0f;         ///< GGX alpha = roughness^2, clamped to >= min_alpha
   float ior = 1.5f;
   float pattern_scale = 1.0f;
-  float light_pdf_area = 0;   ///< area pdf of choosing a point on one of this material's light triangles (0: not a light)
+  float light_pdf_area = 0;   ///< area pdf of choosing a point on one of this material's light triangles (0: not a light),
+                              ///< including the (1 - env.select_prob) of choosing an area light at all
 };
 
 /// Roughness below which conductor, dielectric and plastic coat become perfectly smooth.
@@ -49,7 +52,9 @@ struct GeometryView {
 /// Emissive triangles. Light i is chosen with probability power_i / sum (alias table: pick
 /// bucket j uniformly, keep j if u < prob[j], else take alias[j]); the point is uniform on the
 /// triangle. power = average(emission) * area, so the area pdf of any light point is
-/// average(emission) / sum, which MaterialDesc::light_pdf_area stores per material.
+/// average(emission) / sum, which MaterialDesc::light_pdf_area stores per material. With an
+/// environment light, both pdfs are multiplied by 1 - env.select_prob (next-event estimation
+/// picks the environment with select_prob, an area light otherwise).
 struct LightTable {
   uint32_t count = 0;
   const float* prob = nullptr;       ///< alias-table acceptance probability per bucket
@@ -67,16 +72,25 @@ struct ShadingContext {
   const TextureDesc* textures = nullptr;
   GeometryView geom;
   LightTable lights;
+  EnvLightView env;  ///< environment; env.select_prob = 0: none (misses see black or an unsampled map)
 };
 
 /// Derives the shader parameters of one material (light_pdf_area is set by ShadingData).
 MaterialDesc make_material_desc(const Material& m);
 
-/// Owns the flattened data; the scene must outlive it (positions/normals/uvs/textures are
-/// referenced, not copied). Not copyable (context() points into it).
+/// Probability of sampling the environment rather than an area light, from the ratio of their
+/// powers (area: average emission x area; environment: its radiance integral x r^2 for the
+/// scene's bounding radius r, i.e. as if all its light reached the scene), clamped to
+/// [0.25, 0.75] because visibility is unknown (interiors see the sky through windows only).
+/// 1 without area lights, 0 for a black environment.
+float env_select_prob(double area_power, double env_radiance_integral, double scene_radius);
+
+/// Owns the flattened data; the scene (and env, when given) must outlive it (positions/normals/
+/// uvs/textures/the map are referenced, not copied). Not copyable (context() points into it).
 class ShadingData {
  public:
-  explicit ShadingData(const Scene& scene);
+  /// env: the environment light sampled by next-event estimation, or null (none).
+  explicit ShadingData(const Scene& scene, const EnvLight* env = nullptr);
   ShadingData(const ShadingData&) = delete;
   ShadingData& operator=(const ShadingData&) = delete;
   const ShadingContext& context() const { return ctx_; }
