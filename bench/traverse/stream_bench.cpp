@@ -6,8 +6,11 @@
 // interleaved within each repeat and the median is reported, with ratios to our single-ray
 // kernel and to Embree. Traversal statistics come from a separate single-threaded pass.
 //
-//   bench_stream [--rays N] [--repeats R] [--threads T | --cpu] [--isa avx2|avx512] [--set NAME] [SCENE ...]
+//   bench_stream [--rays N] [--repeats R] [--threads T | --cpu] [--isa avx2|avx512] [--set NAME]
+//                [--sizes 2048,4096] [--no-embree-1m] [SCENE ...]
 // --cpu: one thread, each variant timed by the thread's CPU time instead of wall-clock.
+// --sizes: stream sizes of the stream variants; --no-embree-1m: skip rtcIntersect1M (quick runs;
+// its ratio columns are then empty).
 // SCENE: a path or builtin:NAME; default: every shared scene (RS_SCENES_DIR) + builtin:materials-100.
 #include <embree3/rtcore.h>
 #include <tbb/global_control.h>
@@ -33,7 +36,7 @@ using namespace rs::test;
 
 namespace {
 
-constexpr size_t stream_sizes[] = {256, 1024, 2048, 4096, 8192, 16384};
+std::vector<size_t> stream_sizes = {256, 1024, 2048, 4096, 8192, 16384};
 
 struct Variant {
   std::string kernel;
@@ -95,6 +98,7 @@ int main(int argc, char** argv) {
   Isa isa = cpu_supports(Isa::avx512) ? Isa::avx512 : Isa::avx2;
   std::vector<std::string> scenes;
   std::string set_filter;
+  bool embree_1m_on = true;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--rays") && i + 1 < argc) n = std::stoul(argv[++i]);
     else if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::stoi(argv[++i]);
@@ -102,6 +106,11 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--isa") && i + 1 < argc) isa = parse_isa(argv[++i]);
     else if (!std::strcmp(argv[i], "--set") && i + 1 < argc) set_filter = argv[++i];
     else if (!std::strcmp(argv[i], "--cpu")) cpu_time = true;
+    else if (!std::strcmp(argv[i], "--no-embree-1m")) embree_1m_on = false;
+    else if (!std::strcmp(argv[i], "--sizes") && i + 1 < argc) {
+      stream_sizes.clear();
+      for (char* tok = std::strtok(argv[++i], ","); tok; tok = std::strtok(nullptr, ",")) stream_sizes.push_back(std::stoul(tok));
+    }
     else scenes.push_back(argv[i]);
   }
   if (scenes.empty()) scenes = default_scenes();
@@ -159,7 +168,7 @@ int main(int argc, char** argv) {
                     }});
       const size_t first_1m = vs.size();
       for (bool coherent : {true, false})
-        for (size_t s : stream_sizes)
+        for (size_t s : embree_1m_on ? stream_sizes : std::vector<size_t>{})
           vs.push_back({std::string(occl ? "embree Occluded1M" : "embree Intersect1M") + (coherent ? " coh" : " incoh"), s,
                         [&, coherent](size_t b, size_t e, TraversalStats*) { embree_1m(emb.scene(), aos, b, e, coherent, occl); }});
       const size_t first_stream = vs.size();
@@ -189,13 +198,15 @@ int main(int argc, char** argv) {
         const Variant& x = vs[v];
         size_t si = 0;
         while (x.stream && stream_sizes[si] != x.stream) ++si;
-        const double coh = mrays[first_1m + si], incoh = mrays[first_1m + std::size(stream_sizes) + si];
+        const bool have_1m = first_stream > first_1m;
+        const double coh = have_1m ? mrays[first_1m + si] : 0.0;
+        const double incoh = have_1m ? mrays[first_1m + stream_sizes.size() + si] : 0.0;
         char st[96] = " | | |";
         if (v == 0 || v >= first_stream)
           std::snprintf(st, sizeof st, " | %.1f | %.1f | %.1f |", stats[v].rays_per_node_visit(), stats[v].nodes_per_ray(),
                         stats[v].tris_per_ray());
         char ratios[96] = " | |";
-        if (x.stream) std::snprintf(ratios, sizeof ratios, " | %.2f | %.2f", mrays[v] / coh, mrays[v] / incoh);
+        if (x.stream && have_1m) std::snprintf(ratios, sizeof ratios, " | %.2f | %.2f", mrays[v] / coh, mrays[v] / incoh);
         std::printf("| %s%s | %s | %.2f | %.2f | %.2f%s%s\n", x.kernel.c_str(), v == 0 ? std::string(" ").append(isa_name(isa)).c_str() : "",
                     x.stream ? std::to_string(x.stream).c_str() : "1", mrays[v], mrays[v] / mrays[0], mrays[v] / mrays[1],
                     ratios, st);

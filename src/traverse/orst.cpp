@@ -17,7 +17,7 @@
 #include <cstdlib>
 #include <vector>
 #include "traverse/kernel_table.h"
-#include "traverse/stream_common.h"
+#include "traverse/stream_lanes.h"
 
 namespace rs::RS_ISA {
 
@@ -25,6 +25,13 @@ namespace {
 
 /// Groups with fewer active rays leave the stream for single-ray traversal.
 uint32_t orst_min_rays = 4;
+/// Leaves reached by fewer rays are finished per ray by the single-ray kernel.
+uint32_t orst_leaf_min_rays = 8;
+/// Groups with at least this many rays are tested W rays per op (orst_test_lanes). Off by
+/// default: gathering the rays costs more than the children the bounds cull (RESULTS-stream.md).
+uint32_t orst_lane_min = 1u << 30;
+/// Whether orst_test_lanes culls children by the group's ray bounds first.
+uint32_t orst_frustum = 1;
 /// Whether the children hit at a visit are prefetched.
 uint32_t orst_prefetch = 1;
 
@@ -35,15 +42,96 @@ struct OrstEntry {
   uint32_t count;  ///< the parent's active rays, ids[0, count)
 };
 
-struct OrstScratch : StreamScratch {
-  aligned_vector<uint32_t> ids;    ///< local ray indices, grouped by octant
+struct OrstScratch : LaneScratch {
+  aligned_vector<uint32_t> ids;    ///< local ray indices, grouped by octant (+16 readable padding)
   aligned_vector<uint8_t> frames;  ///< frames[d * n + r]: children hit by ray r at its level-d node
   std::vector<OrstEntry> stack;
+  aligned_vector<float> soa;       ///< orst_test_lanes: the group's box data, 8 rows
 };
 
 OrstScratch& orst_scratch() {
   static thread_local OrstScratch sc;
   return sc;
+}
+
+/// Frames of the k rays ids[0, k) at n, one ray (or two, AVX-512) per op over the children.
+template <bool Wide>
+RS_INLINE uint32_t orst_test_rays(const Bvh8Node& n, uint32_t octant, const LaneRay* rays, const uint32_t* ids, uint32_t k,
+                                  uint8_t* frame) {
+  uint32_t any_hit = 0, i = 0;
+#if defined(RS_ISA_avx512)
+  if constexpr (Wide)
+    for (; i + 1 < k; i += 2) {
+      const uint32_t bits = ray_box_hits2(n, rays[ids[i]], rays[ids[i + 1]], octant);
+      frame[ids[i]] = uint8_t(bits);
+      frame[ids[i + 1]] = uint8_t(bits >> 8);
+      any_hit |= bits;
+    }
+#endif
+  for (; i < k; ++i) {
+    vfloat8 tn;
+    const uint32_t bits = ray_box_hits(n, rays[ids[i]], octant, tn);
+    frame[ids[i]] = uint8_t(bits);
+    any_hit |= bits;
+  }
+  return (any_hit | any_hit >> 8) & 0xFFu;
+}
+
+/// Frames of the k rays ids[0, k) at n, W rays per op over the children: the rays are gathered
+/// once into SoA scratch together with their bounds, and only the children the bounds may hit
+/// are tested per ray (for coherent rays, most of the 8 are culled for the whole group).
+template <int W>
+RS_INLINE uint32_t orst_test_lanes(const Bvh8Node& n, uint32_t octant, OrstScratch& sc, const uint32_t* ids, uint32_t k,
+                                   uint8_t* frame) {
+  const size_t stride = (size_t(k) + W + 15) & ~size_t(15);
+  if (sc.soa.size() < stride * 8) sc.soa.resize(stride * 8 * 2);
+  float* soa = sc.soa.data();
+  const LaneRay* rays = sc.rays.data();
+  vfloat<W> mn[8], mx[8];
+  for (uint32_t i = 0; i < k; i += W) {
+    // tail lanes repeat the block's first ray, so the bounds cover exactly the group
+    const vint<W> rec = select(first_lanes<W>(int(k - i)), lane_records<W>(ids + i), vint<W>(int32_t(ids[i] << 4)));
+    for (int f = 0; f < 8; ++f) {
+      const vfloat<W> x = lane_field<W>(rays, rec, f);
+      x.store(soa + size_t(f) * stride + i);
+      mn[f] = i ? vmin(mn[f], x) : x;
+      mx[f] = i ? vmax(mx[f], x) : x;
+    }
+  }
+  RayBounds b;
+  for (int a = 0; a < 3; ++a) {
+    b.omin[a] = reduce_min(mn[a]);
+    b.omax[a] = reduce_max(mx[a]);
+    b.rmin[a] = reduce_min(mn[4 + a]);
+    b.rmax[a] = reduce_max(mx[4 + a]);
+  }
+  b.tnear_min = reduce_min(mn[3]);
+  b.tfar_max = reduce_max(mx[7]);
+  const uint32_t cand = node_slots(n) & (orst_frustum ? bounds_box_hits(n, octant, b) : 0xFFu);
+  if (cand == 0) {
+    for (uint32_t i = 0; i < k; ++i) frame[ids[i]] = 0;
+    return 0;
+  }
+  uint32_t any_hit = 0;
+  for (uint32_t i = 0; i < k; i += W) {
+    auto ld = [&](int f) { return vfloat<W>::load(soa + size_t(f) * stride + i); };
+    const LaneBox<W> r{ld(0), ld(1), ld(2), ld(4), ld(5), ld(6), ld(3), ld(7)};
+    const vmask<W> lanes = first_lanes<W>(int(k - i));
+    vint<W> f(0);
+    for (uint32_t bb = cand; bb; bb &= bb - 1) {
+      const uint32_t c = uint32_t(std::countr_zero(bb));
+      vfloat<W> tn;
+      const vmask<W> m = lane_box_child<W>(n, octant, c, r, tn) & lanes;
+      if (none(m)) continue;
+      any_hit |= 1u << c;
+      f = select(m, f | vint<W>(int32_t(1u << c)), f);
+    }
+    alignas(64) int32_t fb[W];
+    f.store(fb);
+    const uint32_t cnt = std::min<uint32_t>(W, k - i);
+    for (uint32_t l = 0; l < cnt; ++l) frame[ids[i + l]] = uint8_t(fb[l]);
+  }
+  return any_hit;
 }
 
 /// Tests the k active rays ids[0, k) against the children of n (a level-d node), records their
@@ -53,11 +141,8 @@ RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32
                           uint32_t k, uint32_t stream_n, TraversalStats& st) {
   if (sc.frames.size() < size_t(d + 1) * stream_n) sc.frames.resize(size_t(d + 2) * stream_n);
   uint8_t* frame = sc.frames.data() + size_t(d) * stream_n;
-  uint32_t any_hit = 0;
-  for_each_box_hits<W>(n, sc.rays.data(), ids, k, [&](uint32_t i, uint32_t bits, const float*) {
-    frame[ids[i]] = uint8_t(bits);
-    any_hit |= bits;
-  });
+  const uint32_t any_hit = k >= orst_lane_min ? orst_test_lanes<W>(n, octant, sc, ids, k, frame)
+                                              : orst_test_rays<(W > 8)>(n, octant, sc.rays.data(), ids, k, frame);
   if constexpr (Stats) {
     st.node_visits += k;
     ++st.node_groups;
@@ -94,14 +179,19 @@ void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t* ids, uint32_t count,
     }
     if (k == 0) continue;
 
-    // leaves and small groups: single-ray traversal of the subtree
-    if (!is_inner(e.ref) || k < orst_min_rays) {
-      const uint64_t visits = st.node_visits;
-      for (uint32_t i = 0; i < k; ++i) finish_single<Any, Stats>(bvh, sc, ids[i], e.ref, st);
-      if constexpr (Stats) st.node_groups += st.node_visits - visits;
+    if (!is_inner(e.ref)) {
+      if (k >= orst_leaf_min_rays) {
+        lane_leaf<W, Any, Stats>(bvh, e.ref, sc, ids, k, st);
+        continue;
+      }
+    } else if (k >= orst_min_rays) {
+      orst_visit<W, Stats>(bvh, bvh.nodes[node_index(e.ref)], e.depth + 1, octant, sc, ids, k, stream_n, st);
       continue;
     }
-    orst_visit<W, Stats>(bvh, bvh.nodes[node_index(e.ref)], e.depth + 1, octant, sc, ids, k, stream_n, st);
+    // small groups: single-ray traversal of the subtree
+    const uint64_t visits = st.node_visits;
+    for (uint32_t i = 0; i < k; ++i) lane_finish_single<Any, Stats>(bvh, sc, ids[i], e.ref, st);
+    if constexpr (Stats) st.node_groups += st.node_visits - visits;
   }
 }
 
@@ -109,12 +199,15 @@ template <int W, bool Any, bool Stats>
 void orst_chunk(const Bvh8& bvh, OrstScratch& sc, uint32_t n, TraversalStats& st) {
   // group by octant (counting sort of the local indices)
   uint32_t begin[9] = {};
-  for (uint32_t i = 0; i < n; ++i) ++begin[sc.rays[i].octant + 1];
+  const uint8_t* oct = sc.octant.data();
+  for (uint32_t i = 0; i < n; ++i) ++begin[oct[i] + 1];
   for (int o = 0; o < 8; ++o) begin[o + 1] += begin[o];
-  if (sc.ids.size() < n) sc.ids.resize(n);
+  // 16 readable entries past the end: lane loads of a group's last W ids (masked lanes)
+  if (sc.ids.size() < n + 16) sc.ids.resize(n + 16, 0);
+  std::fill(sc.ids.begin() + n, sc.ids.begin() + n + 16, 0u);
   uint32_t cursor[8];
   for (int o = 0; o < 8; ++o) cursor[o] = begin[o];
-  for (uint32_t i = 0; i < n; ++i) sc.ids[cursor[sc.rays[i].octant]++] = i;
+  for (uint32_t i = 0; i < n; ++i) sc.ids[cursor[oct[i]]++] = i;
   for (uint32_t o = 0; o < 8; ++o) {
     const uint32_t c = begin[o + 1] - begin[o];
     if (c > 0) orst_group<W, Any, Stats>(bvh, sc, sc.ids.data() + begin[o], c, o, n, st);
@@ -126,7 +219,7 @@ void orst_run(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t c
               uint8_t* occluded, TraversalStats* stats) {
   OrstScratch& sc = orst_scratch();
   TraversalStats st;
-  trace_chunks<Any>(sc, rays, ids, count, hits, occluded, [&](uint32_t n) { orst_chunk<W, Any, Stats>(bvh, sc, n, st); });
+  trace_lane_chunks<Any>(sc, rays, ids, count, hits, occluded, [&](uint32_t n) { orst_chunk<W, Any, Stats>(bvh, sc, n, st); });
   if constexpr (Stats) {
     st.rays = count;
     *stats += st;
@@ -151,6 +244,9 @@ void orst_occluded(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, siz
 
 void register_orst_kernels(KernelTable& t) {
   if (const char* s = std::getenv("RS_ORST_MIN_RAYS")) orst_min_rays = uint32_t(std::atoi(s));
+  if (const char* s = std::getenv("RS_ORST_LEAF_MIN_RAYS")) orst_leaf_min_rays = uint32_t(std::atoi(s));
+  if (const char* s = std::getenv("RS_ORST_LANE_MIN")) orst_lane_min = uint32_t(std::atoi(s));
+  if (const char* s = std::getenv("RS_ORST_FRUSTUM")) orst_frustum = uint32_t(std::atoi(s));
   if (const char* s = std::getenv("RS_ORST_PREFETCH")) orst_prefetch = uint32_t(std::atoi(s));
 #if defined(RS_ISA_avx512)
   constexpr int w = 16;
