@@ -32,8 +32,8 @@ CLI::App* add_render(CLI::App& app, RenderArgs& a) {
       "  raystream render scene.glb --res 1920x1080 --region 0,0,960,540 -o part0.exr   (one crop; see merge)\n"
       "  raystream render scene.glb --sample-range 0,256 -o slice0.exr                  (one sample slice)\n"
       "  raystream render scene.glb --time-limit 60 -o out.exr   (as many spp as fit in a minute)\n"
-      "Ctrl-C (SIGINT) or SIGTERM finishes the samples in flight, writes the image with the spp reached\n"
-      "(rs.spp in the EXR header) and exits with code 130; a second Ctrl-C quits at once.");
+      "Ctrl-C (SIGINT) or SIGTERM drops the pass in flight (after the first pass), writes the image of the\n"
+      "passes done (rs.spp in the EXR header) and exits with code 130; a second Ctrl-C quits at once.");
   c->add_option("scene", a.scene, "Scene file (.gltf, .glb, .obj) or builtin:NAME (cornell, default, materials-N)")
       ->capture_default_str();
   c->add_option("-o,--output", a.exr_out, "Output EXR file (a .png name writes PNG instead)");
@@ -71,8 +71,8 @@ CLI::App* add_render(CLI::App& app, RenderArgs& a) {
                 "Render samples S0..S1-1 of every pixel (S0,S1; instead of --spp): slices merge into one render")
       ->excludes(spp);
   c->add_option("--time-limit", a.time_limit,
-                "Render progressive passes until SECONDS have passed (and at most --spp, default unbounded), then "
-                "write")
+                "Render passes until SECONDS have passed (and at most --spp, default unbounded), then write the "
+                "passes done")
       ->check(CLI::PositiveNumber);
   return c;
 }

@@ -109,33 +109,51 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
   const ShadingData shading(scene);
   const CameraFrame camera(scene.camera, s.width, s.height);
 
-  // Tiles over the region; a pass renders `pass_spp` samples of every tile, so the time limit,
-  // cancellation and progress act between passes while each pass keeps tiles independent.
+  // Tiles over the region, rendered in passes of `pass_spp(k)` samples per tile. Passes keep
+  // tiles independent (each tile renders a pass's samples on its own), and the image is always
+  // that of whole passes: cancellation and the time limit abandon the pass in flight (within
+  // one tile's work) and keep the passes before it. A pass must hold several streams' worth of
+  // samples per tile for path regeneration to draw new samples from; the first pass is kept
+  // short (two streams' worth) so that a first image exists early, then passes double.
   std::vector<TileJob> tiles;
   for (int y = region.y0; y < region.y1; y += tile_size)
     for (int x = region.x0; x < region.x1; x += tile_size)
       tiles.push_back({x, y, std::min(x + tile_size, region.x1), std::min(y + tile_size, region.y1), 0, 0});
-  // A pass holds several streams' worth of samples per tile, so path regeneration has new
-  // samples to draw from.
   const int stream_spp = std::max(1, int(cfg.capacity) / (tile_size * tile_size));
-  const int pass_spp = std::min(s.spp, std::max(4 * stream_spp, 16));
+  const int max_pass_spp = std::max(4 * stream_spp, 16);
+  const auto pass_spp = [&](int k) { return std::min(max_pass_spp, (2 * stream_spp) << std::min(k, 16)); };
+  size_t passes = 0;
+  for (int done = 0; done < s.spp; done += pass_spp(int(passes++))) {}
 
   const int rw = region.width(), rh = region.height();
-  std::vector<float> sum(size_t(rw) * rh * 3, 0.0f);
+  std::vector<float> sum(size_t(rw) * rh * 3, 0.0f), pass(sum.size());
   tbb::enumerable_thread_specific<std::unique_ptr<TileTracer>> tracers;
   tbb::enumerable_thread_specific<std::vector<float>> scratch;
 
   Stopwatch clock;
   int done_spp = 0;
-  const size_t passes = size_t((s.spp + pass_spp - 1) / pass_spp);
   std::atomic<size_t> tiles_done{0};
   std::atomic<uint64_t> rays_done{0};
   std::mutex progress_mutex;
-  while (done_spp < s.spp) {
-    if (cancel && cancel->load()) break;
-    if (s.time_limit > 0 && done_spp > 0 && clock.seconds() >= s.time_limit) break;
-    const int s0 = s.sample_begin + done_spp, s1 = s0 + std::min(pass_spp, s.spp - done_spp);
+  uint64_t discarded_samples = 0;  // traced in the abandoned pass, not in the image
+  const auto accumulated_samples = [&] {
+    uint64_t n = 0;
+    for (const auto& t : tracers) n += t->counters().samples + t->counters().dropped_samples;
+    return n;
+  };
+  // Stops after the first pass is in: Ctrl-C before that still gets a first image.
+  const auto stop = [&] {
+    return done_spp > 0 && ((cancel && cancel->load()) || (s.time_limit > 0 && clock.seconds() >= s.time_limit));
+  };
+  for (int k = 0; done_spp < s.spp && !stop(); ++k) {
+    const int s0 = s.sample_begin + done_spp, s1 = s0 + std::min(pass_spp(k), s.spp - done_spp);
+    std::atomic<bool> abandoned{false};
+    const uint64_t samples_before = accumulated_samples();
     tbb::parallel_for(size_t(0), tiles.size(), [&](size_t t) {
+      if (abandoned.load(std::memory_order_relaxed) || stop()) {
+        abandoned = true;
+        return;
+      }
       std::unique_ptr<TileTracer>& tracer = tracers.local();
       if (!tracer) tracer = std::make_unique<TileTracer>(bvh, shading, env, camera, cfg);
       TileJob job = tiles[t];
@@ -155,13 +173,16 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
         std::unique_lock<std::mutex> lock(progress_mutex, std::try_to_lock);
         if (lock.owns_lock()) progress(double(done) / double(tiles.size() * passes), rays);
       }
-      // Each pixel belongs to one tile: no two tasks write the same sum entries.
+      // Each pixel belongs to one tile: no two tasks write the same entries.
       for (int y = 0; y < th; ++y)
-        for (int x = 0; x < tw; ++x)
-          for (int c = 0; c < 3; ++c)
-            sum[(size_t(job.y0 - region.y0 + y) * rw + (job.x0 - region.x0 + x)) * 3 + c] +=
-                acc[(size_t(y) * tw + x) * 3 + c];
+        std::copy_n(acc.data() + size_t(y) * tw * 3, size_t(tw) * 3,
+                    pass.data() + (size_t(job.y0 - region.y0 + y) * rw + (job.x0 - region.x0)) * 3);
     });
+    if (abandoned) {
+      discarded_samples = accumulated_samples() - samples_before;
+      break;
+    }
+    for (size_t i = 0; i < sum.size(); ++i) sum[i] += pass[i];
     done_spp = s1 - s.sample_begin;
   }
   RenderStats& st = result.stats;
@@ -178,7 +199,7 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
   st.shadow_rays = total.shadow_rays;
   st.lanes_active = total.shading.lanes_active;
   st.lanes_executed = total.shading.lanes_executed;
-  st.samples_accumulated = total.samples + total.dropped_samples;
+  st.samples_accumulated = total.samples + total.dropped_samples - discarded_samples;
   st.dropped_samples = total.dropped_samples;
   st.trace_batches = total.trace_batches;
   // Single mode reports the width its scalar shading is accounted against (utilization 1/width).

@@ -67,8 +67,9 @@ struct RenderOutput {
   RenderStats stats;
 };
 
-/// Renders scene (whose BVH is bvh) with settings. `cancel` (optional) stops the render after
-/// the samples in flight; stats.spp_done says how far it got. Throws InputError on bad settings.
+/// Renders scene (whose BVH is bvh) with settings. `cancel` (optional), once set, stops the
+/// render within one tile's work once the first pass is done; the image and stats.spp_done
+/// are those of the passes completed (the pass in flight is dropped). Throws InputError on bad settings.
 RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& settings,
                     const ProgressFn& progress = {}, const std::atomic<bool>* cancel = nullptr);
 
