@@ -17,7 +17,7 @@
 #include <cstdlib>
 #include <vector>
 #include "traverse/kernel_table.h"
-#include "traverse/stream_common.h"
+#include "traverse/stream_lanes.h"
 
 namespace rs::RS_ISA {
 
@@ -25,6 +25,8 @@ namespace {
 
 /// Ranges with fewer rays leave the stream (DRST falls back below 8 rays on its BVH2).
 uint32_t drst_min_rays = 8;
+/// Leaves reached by at least this many rays are tested W rays per op (lane_leaf).
+uint32_t drst_leaf_min_rays = 8;
 /// Child ranges (first visits first) whose node or leaf is prefetched at a split.
 uint32_t drst_prefetch = 8;
 
@@ -38,11 +40,11 @@ struct DrstRange {
   uint32_t begin, count;  ///< items[begin, begin + count)
 };
 
-struct DrstScratch : StreamScratch {
+struct DrstScratch : LaneScratch {
   aligned_vector<DrstItem> items;  ///< a stack of ranges; the last-visited bucket lowest
   std::vector<DrstRange> stack;
   // Per live ray of the node being split:
-  aligned_vector<uint32_t> live;   ///< local ray index
+  aligned_vector<uint32_t> live;   ///< local ray index (+16 readable padding for lane_leaf)
   aligned_vector<uint32_t> order;  ///< hit slots nearest first, 4 bits each
   aligned_vector<float> dist;      ///< 8 per ray: entry distances in that order
   aligned_vector<uint8_t> count;   ///< number of hit slots
@@ -63,7 +65,8 @@ template <int W, bool Any, bool Stats>
 RS_INLINE void drst_split(const Bvh8& bvh, const Bvh8Node& n, DrstScratch& sc, uint32_t k, uint32_t top, TraversalStats& st) {
   uint32_t hist[64] = {};
   uint32_t m = 0;  // rays with at least one hit child
-  const StreamRay* rays = sc.rays.data();
+  const LaneRay* rays = sc.rays.data();
+  const uint8_t* octant = sc.octant.data();
   uint32_t* live = sc.live.data();
   uint32_t* order = sc.order.data();
   float* dist = sc.dist.data();
@@ -72,7 +75,7 @@ RS_INLINE void drst_split(const Bvh8& bvh, const Bvh8Node& n, DrstScratch& sc, u
   // first ray (ORST's preferred order): pos[slot] is the bucket, slot_at[bucket] the child.
   uint32_t pos[8], slot_at[64];
   if constexpr (Any) {
-    const uint32_t ord = n.order[rays[live[0]].octant];
+    const uint32_t ord = n.order[octant[live[0]]];
     for (uint32_t j = 0; j < 8; ++j) {
       slot_at[j] = (ord >> (4 * j)) & 7u;
       pos[slot_at[j]] = j;
@@ -83,7 +86,7 @@ RS_INLINE void drst_split(const Bvh8& bvh, const Bvh8Node& n, DrstScratch& sc, u
 
   // test and order: sort keys are the entry distance's bits (t >= 0) with the slot in the
   // low 3 bits, so ties and near-ties (3 mantissa bits) fall back to slot order.
-  for_each_box_hits<W>(n, rays, live, k, [&](uint32_t i, uint32_t bits, const float* tn) {
+  for_each_lane_ray_box_hits<W>(n, rays, octant, live, k, [&](uint32_t i, uint32_t bits, const float* tn) {
     if (bits == 0) return;
     const uint32_t c = uint32_t(std::popcount(bits));
     uint32_t ord = 0;
@@ -162,8 +165,8 @@ RS_INLINE void drst_split(const Bvh8& bvh, const Bvh8Node& n, DrstScratch& sc, u
 template <int W, bool Any, bool Stats>
 void drst_chunk(const Bvh8& bvh, DrstScratch& sc, uint32_t n, TraversalStats& st) {
   if (sc.items.size() < size_t(n) * 8) sc.items.resize(size_t(n) * 8);
-  if (sc.live.size() < n) {
-    sc.live.resize(n);
+  if (sc.live.size() < n + 16) {
+    sc.live.resize(n + 16);
     sc.order.resize(n);
     sc.dist.resize(size_t(n) * 8);
     sc.count.resize(n);
@@ -171,7 +174,7 @@ void drst_chunk(const Bvh8& bvh, DrstScratch& sc, uint32_t n, TraversalStats& st
   for (uint32_t i = 0; i < n; ++i) sc.items[i] = {i, sc.rays[i].tnear};
   sc.stack.clear();
   sc.stack.push_back({make_inner_ref(0), 0, n});
-  StreamRay* rays = sc.rays.data();
+  LaneRay* rays = sc.rays.data();
 
   while (!sc.stack.empty()) {
     // pop: everything above the range is consumed; drop rays with a nearer hit already
@@ -186,11 +189,16 @@ void drst_chunk(const Bvh8& bvh, DrstScratch& sc, uint32_t n, TraversalStats& st
     }
     if (k == 0) continue;
 
-    // leaves and small ranges: single-ray traversal of the subtree
+    // leaves of enough rays: W rays per op
+    if (!is_inner(e.ref) && k >= drst_leaf_min_rays) {
+      lane_leaf<W, Any, Stats>(bvh, e.ref, sc, sc.live.data(), k, st);
+      continue;
+    }
+    // other leaves and small ranges: single-ray traversal of the subtree
     if (!is_inner(e.ref) || k < drst_min_rays) {
       const uint64_t visits = st.node_visits;
       for (uint32_t i = 0; i < k; ++i) {
-        finish_single<Any, Stats>(bvh, sc, sc.live[i], e.ref, st);
+        lane_finish_single<Any, Stats>(bvh, sc, sc.live[i], e.ref, st);
       }
       if constexpr (Stats) st.node_groups += st.node_visits - visits;
       continue;
@@ -204,7 +212,7 @@ void drst_run(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t c
               uint8_t* occluded, TraversalStats* stats) {
   DrstScratch& sc = drst_scratch();
   TraversalStats st;
-  trace_chunks<Any>(sc, rays, ids, count, hits, occluded, [&](uint32_t n) { drst_chunk<W, Any, Stats>(bvh, sc, n, st); });
+  trace_lane_chunks<Any>(sc, rays, ids, count, hits, occluded, [&](uint32_t n) { drst_chunk<W, Any, Stats>(bvh, sc, n, st); });
   if constexpr (Stats) {
     st.rays = count;
     *stats += st;
@@ -229,6 +237,7 @@ void drst_occluded(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, siz
 
 void register_drst_kernels(KernelTable& t) {
   if (const char* s = std::getenv("RS_DRST_MIN_RAYS")) drst_min_rays = uint32_t(std::atoi(s));
+  if (const char* s = std::getenv("RS_DRST_LEAF_MIN_RAYS")) drst_leaf_min_rays = uint32_t(std::atoi(s));
   if (const char* s = std::getenv("RS_DRST_PREFETCH")) drst_prefetch = uint32_t(std::atoi(s));
 #if defined(RS_ISA_avx512)
   constexpr int w = 16;

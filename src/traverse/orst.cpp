@@ -62,7 +62,8 @@ RS_INLINE uint32_t orst_test_rays(const Bvh8Node& n, uint32_t octant, const Lane
 #if defined(RS_ISA_avx512)
   if constexpr (Wide)
     for (; i + 1 < k; i += 2) {
-      const uint32_t bits = ray_box_hits2(n, rays[ids[i]], rays[ids[i + 1]], octant);
+      vfloat16 tn;
+      const uint32_t bits = ray_box_hits2(n, rays[ids[i]], rays[ids[i + 1]], octant, octant, tn);
       frame[ids[i]] = uint8_t(bits);
       frame[ids[i + 1]] = uint8_t(bits >> 8);
       any_hit |= bits;

@@ -320,12 +320,11 @@ RS_INLINE uint32_t ray_box_hits(const Bvh8Node& n, const R& s, uint32_t octant, 
 }
 
 #if defined(RS_ISA_avx512)
-/// ray_box_hits of two rays of one octant in one 16-wide op (bits 0..7: a, 8..15: b),
-/// bit-identical to two ray_box_hits calls (stream_box_hits2 with a shared octant).
+/// ray_box_hits of two rays (octants oa, ob) in one 16-wide op (bits 0..7: a, 8..15: b),
+/// bit-identical to two ray_box_hits calls, as stream_box_hits2.
 template <class R>
-RS_INLINE uint32_t ray_box_hits2(const Bvh8Node& n, const R& a, const R& b, uint32_t octant) {
-  const __m512i nx = near_index(octant & 1, octant & 1), ny = near_index(octant & 2, octant & 2),
-                nz = near_index(octant & 4, octant & 4);
+RS_INLINE uint32_t ray_box_hits2(const Bvh8Node& n, const R& a, const R& b, uint32_t oa, uint32_t ob, vfloat16& tn) {
+  const __m512i nx = near_index(oa & 1, ob & 1), ny = near_index(oa & 2, ob & 2), nz = near_index(oa & 4, ob & 4);
   const __m512i eight = _mm512_set1_epi32(8);
   const __m512 px = _mm512_load_ps(n.lo_x), py = _mm512_load_ps(n.lo_y), pz = _mm512_load_ps(n.lo_z);
   const vfloat16 ox = pair_lanes(a.org[0], b.org[0]), oy = pair_lanes(a.org[1], b.org[1]),
@@ -338,11 +337,39 @@ RS_INLINE uint32_t ray_box_hits2(const Bvh8Node& n, const R& a, const R& b, uint
   const vfloat16 tfx = (vfloat16(_mm512_permutexvar_ps(_mm512_xor_si512(nx, eight), px)) - ox) * rx;
   const vfloat16 tfy = (vfloat16(_mm512_permutexvar_ps(_mm512_xor_si512(ny, eight), py)) - oy) * ry;
   const vfloat16 tfz = (vfloat16(_mm512_permutexvar_ps(_mm512_xor_si512(nz, eight), pz)) - oz) * rz;
-  const vfloat16 tn = vmax(tnx, vmax(tny, vmax(tnz, vfloat16(pair_lanes(a.tnear, b.tnear)))));
+  tn = vmax(tnx, vmax(tny, vmax(tnz, vfloat16(pair_lanes(a.tnear, b.tnear)))));
   const vfloat16 tf = vmin(tfx, vmin(tfy, vmin(tfz, vfloat16(pair_lanes(a.tfar, b.tfar)))));
   return movemask(tn * vfloat16(box_round_down) <= tf * vfloat16(box_round_up));
 }
 #endif
+
+/// for_each_box_hits over LaneRays with their octants: f(i, bits, tn) for rays rays[idx[i]],
+/// i < count, W / 8 rays per box-test instruction.
+template <int W, class F>
+RS_INLINE void for_each_lane_ray_box_hits(const Bvh8Node& n, const LaneRay* rays, const uint8_t* octant, const uint32_t* idx,
+                                          uint32_t count, F&& f) {
+  uint32_t i = 0;
+#if defined(RS_ISA_avx512)
+  if constexpr (W == 16) {
+    alignas(64) float tn[16];
+    for (; i + 1 < count; i += 2) {
+      vfloat16 t;
+      const uint32_t a = idx[i], b = idx[i + 1];
+      const uint32_t bits = ray_box_hits2(n, rays[a], rays[b], octant[a], octant[b], t);
+      t.store(tn);
+      f(i, bits & 0xFFu, tn);
+      f(i + 1, bits >> 8, tn + 8);
+    }
+  }
+#endif
+  alignas(32) float tn[8];
+  for (; i < count; ++i) {
+    vfloat8 t;
+    const uint32_t bits = ray_box_hits(n, rays[idx[i]], octant[idx[i]], t);
+    t.store(tn);
+    f(i, bits, tn);
+  }
+}
 
 /// Bounds over a group of rays of one octant (a frustum in interval form).
 struct RayBounds {
