@@ -1,0 +1,195 @@
+// Environment light distribution: the pdf integrates to 1 over the sphere, samples follow the
+// pdf (chi-square over pixels), sample_env and env_pdf / env_radiance agree, all-zero rows
+// and maps are handled, the 8- and 16-wide samplers match the scalar one, and ShadingData
+// splits light selection between the environment and the area lights.
+#include <gtest/gtest.h>
+#include <cmath>
+#include <random>
+#include <vector>
+#include "shade/env_sample.h"
+#include "shade/shading_data.h"
+#include "shade_scene_util.h"
+#include "simd/isa.h"
+
+using namespace rs;
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+/// A w x h map with random radiance, two black rows and a bright patch.
+EnvLight test_map(int w, int h, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> U(0.05f, 1.0f);
+  std::vector<float> rgb(size_t(w) * h * 3);
+  for (float& x : rgb) x = U(rng);
+  for (int y : {1, h / 2})
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c) rgb[(size_t(y) * w + x) * 3 + c] = 0.0f;
+  for (int c = 0; c < 3; ++c) rgb[(size_t(h / 3) * w + w / 4) * 3 + c] = 200.0f;
+  return EnvLight(w, h, std::move(rgb), 2.0f);
+}
+
+Vec3 dir_of(double u, double v) {
+  const double phi = (u - 0.5) * 2 * pi, theta = v * pi;
+  return Vec3(float(std::sin(theta) * std::sin(phi)), float(std::cos(theta)), float(-std::sin(theta) * std::cos(phi)));
+}
+
+/// Pixel of a direction by the documented mapping.
+int pixel_of(Vec3 d, int w, int h) {
+  d = normalize(d);
+  const double u = std::atan2(double(d.x), double(-d.z)) / (2 * pi) + 0.5, v = std::acos(double(d.y)) / pi;
+  return std::clamp(int(v * h), 0, h - 1) * w + std::clamp(int(u * w), 0, w - 1);
+}
+
+template <int W>
+std::vector<EnvSample<1>> draw(const EnvLightView& view, int n, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  std::vector<EnvSample<1>> out;
+  for (int i = 0; i < n; i += W) {
+    alignas(64) float a[W], b[W];
+    for (int k = 0; k < W; ++k) a[k] = U(rng), b[k] = U(rng);
+    EnvSample<W> s = sample_env<W>(view, loadu<W>(a), loadu<W>(b));
+    for (int k = 0; k < W; ++k)
+      out.push_back({Vec3v<1>(s.dir.lane3(k)), Vec3v<1>(s.radiance.lane3(k)), lane(s.pdf, k)});
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(EnvLight, PdfIntegratesToOneOverTheSphere) {
+  const EnvLight env = test_map(24, 12, 1);
+  // Midpoint quadrature in (u, v), 8x finer than the map: dω = 2π² sin(theta) du dv.
+  const int nu = 24 * 8, nv = 12 * 8;
+  double sum = 0;
+  for (int j = 0; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      const double u = (i + 0.5) / nu, v = (j + 0.5) / nv;
+      sum += env.pdf(dir_of(u, v)) * 2 * pi * pi * std::sin(v * pi) / (double(nu) * nv);
+    }
+  EXPECT_NEAR(sum, 1.0, 1e-3);
+  // Monte Carlo with uniform sphere directions: E[pdf] = 1 / 4π.
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const int n = 200000;
+  double mc = 0;
+  for (int k = 0; k < n; ++k) {
+    const double z = 1 - 2 * U(rng), r = std::sqrt(std::max(0.0, 1 - z * z)), phi = 2 * pi * U(rng);
+    mc += env.pdf(Vec3(float(r * std::cos(phi)), float(z), float(r * std::sin(phi))));
+  }
+  EXPECT_NEAR(mc / n * 4 * pi, 1.0, 0.03);
+}
+
+TEST(EnvLight, SamplesFollowThePdf) {
+  const int w = 16, h = 8;
+  const EnvLight env = test_map(w, h, 3);
+  const EnvLightView view = env.view();
+  const int n = 400000;
+  std::vector<double> count(size_t(w) * h, 0.0);
+  for (const EnvSample<1>& s : draw<1>(view, n, 4)) count[pixel_of(s.dir.lane3(0), w, h)] += 1;
+  // Chi-square over pixels: expected share of a pixel = func / (integral * w * h); black rows
+  // must get no samples at all.
+  double chi2 = 0;
+  int dof = -1;
+  for (int p = 0; p < w * h; ++p) {
+    const double expected = n * view.func[p] / (double(view.integral) * w * h);
+    if (expected == 0.0) {
+      EXPECT_EQ(count[p], 0.0) << "pixel " << p;
+      continue;
+    }
+    ASSERT_GT(expected, 5.0);
+    chi2 += (count[p] - expected) * (count[p] - expected) / expected;
+    ++dof;
+  }
+  // mean dof, sd sqrt(2 dof): 5 sd is far beyond chance for this fixed seed
+  EXPECT_LT(chi2, dof + 5.0 * std::sqrt(2.0 * dof)) << "dof " << dof;
+}
+
+TEST(EnvLight, SampleAgreesWithPdfAndRadiance) {
+  const EnvLight env = test_map(32, 16, 5);
+  const EnvLightView view = env.view();
+  int mismatched = 0;
+  const std::vector<EnvSample<1>> samples = draw<1>(view, 20000, 6);
+  for (const EnvSample<1>& s : samples) {
+    const Vec3 d = s.dir.lane3(0);
+    ASSERT_NEAR(length(d), 1.0f, 1e-5f);
+    ASSERT_GT(s.pdf, 0.0f);
+    // A sample on a pixel edge can map back into the neighbour pixel; count those.
+    const float p = env.pdf(d);
+    const bool same = std::fabs(p - s.pdf) <= 2e-3f * s.pdf && env.radiance(d).y == s.radiance.y;
+    mismatched += !same;
+  }
+  EXPECT_LT(mismatched, int(samples.size() / 1000));
+}
+
+TEST(EnvLight, ZeroRowsAndBlackMapsAreHandled) {
+  std::vector<float> rgb(4 * 3 * 3, 0.0f);
+  const EnvLight black(4, 3, rgb);
+  EXPECT_TRUE(black.black());
+  EXPECT_EQ(black.pdf(Vec3(0, 1, 0.2f)), 0.0f);
+  EXPECT_EQ(black.radiance_integral(), 0.0f);
+  EXPECT_TRUE(EnvLight().black());
+  EXPECT_EQ(EnvLight().radiance(Vec3(1, 0, 0)).x, 0.0f);
+  // one lit pixel: every sample lands on it
+  for (int c = 0; c < 3; ++c) rgb[(1 * 4 + 2) * 3 + c] = 1.0f;
+  const EnvLight one(4, 3, rgb);
+  for (const EnvSample<1>& s : draw<1>(one.view(), 1000, 7)) {
+    ASSERT_EQ(pixel_of(s.dir.lane3(0), 4, 3), 1 * 4 + 2);
+    ASSERT_EQ(s.radiance.x, 1.0f);
+  }
+}
+
+TEST(EnvLight, ConstantIsNearlyUniformAndIntegratesItsRadiance) {
+  const EnvLight env = EnvLight::constant(Vec3(0.5f, 1.0f, 1.5f));
+  EXPECT_NEAR(env.radiance_integral(), 4 * pi, 1e-3 * 4 * pi);  // average radiance 1 over 4π sr
+  EXPECT_EQ(env.radiance(Vec3(0.3f, -0.9f, 0.1f)).z, 1.5f);
+  // away from the poles the pdf is within a few percent of uniform 1 / 4π
+  for (double v : {0.1, 0.3, 0.5, 0.8}) EXPECT_NEAR(env.pdf(dir_of(0.37, v)) * 4 * pi, 1.0, 0.05) << v;
+}
+
+TEST(EnvLight, WideSamplersMatchScalar) {
+  const EnvLight env = test_map(37, 19, 8);
+  const EnvLightView view = env.view();
+  const std::vector<EnvSample<1>> s1 = draw<1>(view, 4096, 9);
+  auto check = [&](const std::vector<EnvSample<1>>& sw, int width) {
+    ASSERT_EQ(sw.size(), s1.size());
+    for (size_t i = 0; i < s1.size(); ++i) {
+      ASSERT_NEAR(sw[i].dir.x, s1[i].dir.x, 1e-5f) << "W=" << width << " sample " << i;
+      ASSERT_NEAR(sw[i].dir.y, s1[i].dir.y, 1e-5f) << "W=" << width << " sample " << i;
+      ASSERT_NEAR(sw[i].dir.z, s1[i].dir.z, 1e-5f) << "W=" << width << " sample " << i;
+      ASSERT_NEAR(sw[i].pdf, s1[i].pdf, 1e-5f * s1[i].pdf) << "W=" << width << " sample " << i;
+      ASSERT_EQ(sw[i].radiance.x, s1[i].radiance.x) << "W=" << width << " sample " << i;
+    }
+  };
+#if defined(__AVX2__)
+  if (cpu_supports(Isa::avx2)) check(draw<8>(view, 4096, 9), 8);
+#endif
+#if defined(__AVX512F__)
+  if (cpu_supports(Isa::avx512)) check(draw<16>(view, 4096, 9), 16);
+#endif
+  (void)check;
+}
+
+TEST(EnvLight, ShadingDataSplitsSelectionBetweenEnvironmentAndAreaLights) {
+  Scene scene = test::make_material_scene(test::test_materials());
+  const ShadingData plain(scene);
+  EXPECT_EQ(plain.context().env.select_prob, 0.0f);
+  const EnvLight env = EnvLight::constant(Vec3(1.0f));
+  const ShadingData both(scene, &env);
+  const float p = both.context().env.select_prob;
+  EXPECT_GE(p, 0.25f);
+  EXPECT_LE(p, 0.75f);
+  // area pdfs carry the probability of picking an area light at all, so BSDF-hit MIS stays right
+  const uint32_t light_material = uint32_t(scene.materials.size() - 1);
+  EXPECT_FLOAT_EQ(both.context().materials[light_material].light_pdf_area,
+                  plain.context().materials[light_material].light_pdf_area * (1.0f - p));
+  EXPECT_FLOAT_EQ(both.context().lights.pdf_area[0], plain.context().lights.pdf_area[0] * (1.0f - p));
+  // a black environment is never sampled; without area lights the environment always is
+  const EnvLight black = EnvLight::constant(Vec3(0.0f));
+  EXPECT_EQ(ShadingData(scene, &black).context().env.select_prob, 0.0f);
+  EXPECT_EQ(env_select_prob(0.0, 1.0, 1.0), 1.0f);
+  EXPECT_EQ(env_select_prob(1.0, 0.0, 1.0), 0.0f);
+  EXPECT_NEAR(env_select_prob(1.0, 1.0, 1.0), 0.5f, 1e-6f);
+}
