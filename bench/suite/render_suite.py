@@ -16,6 +16,24 @@ def scene_name(spec):
     return os.path.splitext(os.path.basename(spec))[0]
 
 
+def meta_camera(scene):
+    """`--camera` value from meta.json beside a shared scene file (the author's camera, else the
+    bounding-box one), or None. The files themselves mostly have no camera, and the renderer's
+    default looks at the bounds from outside: interiors would be rendered from behind a wall."""
+    if scene.startswith("builtin:"):
+        return None
+    meta = os.path.join(os.path.dirname(scene), "meta.json")
+    try:
+        with open(meta) as f:
+            m = json.load(f)
+    except (OSError, ValueError):
+        return None
+    c = m.get("camera_authored") or m.get("camera_bbox")
+    if not c:
+        return None
+    return ",".join(repr(float(v)) for v in [*c["eye"], *c["target"], *c["up"], c["vfov"]])
+
+
 class Renderer:
     """Runs `raystream render` and keeps every stats JSON (raw results) in memory."""
 
@@ -31,6 +49,9 @@ class Renderer:
         stats = os.path.join(self.tmp, f"r{self.count}.json")
         cmd = [self.raystream, "render", scene, "--mode", mode, "--res", res, "--spp", str(spp),
                "--threads", str(threads), "--stats", stats, "-o", os.path.join(self.tmp, "out.exr"), "-q"]
+        cam = meta_camera(scene)
+        if cam:
+            cmd += ["--camera", cam]
         if traversal:
             cmd += ["--traversal", traversal]
         if stream_size:
