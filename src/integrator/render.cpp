@@ -106,7 +106,7 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
     env = Environment::constant(Vec3(s.env_scale));
     result.stats.env_default_white = true;
   }
-  const ShadingData shading(scene);
+  const ShadingData shading(scene, env.light());  // env is sampled by next-event estimation too
   const CameraFrame camera(scene.camera, s.width, s.height);
 
   // Tiles over the region, rendered in passes of `pass_spp(k)` samples per tile. Passes keep

@@ -116,5 +116,81 @@ TEST(EnvironmentNee, NeeIsFarLessNoisyAtEqualSpp) {
   EXPECT_GT(var_bsdf, 20.0 * var_nee) << "variance with env NEE " << var_nee << ", BSDF only " << var_bsdf;
 }
 
+/// Fraction of pixels whose channels differ by more than rel * max(1, |a|) + 1e-4.
+double mismatch_fraction(const Film& a, const Film& b, double rel) {
+  size_t bad = 0;
+  for (size_t i = 0; i < a.pixel_count(); ++i) {
+    bool ok = true;
+    for (int c = 0; c < 3; ++c) {
+      const double x = a.rgb[3 * i + c], y = b.rgb[3 * i + c];
+      ok &= std::fabs(x - y) <= rel * std::max(1.0, std::fabs(x)) + 1e-4;
+    }
+    bad += !ok;
+  }
+  return double(bad) / double(a.pixel_count());
+}
+
+/// The patch map written as an EXR file (tinted so channels differ).
+std::string write_patch_exr(const std::string& name) {
+  Film f(map_w, map_h);
+  f.rgb = patch_map();
+  for (size_t i = 0; i < f.rgb.size(); i += 3) f.rgb[i + 2] *= 0.5f;
+  const std::string path = ::testing::TempDir() + name;
+  write_exr(path, f);
+  return path;
+}
+
+TEST(EnvironmentNee, RenderWithAnExrMapMatchesAnalyticIrradiance) {
+  Scene sc = plane_scene();
+  const Bvh8 bvh = build_bvh8(sc.mesh);
+  RenderSettings s;
+  s.width = s.height = 8;
+  s.spp = 64;
+  s.max_depth = 1;
+  s.env_map = write_patch_exr("rs_env_plane.exr");
+  s.env_scale = 2.0f;
+  const RenderOutput out = render(sc, bvh, s);
+  std::filesystem::remove(s.env_map);
+  EXPECT_FALSE(out.stats.env_default_white);
+  // the red channel is the untinted map
+  double red = 0;
+  for (size_t i = 0; i < out.film.pixel_count(); ++i) red += out.film.rgb[3 * i];
+  red /= double(out.film.pixel_count());
+  const double expected = 2.0 * analytic_plane_radiance(patch_map());
+  EXPECT_NEAR(red, expected, 0.02 * expected);
+}
+
+TEST(EnvironmentNee, ModesAgreeUnderAnEnvironmentMap) {
+  if (!cpu_supports(Isa::avx2)) GTEST_SKIP() << "needs AVX2";
+  // materials-16 has area lights too: light selection mixes the environment and the lights.
+  const Scene sc = load_scene("builtin:materials-16");
+  const Bvh8 bvh = build_bvh8(sc.mesh);
+  RenderSettings base;
+  base.width = 48;
+  base.height = 32;
+  base.spp = 4;
+  base.seed = 5;
+  base.env_map = write_patch_exr("rs_env_modes.exr");
+  base.env_scale = 0.05f;
+  RenderSettings single = base;
+  single.mode = RenderMode::single;
+  const RenderOutput ref = render(sc, bvh, single);
+  EXPECT_GT(ref.film.mean(), 0.0);
+  std::vector<RenderSettings> variants;
+  RenderSettings packet = base;
+  packet.mode = RenderMode::packet;
+  variants.push_back(packet);
+  RenderSettings stream = base;
+  stream.mode = RenderMode::stream;
+  variants.push_back(stream);
+  stream.regenerate = true;
+  variants.push_back(stream);
+  for (const RenderSettings& v : variants) {
+    const RenderOutput out = render(sc, bvh, v);
+    EXPECT_LT(mismatch_fraction(ref.film, out.film, 2e-3), 0.01) << mode_name(v.mode) << " regenerate " << v.regenerate;
+  }
+  std::filesystem::remove(base.env_map);
+}
+
 }  // namespace
 }  // namespace rs
