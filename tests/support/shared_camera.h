@@ -19,7 +19,7 @@ inline bool apply_meta_camera(Scene& scene, const std::string& scene_file) {
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded()) return false;
   for (const char* key : {"camera_authored", "camera_bbox"}) {
-    if (!j.contains(key)) continue;
+    if (!j.contains(key) || j[key].is_null()) continue;  // "camera_authored": null
     const nlohmann::json& c = j[key];
     const auto vec = [&](const char* k) { return Vec3(c[k][0].get<float>(), c[k][1].get<float>(), c[k][2].get<float>()); };
     scene.camera.eye = vec("eye");
