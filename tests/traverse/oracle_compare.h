@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <string>
 #include <vector>
+#include <tbb/parallel_for.h>
 #include "bvh/bvh8.h"
 #include "traverse/embree_oracle.h"
 #include "traverse/ray_sets.h"
@@ -21,15 +22,22 @@ struct KernelVariant {
   std::string name;
   Kernel kernel;
   Isa isa;
+  /// The ray-stream kernels (drst, orst): traced in streams of 256..16K rays with an id list.
+  bool is_stream() const { return kernel == Kernel::drst || kernel == Kernel::orst; }
 };
 
-/// scalar single, avx2 single/packet8, avx512 single/packet8/packet16, where the CPU has them.
+/// scalar single, avx2 single/packet8/drst/orst, avx512 single/packet8/packet16/drst/orst,
+/// where the CPU has them.
 inline std::vector<KernelVariant> kernel_variants(bool with_scalar = true) {
   std::vector<KernelVariant> all = {{"single-avx2", Kernel::single, Isa::avx2},
                                     {"single-avx512", Kernel::single, Isa::avx512},
                                     {"packet8-avx2", Kernel::packet8, Isa::avx2},
                                     {"packet8-avx512", Kernel::packet8, Isa::avx512},
-                                    {"packet16-avx512", Kernel::packet16, Isa::avx512}};
+                                    {"packet16-avx512", Kernel::packet16, Isa::avx512},
+                                    {"drst-avx2", Kernel::drst, Isa::avx2},
+                                    {"drst-avx512", Kernel::drst, Isa::avx512},
+                                    {"orst-avx2", Kernel::orst, Isa::avx2},
+                                    {"orst-avx512", Kernel::orst, Isa::avx512}};
   if (with_scalar) all.insert(all.begin(), {"single-scalar", Kernel::single, Isa::scalar});
   std::vector<KernelVariant> out;
   for (auto& v : all)
@@ -123,48 +131,71 @@ inline std::string describe_check(const TriCheck& c) {
   return buf;
 }
 
-/// Compares closest hits; `ours` and `ref` are per ray.
+/// Adds chunk report b (of rays after a's) to a; first/first_tie stay the lowest ray's.
+inline void merge_report(SetReport& a, const SetReport& b) {
+  a.hits += b.hits;
+  a.ties += b.ties;
+  a.prim_ties += b.prim_ties;
+  a.mismatches += b.mismatches;
+  if (a.first.empty()) a.first = b.first;
+  if (a.first_tie.empty()) a.first_tie = b.first_tie;
+}
+
+/// Compares closest hits; `ours` and `ref` are per ray. Parallel over chunks of rays, the
+/// chunk reports merged in ray order, so the report is the same as a serial loop's.
 inline SetReport compare_hits(const std::vector<Ray>& rays, const HitBatch& ours, const std::vector<Hit>& ref,
                               const TriangleMesh& m) {
+  constexpr size_t chunk = 16384;
+  std::vector<SetReport> parts((rays.size() + chunk - 1) / chunk);
+  tbb::parallel_for(size_t(0), parts.size(), [&](size_t c) {
+    SetReport& rep = parts[c];
+    for (size_t i = c * chunk; i < std::min(rays.size(), (c + 1) * chunk); ++i) {
+      const Ray& r = rays[i];
+      const Hit o = ours.at(i), e = ref[i];
+      rep.hits += e.hit();
+      // Fast path for the common agreement (both miss, or the same triangle with t within
+      // 1e-5 relative): t_tolerance below is never smaller, so this decides nothing differently.
+      if (o.hit() == e.hit() &&
+          (!o.hit() || (o.prim == e.prim && std::fabs(double(o.t) - double(e.t)) <= 1e-5 * std::fabs(double(e.t)))))
+        continue;
+      bool ok = true, tie = false;
+      std::string detail;
+      if (o.hit() != e.hit()) {
+        const Hit& h = o.hit() ? o : e;
+        const TriCheck c = check_triangle(m, h.prim, r);
+        tie = boundary_tie(c, r) || near_bounds(h.t, r, c);
+        ok = tie;
+        detail = describe_check(c);
+      } else if (o.hit()) {
+        const TriCheck co = check_triangle(m, o.prim, r), ce = check_triangle(m, e.prim, r);
+        const bool t_ok = std::fabs(double(o.t) - double(e.t)) <= t_tolerance(e.t, r, ce);
+        if (o.prim != e.prim) {
+          tie = t_ok && !co.parallel && !ce.parallel &&
+                std::fabs(co.t - ce.t) <= t_tolerance(ce.t, r, ce) + t_tolerance(co.t, r, co) &&
+                co.edge_dist >= -edge_tolerance(r, co) && ce.edge_dist >= -edge_tolerance(r, ce);
+          // a triangle behind the other one, reached only through a boundary tie of the nearer
+          rep.prim_ties += tie;
+          if (tie) tie = false;  // a same-t tie is agreement, not a boundary tie
+          else ok = tie = o.t < e.t ? boundary_tie(co, r) || near_bounds(o.t, r, co)
+                                    : boundary_tie(ce, r) || near_bounds(e.t, r, ce);
+        } else {
+          ok = t_ok;
+        }
+        detail = "kernel " + describe_check(co) + " embree " + describe_check(ce);
+      }
+      rep.ties += tie;
+      if (tie && rep.first_tie.empty())
+        rep.first_tie = describe_ray(i, r) + ": kernel " + describe_hit(o) + ", embree " + describe_hit(e) + " " + detail;
+      if (!ok) {
+        if (rep.mismatches == 0)
+          rep.first = describe_ray(i, r) + ": kernel " + describe_hit(o) + ", embree " + describe_hit(e) + " " + detail;
+        ++rep.mismatches;
+      }
+    }
+  });
   SetReport rep;
   rep.rays = rays.size();
-  for (size_t i = 0; i < rays.size(); ++i) {
-    const Ray& r = rays[i];
-    const Hit o = ours.at(i), e = ref[i];
-    rep.hits += e.hit();
-    bool ok = true, tie = false;
-    std::string detail;
-    if (o.hit() != e.hit()) {
-      const Hit& h = o.hit() ? o : e;
-      const TriCheck c = check_triangle(m, h.prim, r);
-      tie = boundary_tie(c, r) || near_bounds(h.t, r, c);
-      ok = tie;
-      detail = describe_check(c);
-    } else if (o.hit()) {
-      const TriCheck co = check_triangle(m, o.prim, r), ce = check_triangle(m, e.prim, r);
-      const bool t_ok = std::fabs(double(o.t) - double(e.t)) <= t_tolerance(e.t, r, ce);
-      if (o.prim != e.prim) {
-        tie = t_ok && !co.parallel && !ce.parallel &&
-              std::fabs(co.t - ce.t) <= t_tolerance(ce.t, r, ce) + t_tolerance(co.t, r, co) &&
-              co.edge_dist >= -edge_tolerance(r, co) && ce.edge_dist >= -edge_tolerance(r, ce);
-        // a triangle behind the other one, reached only through a boundary tie of the nearer
-        rep.prim_ties += tie;
-        if (tie) tie = false;  // a same-t tie is agreement, not a boundary tie
-        else ok = tie = o.t < e.t ? boundary_tie(co, r) || near_bounds(o.t, r, co)
-                                  : boundary_tie(ce, r) || near_bounds(e.t, r, ce);
-      } else {
-        ok = t_ok;
-      }
-      detail = "kernel " + describe_check(co) + " embree " + describe_check(ce);
-    }
-    rep.ties += tie;
-    if (tie && rep.first_tie.empty())
-      rep.first_tie = describe_ray(i, r) + ": kernel " + describe_hit(o) + ", embree " + describe_hit(e) + " " + detail;
-    if (!ok) {
-      if (rep.mismatches == 0) rep.first = describe_ray(i, r) + ": kernel " + describe_hit(o) + ", embree " + describe_hit(e) + " " + detail;
-      ++rep.mismatches;
-    }
-  }
+  for (const SetReport& p : parts) merge_report(rep, p);
   return rep;
 }
 

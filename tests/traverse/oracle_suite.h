@@ -4,8 +4,12 @@
 #pragma once
 #include <gtest/gtest.h>
 #include <tbb/parallel_for.h>
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <iterator>
+#include <numeric>
 #include <string>
 #include <utility>
 #include <vector>
@@ -25,20 +29,54 @@ inline RaySoA offset(const RaySoA& s, size_t k) {
 }
 inline HitSoA offset(const HitSoA& s, size_t k) { return {s.t + k, s.u + k, s.v + k, s.prim + k}; }
 
-/// Traces a batch with one kernel variant, in parallel chunks through the stream API.
-inline void trace_hits(const KernelVariant& kv, const Bvh8& bvh, const RayBatch& rb, HitBatch& hb) {
+/// Rays per call of the single-ray and packet kernels.
+constexpr size_t batch_call_rays = 4096;
+/// Rays per call of the stream kernels (drst, orst), alternated across ray sets and variants:
+/// a 2K stream (the middle of the intended 256..16K range) and a full 16K stream, the largest
+/// chunk the kernels trace in one go (stream_max_chunk in traverse/stream_common.h).
+constexpr size_t oracle_stream_sizes[] = {2048, 16384};
+
+/// Rays per call for variant kv; `round` alternates the stream size.
+inline size_t call_rays(const KernelVariant& kv, size_t round) {
+  return kv.is_stream() ? oracle_stream_sizes[round % std::size(oracle_stream_sizes)] : batch_call_rays;
+}
+
+/// ids of one stream [b, e), reversed and rotated so results must land through the indirection.
+inline std::vector<uint32_t> stream_ids(size_t b, size_t e) {
+  std::vector<uint32_t> ids(e - b);
+  std::iota(ids.rbegin(), ids.rend(), uint32_t(b));
+  std::rotate(ids.begin(), ids.begin() + ptrdiff_t(ids.size() / 3), ids.end());
+  return ids;
+}
+
+/// Traces a batch with one kernel variant, in parallel calls of `call` rays through the stream
+/// API. Stream kernels get the whole arrays and a permuted id list per call (as the stream
+/// integrator calls them), the others offset arrays without ids.
+inline void trace_hits(const KernelVariant& kv, const Bvh8& bvh, const RayBatch& rb, HitBatch& hb,
+                       size_t call = batch_call_rays) {
   const RaySoA rs = rb.soa();
   const HitSoA hs = hb.soa();
   parallel_chunks(rb.size(), [&](size_t b, size_t e) {
-    intersect_stream(kv.kernel, kv.isa, bvh, offset(rs, b), nullptr, e - b, offset(hs, b));
-  });
+    if (kv.is_stream()) {
+      const std::vector<uint32_t> ids = stream_ids(b, e);
+      intersect_stream(kv.kernel, kv.isa, bvh, rs, ids.data(), ids.size(), hs);
+    } else {
+      intersect_stream(kv.kernel, kv.isa, bvh, offset(rs, b), nullptr, e - b, offset(hs, b));
+    }
+  }, call);
 }
-inline void trace_occluded(const KernelVariant& kv, const Bvh8& bvh, const RayBatch& rb, std::vector<uint8_t>& occ) {
+inline void trace_occluded(const KernelVariant& kv, const Bvh8& bvh, const RayBatch& rb, std::vector<uint8_t>& occ,
+                           size_t call = batch_call_rays) {
   const RaySoA rs = rb.soa();
   occ.assign(rb.size(), 2);
   parallel_chunks(rb.size(), [&](size_t b, size_t e) {
-    occluded_stream(kv.kernel, kv.isa, bvh, offset(rs, b), nullptr, e - b, occ.data() + b);
-  });
+    if (kv.is_stream()) {
+      const std::vector<uint32_t> ids = stream_ids(b, e);
+      occluded_stream(kv.kernel, kv.isa, bvh, rs, ids.data(), ids.size(), occ.data());
+    } else {
+      occluded_stream(kv.kernel, kv.isa, bvh, offset(rs, b), nullptr, e - b, occ.data() + b);
+    }
+  }, call);
 }
 
 /// Closest hit of one ray with the same kernel variant (for the occlusion tie analysis).
@@ -56,7 +94,17 @@ struct NamedRays {
   std::vector<Ray> rays;
 };
 
-/// The standard ray sets for a mesh: camera, diffuse, shadow, then each adversarial set.
+/// Whether ray set `name` is checked: all unless RS_ORACLE_SETS lists names (comma-separated),
+/// for re-running or profiling single sets of the full suite by hand.
+inline bool set_selected(const std::string& name) {
+  const char* v = std::getenv("RS_ORACLE_SETS");
+  if (!v || !*v) return true;
+  const std::string list = std::string(",") + v + ",";
+  return list.find("," + name + ",") != std::string::npos;
+}
+
+/// The standard ray sets for a mesh: camera, diffuse, shadow, then each adversarial set (those
+/// not selected by RS_ORACLE_SETS are left empty, except camera rays, which the others need).
 inline std::vector<NamedRays> make_ray_sets(const TriangleMesh& m, const Scene* scene, const Camera& cam,
                                             const EmbreeScene& emb, size_t n, uint64_t seed, bool adversarial = true) {
   const Bbox3 b = mesh_bounds(m);
@@ -64,26 +112,43 @@ inline std::vector<NamedRays> make_ray_sets(const TriangleMesh& m, const Scene* 
   std::vector<NamedRays> sets;
   sets.push_back({"camera", camera_rays(cam, n, seed)});
   const std::vector<SurfacePoint> pts = first_hits(emb, m, sets[0].rays);
-  sets.push_back({"diffuse", diffuse_rays(pts, n, eps, seed + 1)});
-  sets.push_back({"shadow", shadow_rays(pts, scene, b, n, eps, seed + 2)});
+  sets.push_back({"diffuse", set_selected("diffuse") ? diffuse_rays(pts, n, eps, seed + 1) : std::vector<Ray>{}});
+  sets.push_back({"shadow", set_selected("shadow") ? shadow_rays(pts, scene, b, n, eps, seed + 2) : std::vector<Ray>{}});
+  if (!set_selected("camera")) sets[0].rays.clear();
   if (adversarial)
-    for (const std::string& a : adversarial_set_names()) sets.push_back({a, adversarial_rays(a, m, emb, n, seed + 3)});
+    for (const std::string& a : adversarial_set_names())
+      sets.push_back({a, set_selected(a) ? adversarial_rays(a, m, emb, n, seed + 3) : std::vector<Ray>{}});
   return sets;
+}
+
+/// Wall-clock seconds since `t0`, for the suite's timing lines.
+inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 /// Checks every kernel variant against Embree on every set. max_tie_fraction bounds the
 /// boundary ties of the camera, diffuse and shadow sets (0 for closed meshes).
 inline void run_oracle_suite(const std::string& label, const TriangleMesh& mesh, const Scene* scene, const Camera& cam,
                              size_t n, uint64_t seed, double max_tie_fraction = 1e-3, bool adversarial = true) {
+  using clock = std::chrono::steady_clock;
+  const auto t_start = clock::now();
   const Bvh8 bvh = build_bvh8(mesh);
+  const double t_bvh = seconds_since(t_start);
+  auto t0 = clock::now();
   const EmbreeScene emb(mesh, /*robust=*/true);
+  const std::vector<NamedRays> sets = make_ray_sets(mesh, scene, cam, emb, n, seed, adversarial);
+  double t_setup = seconds_since(t0), t_ref = 0, t_trace = 0, t_compare = 0;
   const std::vector<KernelVariant> variants = kernel_variants();
   ASSERT_FALSE(variants.empty());
-  for (const NamedRays& set : make_ray_sets(mesh, scene, cam, emb, n, seed, adversarial)) {
+  size_t rays_per_variant = 0;
+  for (size_t si = 0; si < sets.size(); ++si) {
+    const NamedRays& set = sets[si];
     if (set.rays.empty()) continue;
+    t0 = clock::now();
     RayBatch rb;
     rb.rays = set.rays;
     rb.finish();
+    rays_per_variant += rb.size();
     std::vector<Hit> ref(rb.size());
     std::vector<uint8_t> ref_occ(rb.size());
     parallel_chunks(rb.size(), [&](size_t b, size_t e) {
@@ -92,31 +157,45 @@ inline void run_oracle_suite(const std::string& label, const TriangleMesh& mesh,
         ref_occ[i] = emb.occluded(rb.rays[i]);
       }
     });
-    for (const KernelVariant& kv : variants) {
+    t_ref += seconds_since(t0);
+    for (size_t vi = 0; vi < variants.size(); ++vi) {
+      const KernelVariant& kv = variants[vi];
+      const size_t call = call_rays(kv, si + vi);
+      t0 = clock::now();
       HitBatch hb(rb.size());
-      trace_hits(kv, bvh, rb, hb);
-      const SetReport rh = compare_hits(rb.rays, hb, ref, mesh);
+      trace_hits(kv, bvh, rb, hb, call);
       std::vector<uint8_t> occ;
-      trace_occluded(kv, bvh, rb, occ);
+      trace_occluded(kv, bvh, rb, occ, call);
+      const double t_kv = seconds_since(t0);
+      t_trace += t_kv;
+      t0 = clock::now();
+      const SetReport rh = compare_hits(rb.rays, hb, ref, mesh);
       const SetReport ro = compare_occluded(rb.rays, occ, ref_occ, mesh, emb,
                                             [&](const Ray& r) { return closest_with(kv, bvh, r); });
-      std::printf("[oracle] %-16s %-12s %-15s %7zu rays hits %7zu same-t %5zu ties %4zu mism %zu | occl %7zu ties %4zu mism %zu\n",
-                  label.c_str(), set.name.c_str(), kv.name.c_str(), rh.rays, rh.hits, rh.prim_ties, rh.ties,
-                  rh.mismatches, ro.hits, ro.ties, ro.mismatches);
+      t_compare += seconds_since(t0);
+      std::printf("[oracle] %-16s %-12s %-15s S=%-5zu %7zu rays hits %7zu same-t %5zu ties %4zu mism %zu | occl %7zu ties %4zu mism %zu | %.2f s\n",
+                  label.c_str(), set.name.c_str(), kv.name.c_str(), call, rh.rays, rh.hits, rh.prim_ties, rh.ties,
+                  rh.mismatches, ro.hits, ro.ties, ro.mismatches, t_kv);
       if (std::getenv("RS_ORACLE_VERBOSE")) {
         if (!rh.first_tie.empty()) std::printf("  first intersect tie: %s\n", rh.first_tie.c_str());
         if (!ro.first_tie.empty()) std::printf("  first occluded tie: %s\n", ro.first_tie.c_str());
       }
-      EXPECT_EQ(rh.mismatches, 0u) << label << " / " << set.name << " / " << kv.name << " intersect: " << rh.first;
-      EXPECT_EQ(ro.mismatches, 0u) << label << " / " << set.name << " / " << kv.name << " occluded: " << ro.first;
+      const std::string where = label + " / " + set.name + " / " + kv.name + " / " + std::to_string(call) + " rays per call";
+      EXPECT_EQ(rh.mismatches, 0u) << where << " intersect: " << rh.first;
+      EXPECT_EQ(ro.mismatches, 0u) << where << " occluded: " << ro.first;
       // Adversarial sets touch silhouette vertices/edges and run inside face planes on purpose:
       // there hit/miss is decided by rounding for every algorithm, so ties are only reported.
       if (set.name == "camera" || set.name == "diffuse" || set.name == "shadow") {
-        EXPECT_LE(double(rh.ties), max_tie_fraction * double(rh.rays)) << label << " / " << set.name << " / " << kv.name << ": " << rh.first_tie;
-        EXPECT_LE(double(ro.ties), max_tie_fraction * double(ro.rays)) << label << " / " << set.name << " / " << kv.name << ": " << ro.first_tie;
+        EXPECT_LE(double(rh.ties), max_tie_fraction * double(rh.rays)) << where << ": " << rh.first_tie;
+        EXPECT_LE(double(ro.ties), max_tie_fraction * double(ro.rays)) << where << ": " << ro.first_tie;
       }
     }
   }
+  std::printf("[oracle-time] %-16s %zu tris, %zu variants x %zu rays: bvh %.1f s, embree+sets %.1f s, reference %.1f s, "
+              "kernels %.1f s, compare %.1f s, total %.1f s\n",
+              label.c_str(), mesh.triangle_count(), variants.size(), rays_per_variant, t_bvh, t_setup, t_ref, t_trace,
+              t_compare, seconds_since(t_start));
+  std::fflush(stdout);
 }
 
 /// Closed-mesh leak check: rays from random points inside `inside` (a box strictly inside the
@@ -124,45 +203,56 @@ inline void run_oracle_suite(const std::string& label, const TriangleMesh& mesh,
 /// hit, for every kernel variant. Returns the number of leaks (and reports the first).
 inline size_t count_leaks(const std::string& label, const TriangleMesh& mesh, const Bbox3& inside, size_t n,
                           uint64_t seed) {
+  const auto t_start = std::chrono::steady_clock::now();
   const Bvh8 bvh = build_bvh8(mesh);
   const Bbox3 b = mesh_bounds(mesh);
   const float diag = length(b.extent());
-  size_t leaks = 0;
+  const std::vector<KernelVariant> variants = kernel_variants();
+  std::vector<size_t> kv_leaks(variants.size(), 0);
   constexpr size_t batch = 1 << 20;
-  for (const KernelVariant& kv : kernel_variants()) {
-    size_t kv_leaks = 0;
-    for (size_t base = 0; base < n; base += batch) {
-      const size_t m = std::min(batch, n - base);
-      RayBatch rb;
-      rb.rays.resize(m);
-      parallel_chunks(m, [&](size_t bgn, size_t end) {
-        for (size_t i = bgn; i < end; ++i) {
-          TestRng rng(seed * 0x100000000ull + base + i);
-          const Vec3 e = inside.extent();
-          const Vec3 p{inside.lo.x + rng.uniform() * e.x, inside.lo.y + rng.uniform() * e.y, inside.lo.z + rng.uniform() * e.z};
-          if (i & 1) {
-            rb.rays[i] = Ray{p, 0.0f, rng.unit_vector(), inf};
-          } else {
-            const Vec3 o = b.center() + rng.unit_vector() * diag * 2.0f;
-            rb.rays[i] = Ray{o, 0.0f, p - o, inf};
-          }
+  // Batch-major: each batch of rays is made once and traced by every variant.
+  for (size_t base = 0, round = 0; base < n; base += batch, ++round) {
+    const size_t m = std::min(batch, n - base);
+    RayBatch rb;
+    rb.rays.resize(m);
+    parallel_chunks(m, [&](size_t bgn, size_t end) {
+      for (size_t i = bgn; i < end; ++i) {
+        TestRng rng(seed * 0x100000000ull + base + i);
+        const Vec3 e = inside.extent();
+        const Vec3 p{inside.lo.x + rng.uniform() * e.x, inside.lo.y + rng.uniform() * e.y, inside.lo.z + rng.uniform() * e.z};
+        if (i & 1) {
+          rb.rays[i] = Ray{p, 0.0f, rng.unit_vector(), inf};
+        } else {
+          const Vec3 o = b.center() + rng.unit_vector() * diag * 2.0f;
+          rb.rays[i] = Ray{o, 0.0f, p - o, inf};
         }
-      });
-      rb.finish();
+      }
+    });
+    rb.finish();
+    for (size_t vi = 0; vi < variants.size(); ++vi) {
+      const KernelVariant& kv = variants[vi];
+      const size_t call = call_rays(kv, round + vi);
       HitBatch hb(m);
-      trace_hits(kv, bvh, rb, hb);
+      trace_hits(kv, bvh, rb, hb, call);
       std::vector<uint8_t> occ;
-      trace_occluded(kv, bvh, rb, occ);
+      trace_occluded(kv, bvh, rb, occ, call);
       for (size_t i = 0; i < m; ++i) {
-        if (hb.prim[i] != invalid_prim && occ[i]) continue;
-        if (kv_leaks++ == 0)
-          ADD_FAILURE() << label << " / " << kv.name << ": leak, " << describe_ray(base + i, rb.rays[i])
-                        << " closest " << describe_hit(hb.at(i)) << " occluded " << int(occ[i]);
+        if (hb.prim[i] != invalid_prim && occ[i] == 1) continue;
+        if (kv_leaks[vi]++ == 0)
+          ADD_FAILURE() << label << " / " << kv.name << " / " << call << " rays per call: leak, "
+                        << describe_ray(base + i, rb.rays[i]) << " closest " << describe_hit(hb.at(i)) << " occluded "
+                        << int(occ[i]);
       }
     }
-    std::printf("[leak] %-20s %-16s %zu rays, %zu leaks\n", label.c_str(), kv.name.c_str(), n, kv_leaks);
-    leaks += kv_leaks;
   }
+  size_t leaks = 0;
+  for (size_t vi = 0; vi < variants.size(); ++vi) {
+    std::printf("[leak] %-20s %-16s %zu rays, %zu leaks\n", label.c_str(), variants[vi].name.c_str(), n, kv_leaks[vi]);
+    leaks += kv_leaks[vi];
+  }
+  std::printf("[leak-time] %-20s %zu tris, %zu variants x %zu rays: %.1f s\n", label.c_str(), mesh.triangle_count(),
+              variants.size(), n, seconds_since(t_start));
+  std::fflush(stdout);
   return leaks;
 }
 

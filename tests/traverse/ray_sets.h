@@ -7,6 +7,8 @@
 #include <string>
 #include <tuple>
 #include <vector>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include "core/aligned.h"
 #include "core/ray.h"
 #include "scene/camera.h"
@@ -155,9 +157,14 @@ struct SurfacePoint {
   Vec3 incoming;
 };
 inline std::vector<SurfacePoint> first_hits(const EmbreeScene& emb, const TriangleMesh& m, const std::vector<Ray>& rays) {
+  std::vector<Hit> hits(rays.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), 4096), [&](const tbb::blocked_range<size_t>& br) {
+    for (size_t i = br.begin(); i < br.end(); ++i) hits[i] = emb.intersect(rays[i]);
+  });
   std::vector<SurfacePoint> pts;
-  for (const Ray& r : rays) {
-    Hit h = emb.intersect(r);
+  for (size_t i = 0; i < rays.size(); ++i) {
+    const Ray& r = rays[i];
+    const Hit& h = hits[i];
     if (!h.hit()) continue;
     Vec3 n = normalize(geometric_normal(m, h.prim));
     if (!is_finite(n)) continue;

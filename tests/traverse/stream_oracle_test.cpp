@@ -21,21 +21,12 @@ constexpr size_t stream_sizes[] = {256, 1024, 2048, 4096, 8192, 16384};
 
 std::vector<KernelVariant> stream_variants() {
   std::vector<KernelVariant> out;
-  for (KernelVariant kv : {KernelVariant{"drst-avx2", Kernel::drst, Isa::avx2},
-                           KernelVariant{"drst-avx512", Kernel::drst, Isa::avx512},
-                           KernelVariant{"orst-avx2", Kernel::orst, Isa::avx2},
-                           KernelVariant{"orst-avx512", Kernel::orst, Isa::avx512}})
-    if (kernel_available(kv.kernel, kv.isa)) out.push_back(kv);
+  for (const KernelVariant& kv : test::kernel_variants(false))
+    if (kv.is_stream()) out.push_back(kv);
   return out;
 }
 
-/// ids of one stream [b, e), reversed and rotated so results must land through the indirection.
-std::vector<uint32_t> stream_ids(size_t b, size_t e) {
-  std::vector<uint32_t> ids(e - b);
-  std::iota(ids.rbegin(), ids.rend(), uint32_t(b));
-  std::rotate(ids.begin(), ids.begin() + ptrdiff_t(ids.size() / 3), ids.end());
-  return ids;
-}
+using test::stream_ids;
 
 void trace_hits(Kernel k, Isa isa, const Bvh8& bvh, const RayBatch& rb, HitBatch& hb, size_t stream,
                 TraversalStats* stats = nullptr) {
