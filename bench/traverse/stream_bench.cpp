@@ -27,6 +27,7 @@
 #include <vector>
 #include "bvh/builder.h"
 #include "scene/load_scene.h"
+#include "support/shared_camera.h"
 #include "traverse/embree_oracle.h"
 #include "traverse/ray_sets.h"
 #include "traverse/traverse.h"
@@ -121,7 +122,7 @@ int main(int argc, char** argv) {
                        : ("wall-clock, threads " + std::to_string(threads > 0 ? threads : int(tbb::this_task_arena::max_concurrency()))).c_str());
 
   for (const std::string& spec : scenes) {
-    Scene scene = load_scene(spec);
+    Scene scene = load_shared_scene(spec);  // the meta.json camera: interiors seen from inside
     const std::string name = spec.rfind("builtin:", 0) == 0 ? spec : std::filesystem::path(spec).stem().string();
     const Bvh8 bvh = build_bvh8(scene.mesh);
     const EmbreeScene emb(scene.mesh, /*robust=*/false, RTC_BUILD_QUALITY_MEDIUM);

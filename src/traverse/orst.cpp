@@ -32,6 +32,9 @@ uint32_t orst_leaf_min_rays = 8;
 uint32_t orst_lane_min = 1u << 30;
 /// Whether orst_test_lanes culls children by the group's ray bounds first.
 uint32_t orst_frustum = 1;
+/// Closest hit: whether a child is skipped for rays whose hit is nearer than its entry.
+/// Off by default: storing and reading the distances costs more than the visits it saves.
+uint32_t orst_cull = 0;
 /// Whether the children hit at a visit are prefetched.
 uint32_t orst_prefetch = 1;
 
@@ -47,6 +50,9 @@ struct OrstScratch : LaneScratch {
   aligned_vector<uint8_t> frames;  ///< frames[d * n + r]: children hit by ray r at its level-d node
   std::vector<OrstEntry> stack;
   aligned_vector<float> soa;       ///< orst_test_lanes: the group's box data, 8 rows
+  /// Closest hit: dists[(d * n + r) * 8 + slot], ray r's entry distance into that child of its
+  /// level-d node, so that a child farther than the ray's hit so far is skipped at the pop.
+  aligned_vector<float> dists;
 };
 
 OrstScratch& orst_scratch() {
@@ -54,16 +60,21 @@ OrstScratch& orst_scratch() {
   return sc;
 }
 
-/// Frames of the k rays ids[0, k) at n, one ray (or two, AVX-512) per op over the children.
-template <bool Wide>
+/// Frames (and with Dist entry distances) of the k rays ids[0, k) at n, one ray (or two,
+/// AVX-512) per op over the children.
+template <bool Wide, bool Dist>
 RS_INLINE uint32_t orst_test_rays(const Bvh8Node& n, uint32_t octant, const LaneRay* rays, const uint32_t* ids, uint32_t k,
-                                  uint8_t* frame) {
+                                  uint8_t* frame, float* dist) {
   uint32_t any_hit = 0, i = 0;
 #if defined(RS_ISA_avx512)
   if constexpr (Wide)
     for (; i + 1 < k; i += 2) {
       vfloat16 tn;
       const uint32_t bits = ray_box_hits2(n, rays[ids[i]], rays[ids[i + 1]], octant, octant, tn);
+      if constexpr (Dist) {
+        _mm256_storeu_ps(dist + size_t(ids[i]) * 8, _mm512_castps512_ps256(tn));
+        _mm256_storeu_ps(dist + size_t(ids[i + 1]) * 8, _mm512_extractf32x8_ps(tn, 1));
+      }
       frame[ids[i]] = uint8_t(bits);
       frame[ids[i + 1]] = uint8_t(bits >> 8);
       any_hit |= bits;
@@ -72,6 +83,7 @@ RS_INLINE uint32_t orst_test_rays(const Bvh8Node& n, uint32_t octant, const Lane
   for (; i < k; ++i) {
     vfloat8 tn;
     const uint32_t bits = ray_box_hits(n, rays[ids[i]], octant, tn);
+    if constexpr (Dist) tn.storeu(dist + size_t(ids[i]) * 8);
     frame[ids[i]] = uint8_t(bits);
     any_hit |= bits;
   }
@@ -81,9 +93,12 @@ RS_INLINE uint32_t orst_test_rays(const Bvh8Node& n, uint32_t octant, const Lane
 /// Frames of the k rays ids[0, k) at n, W rays per op over the children: the rays are gathered
 /// once into SoA scratch together with their bounds, and only the children the bounds may hit
 /// are tested per ray (for coherent rays, most of the 8 are culled for the whole group).
-template <int W>
+template <int W, bool Dist>
 RS_INLINE uint32_t orst_test_lanes(const Bvh8Node& n, uint32_t octant, OrstScratch& sc, const uint32_t* ids, uint32_t k,
-                                   uint8_t* frame) {
+                                   uint8_t* frame, float* dist) {
+  // no entry distances here: -inf never culls
+  if constexpr (Dist)
+    for (uint32_t i = 0; i < k; ++i) vfloat8(-inf).storeu(dist + size_t(ids[i]) * 8);
   const size_t stride = (size_t(k) + W + 15) & ~size_t(15);
   if (sc.soa.size() < stride * 8) sc.soa.resize(stride * 8 * 2);
   float* soa = sc.soa.data();
@@ -137,13 +152,21 @@ RS_INLINE uint32_t orst_test_lanes(const Bvh8Node& n, uint32_t octant, OrstScrat
 
 /// Tests the k active rays ids[0, k) against the children of n (a level-d node), records their
 /// hit frames and pushes the children hit by any of them, farthest in `order` first.
-template <int W, bool Stats>
+template <int W, bool Any, bool Stats>
 RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32_t octant, OrstScratch& sc, const uint32_t* ids,
                           uint32_t k, uint32_t stream_n, TraversalStats& st) {
   if (sc.frames.size() < size_t(d + 1) * stream_n) sc.frames.resize(size_t(d + 2) * stream_n);
   uint8_t* frame = sc.frames.data() + size_t(d) * stream_n;
-  const uint32_t any_hit = k >= orst_lane_min ? orst_test_lanes<W>(n, octant, sc, ids, k, frame)
-                                              : orst_test_rays<(W > 8)>(n, octant, sc.rays.data(), ids, k, frame);
+  uint32_t any_hit;
+  if (!Any && orst_cull) {
+    if (sc.dists.size() < size_t(d + 1) * stream_n * 8) sc.dists.resize(size_t(d + 2) * stream_n * 8);
+    float* dist = sc.dists.data() + size_t(d) * stream_n * 8;
+    any_hit = k >= orst_lane_min ? orst_test_lanes<W, true>(n, octant, sc, ids, k, frame, dist)
+                                 : orst_test_rays<(W > 8), true>(n, octant, sc.rays.data(), ids, k, frame, dist);
+  } else {
+    any_hit = k >= orst_lane_min ? orst_test_lanes<W, false>(n, octant, sc, ids, k, frame, nullptr)
+                                 : orst_test_rays<(W > 8), false>(n, octant, sc.rays.data(), ids, k, frame, nullptr);
+  }
   if constexpr (Stats) {
     st.node_visits += k;
     ++st.node_groups;
@@ -161,19 +184,24 @@ template <int W, bool Any, bool Stats>
 void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t* ids, uint32_t count, uint32_t octant, uint32_t stream_n,
                 TraversalStats& st) {
   sc.stack.clear();
-  orst_visit<W, Stats>(bvh, bvh.nodes[0], 0, octant, sc, ids, count, stream_n, st);
+  orst_visit<W, Any, Stats>(bvh, bvh.nodes[0], 0, octant, sc, ids, count, stream_n, st);
   const uint8_t* occluded = sc.occluded.data();
+  const LaneRay* rays = sc.rays.data();
+  const bool cull = !Any && orst_cull;
   while (!sc.stack.empty()) {
     const OrstEntry e = sc.stack.back();
     sc.stack.pop_back();
 
     // partition the parent's active rays in place: rays that hit this child first
     const uint8_t* frame = sc.frames.data() + size_t(e.depth) * stream_n;
+    const float* dist = cull ? sc.dists.data() + size_t(e.depth) * stream_n * 8 : nullptr;
     uint32_t k = 0;
     for (uint32_t i = 0; i < e.count; ++i) {
       const uint32_t r = ids[i];
       bool active = (frame[r] >> e.slot) & 1u;
       if constexpr (Any) active = active && !occluded[r];
+      // a hit nearer than the child's entry (padded as in the box test) culls it
+      else if (cull) active = active && dist[size_t(r) * 8 + e.slot] * box_round_down <= rays[r].tfar;
       ids[i] = ids[k];
       ids[k] = r;
       k += active ? 1u : 0u;
@@ -186,7 +214,7 @@ void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t* ids, uint32_t count,
         continue;
       }
     } else if (k >= orst_min_rays) {
-      orst_visit<W, Stats>(bvh, bvh.nodes[node_index(e.ref)], e.depth + 1, octant, sc, ids, k, stream_n, st);
+      orst_visit<W, Any, Stats>(bvh, bvh.nodes[node_index(e.ref)], e.depth + 1, octant, sc, ids, k, stream_n, st);
       continue;
     }
     // small groups: single-ray traversal of the subtree
@@ -248,6 +276,7 @@ void register_orst_kernels(KernelTable& t) {
   if (const char* s = std::getenv("RS_ORST_LEAF_MIN_RAYS")) orst_leaf_min_rays = uint32_t(std::atoi(s));
   if (const char* s = std::getenv("RS_ORST_LANE_MIN")) orst_lane_min = uint32_t(std::atoi(s));
   if (const char* s = std::getenv("RS_ORST_FRUSTUM")) orst_frustum = uint32_t(std::atoi(s));
+  if (const char* s = std::getenv("RS_ORST_CULL")) orst_cull = uint32_t(std::atoi(s));
   if (const char* s = std::getenv("RS_ORST_PREFETCH")) orst_prefetch = uint32_t(std::atoi(s));
 #if defined(RS_ISA_avx512)
   constexpr int w = 16;
