@@ -91,6 +91,11 @@ struct SetReport {
   size_t ties = 0;       ///< hit/miss (or occluded) differences that are exact boundary ties
   size_t prim_ties = 0;  ///< both hit at the same t, different triangles (shared edges/vertices)
   size_t mismatches = 0;
+  /// Kinds of closest-hit mismatch: hit/miss, another triangle, t out of tolerance on the same
+  /// triangle; for the last, the largest relative error of kernel and Embree t against the
+  /// double-precision plane intersection.
+  size_t mism_hit = 0, mism_prim = 0, mism_t = 0;
+  double worst_t_kernel = 0, worst_t_embree = 0;
   std::string first;      ///< the first mismatch, printable
   std::string first_tie;  ///< the first boundary tie, printable
 };
@@ -137,6 +142,11 @@ inline void merge_report(SetReport& a, const SetReport& b) {
   a.ties += b.ties;
   a.prim_ties += b.prim_ties;
   a.mismatches += b.mismatches;
+  a.mism_hit += b.mism_hit;
+  a.mism_prim += b.mism_prim;
+  a.mism_t += b.mism_t;
+  a.worst_t_kernel = std::max(a.worst_t_kernel, b.worst_t_kernel);
+  a.worst_t_embree = std::max(a.worst_t_embree, b.worst_t_embree);
   if (a.first.empty()) a.first = b.first;
   if (a.first_tie.empty()) a.first_tie = b.first_tie;
 }
@@ -165,6 +175,7 @@ inline SetReport compare_hits(const std::vector<Ray>& rays, const HitBatch& ours
         const TriCheck c = check_triangle(m, h.prim, r);
         tie = boundary_tie(c, r) || near_bounds(h.t, r, c);
         ok = tie;
+        rep.mism_hit += !ok;
         detail = describe_check(c);
       } else if (o.hit()) {
         const TriCheck co = check_triangle(m, o.prim, r), ce = check_triangle(m, e.prim, r);
@@ -180,7 +191,13 @@ inline SetReport compare_hits(const std::vector<Ray>& rays, const HitBatch& ours
                                     : boundary_tie(ce, r) || near_bounds(e.t, r, ce);
         } else {
           ok = t_ok;
+          if (!ok) {
+            ++rep.mism_t;
+            rep.worst_t_kernel = std::max(rep.worst_t_kernel, std::fabs(double(o.t) - co.t) / std::fabs(co.t));
+            rep.worst_t_embree = std::max(rep.worst_t_embree, std::fabs(double(e.t) - ce.t) / std::fabs(ce.t));
+          }
         }
+        if (!ok && o.prim != e.prim) ++rep.mism_prim;
         detail = "kernel " + describe_check(co) + " embree " + describe_check(ce);
       }
       rep.ties += tie;

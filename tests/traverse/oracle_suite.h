@@ -176,6 +176,9 @@ inline void run_oracle_suite(const std::string& label, const TriangleMesh& mesh,
       std::printf("[oracle] %-16s %-12s %-15s S=%-5zu %7zu rays hits %7zu same-t %5zu ties %4zu mism %zu | occl %7zu ties %4zu mism %zu | %.2f s\n",
                   label.c_str(), set.name.c_str(), kv.name.c_str(), call, rh.rays, rh.hits, rh.prim_ties, rh.ties,
                   rh.mismatches, ro.hits, ro.ties, ro.mismatches, t_kv);
+      if (rh.mismatches)
+        std::printf("  intersect mismatches: %zu hit/miss, %zu triangle, %zu t (max rel. t error vs double: kernel %.2g, embree %.2g)\n",
+                    rh.mism_hit, rh.mism_prim, rh.mism_t, rh.worst_t_kernel, rh.worst_t_embree);
       if (std::getenv("RS_ORACLE_VERBOSE")) {
         if (!rh.first_tie.empty()) std::printf("  first intersect tie: %s\n", rh.first_tie.c_str());
         if (!ro.first_tie.empty()) std::printf("  first occluded tie: %s\n", ro.first_tie.c_str());
