@@ -4,13 +4,15 @@
 // All threads (TBB), median of repeats, variants interleaved within each repeat.
 //
 //   bench_traverse [--rays N] [--repeats R] [--threads T] [--filter KERNEL] [--set camera|diffuse|shadow]
-//                  [--max-leaf N] [--spatial] [SCENE ...]
+//                  [--max-leaf N] [--spatial] [--cpu-time] [SCENE ...]
+// --cpu-time (with --threads 1): the calling thread's CPU time instead of wall time.
 // SCENE: a path or builtin:NAME; default: every shared scene (RS_SCENES_DIR) + builtin:materials-100.
 #include <embree3/rtcore.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -20,6 +22,7 @@
 #include "bvh/builder.h"
 #include "bvh/stats.h"
 #include "scene/load_scene.h"
+#include "support/shared_camera.h"
 #include "traverse/embree_oracle.h"
 #include "traverse/ray_sets.h"
 #include "traverse/traverse.h"
@@ -37,9 +40,21 @@ struct Variant {
   std::function<void(size_t, size_t)> run;  // traces rays [b, e)
 };
 
+// --cpu-time: with --threads 1 the loop runs on the calling thread, and its CPU time leaves
+// out the time the thread spent descheduled (the shared machine's main noise).
+bool use_cpu_time = false;
+
+double thread_cpu_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
 double seconds_of(const std::function<void(size_t, size_t)>& fn, size_t n) {
+  const double c0 = use_cpu_time ? thread_cpu_seconds() : 0.0;
   auto t0 = std::chrono::steady_clock::now();
   tbb::parallel_for(size_t(0), (n + chunk - 1) / chunk, [&](size_t c) { fn(c * chunk, std::min(n, (c + 1) * chunk)); });
+  if (use_cpu_time) return thread_cpu_seconds() - c0;
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -98,6 +113,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--set") && i + 1 < argc) { set_filter = argv[++i]; continue; }
     if (!std::strcmp(argv[i], "--max-leaf") && i + 1 < argc) { build.max_leaf_size = std::stoi(argv[++i]); continue; }
     if (!std::strcmp(argv[i], "--spatial")) { build.spatial_splits = true; continue; }
+    if (!std::strcmp(argv[i], "--cpu-time")) { use_cpu_time = true; continue; }
     if (!std::strcmp(argv[i], "--rays") && i + 1 < argc) n = std::stoul(argv[++i]);
     else if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::stoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::stoi(argv[++i]);
@@ -105,12 +121,16 @@ int main(int argc, char** argv) {
   }
   if (scenes.empty()) scenes = default_scenes();
   std::unique_ptr<tbb::global_control> gc;
+  if (use_cpu_time && threads != 1) {
+    std::fprintf(stderr, "--cpu-time needs --threads 1\n");
+    return 2;
+  }
   if (threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
 
   std::printf("| scene | rays | kernel | Mrays/s (median) | x Embree 1 | Mrays/s (best) | x Embree 1 (best) | nodes/ray | tris/ray |\n"
               "|---|---|---|---:|---:|---:|---:|---:|---:|\n");
   for (const std::string& spec : scenes) {
-    Scene scene = load_scene(spec);
+    Scene scene = load_shared_scene(spec);  // the meta.json camera: interiors seen from inside
     const std::string name = std::filesystem::path(spec).stem().string();
     const Bvh8 bvh = build_bvh8(scene.mesh, build);
     const EmbreeScene emb(scene.mesh, /*robust=*/false, RTC_BUILD_QUALITY_MEDIUM);
@@ -182,6 +202,16 @@ int main(int argc, char** argv) {
       for (int r = 0; r < repeats; ++r)
         for (size_t v = 0; v < vs.size(); ++v) secs[v].push_back(seconds_of(vs[v].run, m));
       auto median = [](std::vector<double> x) { std::sort(x.begin(), x.end()); return x[x.size() / 2]; };
+      // fraction of rays occluded per occlusion variant (on stderr: a check that the
+      // kernels being compared do the same work)
+      for (size_t v = 0; v < vs.size(); ++v) {
+        if (!vs[v].occlusion || vs[v].name.find("Occluded16") != std::string::npos) continue;
+        std::fill(occ.begin(), occ.end(), uint8_t(0));
+        seconds_of(vs[v].run, m);
+        size_t k = 0;
+        for (uint8_t o : occ) k += o != 0;
+        std::fprintf(stderr, "%s %s %s: %.4f occluded\n", name.c_str(), set_name.c_str(), vs[v].name.c_str(), double(k) / double(m));
+      }
       TraversalStats st_i, st_o;
       for (size_t b = 0; b < m; b += chunk) {
         const size_t e = std::min(m, b + chunk);

@@ -132,8 +132,12 @@ class Builder {
         }
       }
       if (best < 0) break;
-      decide(ch[best], depth);
-      if (ch[best].leaf) continue;
+      if (cfg_.sah_leaf_when_opening || cfg_.median_split) {
+        decide(ch[best], depth);
+        if (ch[best].leaf) continue;
+      } else if (!open(ch[best], depth)) {
+        continue;
+      }
       PrimInfo l, r;
       const PrimInfo& parent = ch[best].info;
       if (ch[best].split.kind == SplitKind::spatial)
@@ -182,6 +186,26 @@ class Builder {
     if (s.kind != SplitKind::none && half_area(overlap) <= cfg_.spatial_alpha * root_half_area_) return s;
     Split sp = find_spatial(bufs_[info.buf], info, mesh_);
     return sp.sah < s.sah ? sp : s;
+  }
+
+  /// Embree's rule for filling a node: a child that is neither a one-block leaf nor
+  /// unsplittable is split inline, without the SAH leaf test (that test runs when a child
+  /// becomes a node of its own): a split into free slots of a node that is visited anyway
+  /// costs no extra node visit, which the binary SAH cannot see. Returns false for a leaf.
+  bool open(Child& c, int depth) const {
+    if (c.decided) return !c.leaf;
+    const size_t n = c.info.size();
+    if (n <= 4 && n <= size_t(cfg_.max_leaf_size)) {
+      c.decided = c.leaf = true;
+      return false;
+    }
+    c.split = find(c.info, depth);
+    // unsplittable (coincident centroids) and small enough: a leaf, as decide() would make it
+    if (n <= size_t(cfg_.max_leaf_size) && c.split.sah == std::numeric_limits<double>::infinity()) {
+      c.decided = c.leaf = true;
+      return false;
+    }
+    return true;
   }
 
   /// Leaf if small enough and the SAH says a split does not pay (Embree's rule).

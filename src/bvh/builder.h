@@ -10,7 +10,9 @@ namespace rs {
 /// Builder settings. The defaults give Embree-MEDIUM-like quality.
 struct BuildConfig {
   /// A node with more primitives is always split. 1..32 (a leaf holds at most 8 TriBlock4).
-  int max_leaf_size = 4;
+  /// 32 as Embree's BVH8Triangle4: with the SAH leaf test this gives Embree's tree (same
+  /// node and leaf counts on the shared scenes) with 20-25% fewer nodes than 4.
+  int max_leaf_size = 32;
   /// A node with this many primitives or fewer is always a leaf (clamped to max_leaf_size).
   /// With traversal_cost >= intersection_cost a node that fits one block is a leaf anyway
   /// (no split can lower its SAH cost), so values up to 4 change nothing but speed.
@@ -35,6 +37,9 @@ struct BuildConfig {
   /// sweep_threshold primitives.
   bool full_sweep_small = false;
   int sweep_threshold = 256;
+  /// Apply the SAH leaf test also to the children being split inline while a node is filled
+  /// (off: Embree's rule, the test runs only when a child becomes a node of its own).
+  bool sah_leaf_when_opening = false;
   /// Baseline for quality comparisons: split at the object median of the axis with the
   /// largest centroid extent; leaves of max_leaf_size primitives. No SAH at all.
   bool median_split = false;

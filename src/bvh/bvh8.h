@@ -48,14 +48,16 @@ struct alignas(64) Bvh8Node {
 static_assert(sizeof(Bvh8Node) == 256);
 
 /// Four triangles SoA (Embree's Triangle4 idea). Unused slots have prim == invalid_prim and
-/// all-zero vertices; kernels mask them out by prim.
-struct alignas(64) TriBlock4 {
+/// all-zero vertices; kernels mask them out by prim. 160 bytes (32-byte aligned, no padding
+/// to a cache-line multiple): the leaf loads are the kernels' main cache misses, and the
+/// smaller blocks cut the leaf memory by a sixth (kernels load 16-byte quads only).
+struct alignas(32) TriBlock4 {
   float v0x[4], v0y[4], v0z[4];
   float v1x[4], v1y[4], v1z[4];
   float v2x[4], v2y[4], v2z[4];
   uint32_t prim[4];  ///< original triangle index (scene load order)
 };
-static_assert(sizeof(TriBlock4) == 192);
+static_assert(sizeof(TriBlock4) == 160);
 
 /// A BVH8 over a triangle mesh. nodes[0] is always the root (an inner node; a scene with no
 /// valid triangle gives a root whose 8 slots are empty, so every ray misses).

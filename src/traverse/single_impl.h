@@ -14,6 +14,10 @@ namespace rs::RS_ISA {
 /// Traversal stack entries (node, entry distance); 7 pushes per level, so 64 levels deep.
 constexpr int single_stack_size = 7 * 64;
 
+#ifndef RS_SINGLE_PREFETCH
+#define RS_SINGLE_PREFETCH 1
+#endif
+
 /// A ray prepared for traversal: reciprocal direction and the fma offsets of the box test
 /// (slab_offsets), byte offsets of the near planes inside Bvh8Node, and the watertight setup.
 struct TravRay1 {
@@ -165,6 +169,29 @@ RS_INLINE uint32_t valid_slots(const TriBlock4& b0, const TriBlock4& b1) {
   return movemask(prim != vint8(int32_t(invalid_prim))) & (Pair ? 0xFFu : 0x0Fu);
 }
 
+/// Prefetches the node or the first two leaf blocks of child reference r: the loop is bound
+/// by cache misses, and the children pushed now are mostly visited later, so their loads
+/// overlap with the work on the nearest child's subtree.
+RS_INLINE void prefetch_child(const Bvh8Node* nodes, const TriBlock4* blocks, NodeRef r) {
+  if (is_inner(r)) {
+    const char* p = reinterpret_cast<const char*>(nodes + node_index(r));
+    _mm_prefetch(p, _MM_HINT_T0);
+    _mm_prefetch(p + 64, _MM_HINT_T0);
+    _mm_prefetch(p + 128, _MM_HINT_T0);
+    _mm_prefetch(p + 192, _MM_HINT_T0);
+  } else if (r != bvh8_empty) {
+    // a 160-byte block at a 32-byte offset spans 3 cache lines: its first, +64 and last byte
+    const TriBlock4* b = blocks + leaf_first_block(r);
+    const uint32_t nb = leaf_block_count(r) > 1 ? 2 : 1;
+    for (uint32_t k = 0; k < nb; ++k) {
+      const char* p = reinterpret_cast<const char*>(b + k);
+      _mm_prefetch(p, _MM_HINT_T0);
+      _mm_prefetch(p + 64, _MM_HINT_T0);
+      _mm_prefetch(p + sizeof(TriBlock4) - 1, _MM_HINT_T0);
+    }
+  }
+}
+
 /// Traverses the subtree at `root` for one ray. Closest hit (Any = false): shrinks tfar and
 /// fills hit; returns false. Any hit: returns true at the first hit in [tnear, tfar].
 template <bool Any, bool Stats>
@@ -175,6 +202,8 @@ RS_INLINE bool traverse1(const Bvh8& bvh, const TravRay1& r, NodeRef root, float
   const Bvh8Node* nodes = bvh.nodes.data();
   const TriBlock4* blocks = bvh.blocks.data();
   const float tnear = r.tnear;
+  float hit_v = 0.0f, hit_w = 0.0f, hit_det = 1.0f;
+  uint32_t hit_prim = invalid_prim;
   stack_ref[0] = root;
   stack_dist[0] = tnear;
   int sp = 1;
@@ -196,6 +225,9 @@ RS_INLINE bool traverse1(const Bvh8& bvh, const TravRay1& r, NodeRef root, float
         ref = n.child[__builtin_ctz(bits)];
         continue;
       }
+#if RS_SINGLE_PREFETCH
+      for (uint32_t m = bits; m; m &= m - 1) prefetch_child(nodes, blocks, n.child[__builtin_ctz(m)]);
+#endif
       if constexpr (Any) {
         // any hit: no distances to keep (tfar never shrinks); the node's octant order still
         // puts the likely blocker first
@@ -249,16 +281,25 @@ RS_INLINE bool traverse1(const Bvh8& bvh, const TravRay1& r, NodeRef root, float
         const vfloat8 tm = select(vmask8::from_bits(res.bits), res.t, vfloat8(inf));
         const float tmin = reduce_min(tm);
         const int lane = __builtin_ctz(movemask(tm == vfloat8(tmin)));
-        const float det = res.det[lane];
+        // barycentrics divided once, after the loop (a closer hit may replace this one)
+        alignas(32) float f[3][8];
+        res.v.store(f[0]); res.w.store(f[1]); res.det.store(f[2]);
         tfar = tmin;
-        hit.t = tmin;
-        hit.u = res.v[lane] / det;
-        hit.v = res.w[lane] / det;
-        hit.prim = (lane < 4 ? b0 : b1).prim[lane & 3];
+        hit_v = f[0][lane];
+        hit_w = f[1][lane];
+        hit_det = f[2][lane];
+        hit_prim = (lane < 4 ? b0 : b1).prim[lane & 3];
       }
     }
   next:;
   }
+  if constexpr (!Any)
+    if (hit_prim != invalid_prim) {
+      hit.t = tfar;
+      hit.u = hit_v / hit_det;
+      hit.v = hit_w / hit_det;
+      hit.prim = hit_prim;
+    }
   return false;
 }
 

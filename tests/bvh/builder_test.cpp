@@ -42,7 +42,7 @@ TEST(Bvh8Builder, RandomSoupIsValid) {
   EXPECT_EQ(validate(bvh, m), "");
   Bvh8Stats s = compute_stats(bvh);
   EXPECT_EQ(s.triangles_referenced, 20000u);
-  EXPECT_LE(max_leaf_triangles(bvh), 4u);
+  EXPECT_LE(max_leaf_triangles(bvh), size_t(BuildConfig{}.max_leaf_size));
   EXPECT_GT(s.avg_leaf_fill, 0.5);
 }
 
@@ -116,7 +116,9 @@ TEST(Bvh8Builder, ZeroAreaTrianglesAreValid) {
 TEST(Bvh8Builder, CoincidentCentroidsFallBackToIndexSplits) {
   TriangleMesh m;
   for (int i = 0; i < 3000; ++i) test::add_triangle(m, {0, 0, 0}, {1, 0, 0}, {0, 1, 0});
-  Bvh8 bvh = build_bvh8(m);
+  BuildConfig cfg;
+  cfg.max_leaf_size = 4;  // no SAH split exists: leaves are cut to this size by index
+  Bvh8 bvh = build_bvh8(m, cfg);
   EXPECT_EQ(validate(bvh, m), "");
   EXPECT_LE(max_leaf_triangles(bvh), 4u);
   EXPECT_LE(compute_stats(bvh).max_depth, 8);  // halving by index: log8(750) + slack
