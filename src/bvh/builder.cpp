@@ -148,6 +148,15 @@ class Builder {
       ch[best] = Child{l, {}, false, false};
       ch[n++] = Child{r, {}, false, false};
     }
+    // slots by increasing box area: any-hit kernels visit the hit children from the last
+    // slot down, largest first (a large box is the likeliest to hold an occluder)
+    // slot[i] is child i's slot; the children are still created (laid out in memory) in
+    // the order of splitting
+    int slot[8];
+    for (int i = 0; i < n; ++i) slot[i] = i;
+    std::stable_sort(slot, slot + n, [&](int a, int b) { return half_area(ch[a].info.geom) < half_area(ch[b].info.geom); });
+    int slot_of[8];
+    for (int k = 0; k < n; ++k) slot_of[slot[k]] = k;
     // create the children: leaves now, small subtrees recursively, large ones as tasks
     for (int i = 0; i < n; ++i) {
       decide(ch[i], depth + 1);
@@ -158,13 +167,13 @@ class Builder {
         auto sub = std::make_unique<Segment>();
         Segment* sp = sub.get();
         reserve(*sp, ch[i].info.size());
-        seg.links.push_back({idx, i, std::move(sub)});
+        seg.links.push_back({idx, slot_of[i], std::move(sub)});
         tasks_.run([this, sp, c = ch[i], depth] { build_node(*sp, c, depth + 1); });
         ref = 0;  // placeholder, set when segments are concatenated
       } else {
         ref = build_node(seg, ch[i], depth + 1);
       }
-      set_child(seg.nodes[idx], i, ref, ch[i].info.geom.to_bbox());
+      set_child(seg.nodes[idx], slot_of[i], ref, ch[i].info.geom.to_bbox());
     }
     compute_child_order(seg.nodes[idx]);
     return make_inner_ref(idx);

@@ -1,7 +1,8 @@
 // Single-ray BVH8 traversal, closest and any hit: all 8 child boxes per step with 8-wide ops,
-// near planes picked from the direction signs, hit children pushed far-to-near in the node's
-// order[octant] permutation (tinybvh's BVH8_CPU idea) with one compress, so the nearest is on
-// top; leaves tested 8 triangles (two TriBlock4) at a time, watertight. Per-ISA TUs only.
+// near planes picked from the direction signs; closest hit pushes the hit children far-to-near
+// in the node's order[octant] permutation (tinybvh's BVH8_CPU idea) with one compress, so the
+// nearest is on top; any hit visits them largest box first (slot order). Hit children are
+// prefetched. Leaves tested 8 triangles (two TriBlock4) at a time, watertight. Per-ISA TUs only.
 #pragma once
 #include "bvh/bvh8.h"
 #include "core/error.h"
@@ -13,10 +14,6 @@ namespace rs::RS_ISA {
 
 /// Traversal stack entries (node, entry distance); 7 pushes per level, so 64 levels deep.
 constexpr int single_stack_size = 7 * 64;
-
-#ifndef RS_SINGLE_PREFETCH
-#define RS_SINGLE_PREFETCH 1
-#endif
 
 /// A ray prepared for traversal: reciprocal direction and the fma offsets of the box test
 /// (slab_offsets), byte offsets of the near planes inside Bvh8Node, and the watertight setup.
@@ -225,14 +222,15 @@ RS_INLINE bool traverse1(const Bvh8& bvh, const TravRay1& r, NodeRef root, float
         ref = n.child[__builtin_ctz(bits)];
         continue;
       }
-#if RS_SINGLE_PREFETCH
       for (uint32_t m = bits; m; m &= m - 1) prefetch_child(nodes, blocks, n.child[__builtin_ctz(m)]);
-#endif
       if constexpr (Any) {
-        // any hit: no distances to keep (tfar never shrinks); the node's octant order still
-        // puts the likely blocker first
+        // any hit: no distances to keep (tfar never shrinks). Hit children pushed in slot
+        // order, so the last slot is visited first: the builder sorts slots by increasing box
+        // area, so the largest box (the likeliest occluder) comes first. Near-to-far order
+        // was 1.6-3x slower on rays from surfaces inside rooms (sponza, breakfast-room):
+        // the near boxes hold the clutter around the origin, the far ones the walls.
         RS_CHECK(sp + 8 <= single_stack_size, "BVH8 deeper than the traversal stack");
-        const vint8 slots = compress_slots(far_to_near(n.order[r.octant]), bits);
+        const vint8 slots = compress_slots(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), bits);
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(stack_ref + sp),
                             _mm256_permutevar8x32_epi32(vint8::load(reinterpret_cast<const int32_t*>(n.child)), slots));
         sp += __builtin_popcount(bits) - 1;
