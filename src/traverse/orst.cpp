@@ -35,6 +35,8 @@ uint32_t orst_frustum = 1;
 /// Closest hit: whether a child is skipped for rays whose hit is nearer than its entry.
 /// Off by default: storing and reading the distances costs more than the visits it saves.
 uint32_t orst_cull = 0;
+/// AVX-512: whether the pop's partition runs 16 ids per op (orst_partition16).
+uint32_t orst_vector_partition = 1;
 /// Whether the children hit at a visit are prefetched.
 uint32_t orst_prefetch = 1;
 
@@ -53,6 +55,7 @@ struct OrstScratch : LaneScratch {
   /// Closest hit: dists[(d * n + r) * 8 + slot], ray r's entry distance into that child of its
   /// level-d node, so that a child farther than the ray's hit so far is skipped at the pop.
   aligned_vector<float> dists;
+  aligned_vector<uint32_t> rest;   ///< orst_partition16: the inactive ids of a partition
 };
 
 OrstScratch& orst_scratch() {
@@ -155,7 +158,8 @@ RS_INLINE uint32_t orst_test_lanes(const Bvh8Node& n, uint32_t octant, OrstScrat
 template <int W, bool Any, bool Stats>
 RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32_t octant, OrstScratch& sc, const uint32_t* ids,
                           uint32_t k, uint32_t stream_n, TraversalStats& st) {
-  if (sc.frames.size() < size_t(d + 1) * stream_n) sc.frames.resize(size_t(d + 2) * stream_n);
+  // + 4 bytes: orst_partition16 gathers 32-bit words
+  if (sc.frames.size() < size_t(d + 1) * stream_n + 4) sc.frames.resize(size_t(d + 2) * stream_n + 4);
   uint8_t* frame = sc.frames.data() + size_t(d) * stream_n;
   uint32_t any_hit;
   if (!Any && orst_cull) {
@@ -180,6 +184,38 @@ RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32
     for (uint32_t b = any_hit; b; b &= b - 1) prefetch_ref(bvh, n.child[std::countr_zero(b)]);
 }
 
+#if defined(RS_ISA_avx512)
+/// The pop's in-place partition of ids[0, count), 16 ids per op: ids whose frame has `slot`
+/// (and, any hit, that are not occluded) first, the others after them in order. Returns the
+/// number of the first. The frame and occluded bytes are gathered as 32-bit words (their
+/// buffers carry 4 bytes of padding); inactive lanes read nothing.
+template <bool Any>
+RS_INLINE uint32_t orst_partition16(uint32_t* ids, uint32_t count, const uint8_t* frame, const uint8_t* occluded,
+                                    uint32_t slot, uint32_t* rest) {
+  uint32_t k = 0, m = 0;
+  const __m512i bit = _mm512_set1_epi32(int(1u << slot));
+  for (uint32_t i = 0; i < count; i += 16) {
+    const __mmask16 valid = count - i >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (count - i)) - 1);
+    const __m512i v = _mm512_maskz_loadu_epi32(valid, ids + i);
+    const __m512i f = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), valid, v, frame, 1);
+    __mmask16 act = _mm512_mask_test_epi32_mask(valid, f, bit);
+    if constexpr (Any) {
+      const __m512i o = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), act, v, occluded, 1);
+      act = _mm512_mask_testn_epi32_mask(act, o, _mm512_set1_epi32(0xFF));
+    }
+    const __mmask16 inact = __mmask16(valid & ~act);
+    const uint32_t na = uint32_t(__builtin_popcount(act)), ni = uint32_t(__builtin_popcount(inact));
+    // stores below i + 16 only: the lanes read are consumed; masked, so nothing past count
+    _mm512_mask_storeu_epi32(ids + k, __mmask16((1u << na) - 1), _mm512_maskz_compress_epi32(act, v));
+    _mm512_mask_storeu_epi32(rest + m, __mmask16((1u << ni) - 1), _mm512_maskz_compress_epi32(inact, v));
+    k += na;
+    m += ni;
+  }
+  std::copy(rest, rest + m, ids + k);
+  return k;
+}
+#endif
+
 template <int W, bool Any, bool Stats>
 void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t* ids, uint32_t count, uint32_t octant, uint32_t stream_n,
                 TraversalStats& st) {
@@ -196,6 +232,11 @@ void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t* ids, uint32_t count,
     const uint8_t* frame = sc.frames.data() + size_t(e.depth) * stream_n;
     const float* dist = cull ? sc.dists.data() + size_t(e.depth) * stream_n * 8 : nullptr;
     uint32_t k = 0;
+#if defined(RS_ISA_avx512)
+    if (W == 16 && !cull && orst_vector_partition)
+      k = orst_partition16<Any>(ids, e.count, frame, occluded, e.slot, sc.rest.data());
+    else
+#endif
     for (uint32_t i = 0; i < e.count; ++i) {
       const uint32_t r = ids[i];
       bool active = (frame[r] >> e.slot) & 1u;
@@ -234,6 +275,7 @@ void orst_chunk(const Bvh8& bvh, OrstScratch& sc, uint32_t n, TraversalStats& st
   // 16 readable entries past the end: lane loads of a group's last W ids (masked lanes)
   if (sc.ids.size() < n + 16) sc.ids.resize(n + 16, 0);
   std::fill(sc.ids.begin() + n, sc.ids.begin() + n + 16, 0u);
+  if (sc.rest.size() < n + 16) sc.rest.resize(n + 16);
   uint32_t cursor[8];
   for (int o = 0; o < 8; ++o) cursor[o] = begin[o];
   for (uint32_t i = 0; i < n; ++i) sc.ids[cursor[oct[i]]++] = i;
@@ -277,6 +319,7 @@ void register_orst_kernels(KernelTable& t) {
   if (const char* s = std::getenv("RS_ORST_LANE_MIN")) orst_lane_min = uint32_t(std::atoi(s));
   if (const char* s = std::getenv("RS_ORST_FRUSTUM")) orst_frustum = uint32_t(std::atoi(s));
   if (const char* s = std::getenv("RS_ORST_CULL")) orst_cull = uint32_t(std::atoi(s));
+  if (const char* s = std::getenv("RS_ORST_VPART")) orst_vector_partition = uint32_t(std::atoi(s));
   if (const char* s = std::getenv("RS_ORST_PREFETCH")) orst_prefetch = uint32_t(std::atoi(s));
 #if defined(RS_ISA_avx512)
   constexpr int w = 16;

@@ -45,7 +45,7 @@ RS_INLINE void load_lanes(LaneScratch& sc, const RaySoA& rs, const uint32_t* ids
     sc.rays.resize(count);
     sc.dir.resize(count * 3);
     sc.octant.resize(count);
-    sc.occluded.resize(count);
+    sc.occluded.resize(count + 4);  // + 4: read as 32-bit words by orst_partition16
   }
   if constexpr (Any) std::fill(sc.occluded.begin(), sc.occluded.begin() + ptrdiff_t(count), uint8_t(0));
   for (size_t i = 0; i < count; ++i) {
