@@ -2,7 +2,9 @@
 // Embree (robust mode). Agreement: same hit/miss, t within 1e-5 relative, the same triangle
 // unless two triangles tie at that t (re-intersected in double). The only tolerated hit/miss
 // differences are exact boundary ties (hit point on a triangle's outer boundary within
-// rounding, or t on tnear/tfar within 1e-5); they are counted and reported.
+// rounding, or t on tnear/tfar within 1e-5); they are counted and reported. One t exception:
+// where Embree's t on the same triangle is itself outside the tolerance of the exact
+// (double-precision) intersection, ours is held to the exact t instead (compare_hits).
 #pragma once
 #include <algorithm>
 #include <cinttypes>
@@ -96,6 +98,8 @@ struct SetReport {
   /// double-precision plane intersection.
   size_t mism_hit = 0, mism_prim = 0, mism_t = 0;
   double worst_t_kernel = 0, worst_t_embree = 0;
+  size_t embree_t_off = 0;  ///< same triangle, Embree's t off the exact one, ours within tolerance of it
+  std::string first_embree_t_off;
   std::string first;      ///< the first mismatch, printable
   std::string first_tie;  ///< the first boundary tie, printable
 };
@@ -145,6 +149,8 @@ inline void merge_report(SetReport& a, const SetReport& b) {
   a.mism_hit += b.mism_hit;
   a.mism_prim += b.mism_prim;
   a.mism_t += b.mism_t;
+  a.embree_t_off += b.embree_t_off;
+  if (a.first_embree_t_off.empty()) a.first_embree_t_off = b.first_embree_t_off;
   a.worst_t_kernel = std::max(a.worst_t_kernel, b.worst_t_kernel);
   a.worst_t_embree = std::max(a.worst_t_embree, b.worst_t_embree);
   if (a.first.empty()) a.first = b.first;
@@ -191,6 +197,18 @@ inline SetReport compare_hits(const std::vector<Ray>& rays, const HitBatch& ours
                                     : boundary_tie(ce, r) || near_bounds(e.t, r, ce);
         } else {
           ok = t_ok;
+          // Same triangle, but Embree's own t is outside the tolerance of the exact (double)
+          // plane intersection while ours is inside it: Embree is the one off (grazing rays,
+          // cos ~1e-5, where its t moves by tenths), so agreeing with it is no criterion.
+          // Counted and reported, never applied when our t is off the exact value too.
+          if (!ok && std::fabs(double(e.t) - ce.t) > t_tolerance(ce.t, r, ce) &&
+              std::fabs(double(o.t) - ce.t) <= t_tolerance(ce.t, r, ce)) {
+            ok = true;
+            ++rep.embree_t_off;
+            if (rep.first_embree_t_off.empty())
+              rep.first_embree_t_off = describe_ray(i, r) + ": kernel " + describe_hit(o) + ", embree " + describe_hit(e) +
+                                       " " + describe_check(ce);
+          }
           if (!ok) {
             ++rep.mism_t;
             rep.worst_t_kernel = std::max(rep.worst_t_kernel, std::fabs(double(o.t) - co.t) / std::fabs(co.t));
