@@ -9,7 +9,8 @@
 // children (its buckets L-first / R / R-first are ranks 0 and 1 with one merged bucket).
 // Children are walked in a snake over ranks (0..7, then 7..0, ...) so same-child buckets meet
 // and merge into one range. Items farther than their ray's current hit are dropped on pop;
-// small ranges and leaves are finished per ray by the single-ray kernel.
+// leaves reached by 8+ rays are tested W rays per op (stream_lanes.h); small ranges and
+// smaller leaves are finished per ray by the single-ray kernel.
 // GCC 12's AVX-512 intrinsics pass _mm512_undefined_ps() through, which -Wmaybe-uninitialized
 // flags once inlined (GCC PR 105593); the pragma must precede <immintrin.h>.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -71,13 +72,12 @@ RS_INLINE void drst_split(const Bvh8& bvh, const Bvh8Node& n, DrstScratch& sc, u
   uint32_t* order = sc.order.data();
   float* dist = sc.dist.data();
   uint8_t* count = sc.count.data();
-  // Any hit visits the children in the node's order look-up for the octant of the range's
-  // first ray (ORST's preferred order): pos[slot] is the bucket, slot_at[bucket] the child.
+  // Any hit visits the children largest box first, as the single-ray kernel (the builder sorts
+  // slots by increasing box area): pos[slot] is the bucket, slot_at[bucket] the child.
   uint32_t pos[8], slot_at[64];
   if constexpr (Any) {
-    const uint32_t ord = n.order[octant[live[0]]];
     for (uint32_t j = 0; j < 8; ++j) {
-      slot_at[j] = (ord >> (4 * j)) & 7u;
+      slot_at[j] = 7 - j;
       pos[slot_at[j]] = j;
     }
   } else {

@@ -3,13 +3,15 @@
 // closest and any hit.
 //
 // Rays are first grouped by direction octant; each group traverses with one node stack whose
-// child order is the precomputed traversal-order look-up Bvh8Node::order[octant], the order
-// each ray of the group prefers. Every ray keeps a stack of 8-bit frames, one per tree level,
+// child order is, for closest hit, the precomputed traversal-order look-up
+// Bvh8Node::order[octant], the order each ray of the group prefers, and for any hit the
+// single-ray kernel's largest box first (slot order). Every ray keeps a stack of 8-bit frames, one per tree level,
 // holding the children it hit at that level (ORST's per-ray bit stack with fixed frames, so a
 // visit reads one byte instead of shifting). The ray-index array is partitioned in place at
 // each node visit, rays with the node's bit first: a node's active rays are always a prefix
-// [0, k) of its parent's prefix, so no index lists are copied. Groups that shrink below a few
-// rays, and leaves, are finished per ray by the single-ray kernel.
+// [0, k) of its parent's prefix, so no index lists are copied. Leaves reached by 8+ rays are
+// tested 16 (AVX-512) or 8 rays per op (stream_lanes.h); groups that shrink below a few rays,
+// and smaller leaves, are finished per ray by the single-ray kernel.
 // GCC 12's AVX-512 intrinsics pass _mm512_undefined_ps() through, which -Wmaybe-uninitialized
 // flags once inlined (GCC PR 105593); the pragma must precede <immintrin.h>.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -175,10 +177,17 @@ RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32
     st.node_visits += k;
     ++st.node_groups;
   }
-  const uint32_t order = n.order[octant];
-  for (int j = 7; j >= 0; --j) {
-    const uint32_t s = (order >> (4 * j)) & 15u;
-    if ((any_hit >> s) & 1u) sc.stack.push_back({n.child[s], s, d, k});
+  if constexpr (Any) {
+    // any hit: the largest hit box first, as the single-ray kernel (the builder sorts slots by
+    // increasing box area; a large box is the likeliest occluder): the last slot on top
+    for (uint32_t s = 0; s < 8; ++s)
+      if ((any_hit >> s) & 1u) sc.stack.push_back({n.child[s], s, d, k});
+  } else {
+    const uint32_t order = n.order[octant];
+    for (int j = 7; j >= 0; --j) {
+      const uint32_t s = (order >> (4 * j)) & 15u;
+      if ((any_hit >> s) & 1u) sc.stack.push_back({n.child[s], s, d, k});
+    }
   }
   if (orst_prefetch)
     for (uint32_t b = any_hit; b; b &= b - 1) prefetch_ref(bvh, n.child[std::countr_zero(b)]);
