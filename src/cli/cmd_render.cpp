@@ -56,8 +56,9 @@ CLI::App* add_render(CLI::App& app, RenderArgs& a) {
   c->add_option("--stream-size", a.stream_size, "Rays per local stream (256..16384)")
       ->check(CLI::Range(256, 16384))->capture_default_str();
   c->add_flag("--regenerate", a.regenerate, "Stream mode: refill the stream with new camera paths as paths end");
-  c->add_option("--env", a.env, "Equirectangular EXR environment light");
-  c->add_option("--env-scale", a.env_scale, "Environment radiance scale")->capture_default_str();
+  c->add_option("--env", a.env, "Equirectangular EXR environment light (+y up; importance-sampled)");
+  c->add_option("--env-scale", a.env_scale, "Environment radiance scale (also of the white default without lights)")
+      ->capture_default_str();
   c->add_option("--tonemap", a.tonemap, "PNG tonemapping: aces | clamp")
       ->check(CLI::IsMember({"aces", "clamp"}))->capture_default_str();
   c->add_option("--exposure", a.exposure, "PNG exposure in stops")->capture_default_str();

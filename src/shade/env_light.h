@@ -15,7 +15,7 @@ namespace rs {
 struct EnvLightView {
   int width = 0, height = 0;
   const float* rgb = nullptr;              ///< width * height RGB triples, radiance with the scale folded in
-  const float* func = nullptr;             ///< width * height sampling weights (luminance * sin(theta) of the row centre)
+  const float* func = nullptr;             ///< width * height weights: luminance * sin(theta of the row centre)
   const float* marginal_cdf = nullptr;     ///< height + 1 entries, 0 .. 1, over rows
   const float* conditional_cdf = nullptr;  ///< height rows of width + 1 entries, 0 .. 1, over columns
   float integral = 0;     ///< mean of func over the map; the (u, v) pdf is func / integral

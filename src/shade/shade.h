@@ -10,9 +10,12 @@
 //     with w = 1 if prev_pdf == 0 (camera ray or delta bounce), otherwise the power heuristic
 //     between prev_pdf and the light-sampling pdf of x converted to solid angle.
 //  3. If b >= max_depth: the path finishes (step 2 is all that happens).
-//  4. Next-event estimation (skipped for all-delta BSDFs): picks a light by power and a point
-//     uniformly on it, and appends a shadow ray whose contrib = throughput * f*cos * Le * w / pdf
-//     (w = power heuristic against the BSDF pdf). The integrator adds contrib if unoccluded.
+//  4. Next-event estimation (skipped for all-delta BSDFs): picks the environment with
+//     probability ctx.env.select_prob (a direction importance-sampled from its map, shadow ray
+//     to infinity), else an area light by power and a point uniformly on it, and appends a
+//     shadow ray whose contrib = throughput * f*cos * Le * w / pdf (w = power heuristic against
+//     the BSDF pdf). The integrator adds contrib if unoccluded, and weights the environment seen
+//     by BSDF-sampled misses by the power heuristic against select_prob * env_pdf.
 //  5. Samples the BSDF; throughput *= f*cos/pdf; Russian roulette for b + 1 >= rr_start_bounce
 //     (survival probability min(1, max component of throughput), throughput divided by it);
 //     appends the extension ray, and updates bounce = b + 1 and prev_pdf in the path state.
@@ -30,8 +33,8 @@
 //           splat radiance of out.finished paths, then out.ext is the next ray stream.
 // Packet mode: shade_mixed() on the packet's W ray ids. Scalar reference / single ray: call
 // shade(Isa::scalar, ...) with count 1, or use the W = 1 templates directly (surface_point<1>,
-// make_bsdf<1>, Bsdf<1>::eval/pdf/sample, sample_light<1>, emitted<1>: shader.h, bsdf.h,
-// light_sample.h), which are the same code as the SIMD kernels.
+// make_bsdf<1>, Bsdf<1>::eval/pdf/sample, sample_light<1>, sample_env<1>, emitted<1>: shader.h,
+// bsdf.h, light_sample.h, env_sample.h), which are the same code as the SIMD kernels.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -79,7 +82,8 @@ void shade_mixed(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, con
                  size_t count, const RayHitSoA& rays, const PathStateSoA& paths, ShadeOutputs& out,
                  ShadeStats& stats);
 
-/// Misses: appends their paths to out.finished (the scenes have no environment light).
+/// Misses: appends their paths to out.finished (no environment contribution; the integrator
+/// adds that itself, see tile_tracer.cpp).
 void shade_misses(const uint32_t* ray_ids, size_t count, const RayHitSoA& rays, ShadeOutputs& out);
 
 /// Throws std::logic_error for a triangle material id >= material_count (called by kernels).

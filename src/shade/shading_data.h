@@ -25,8 +25,9 @@ struct MaterialDesc {
   float alpha = 1.0f;         ///< GGX alpha = roughness^2, clamped to >= min_alpha
   float ior = 1.5f;
   float pattern_scale = 1.0f;
-  float light_pdf_area = 0;   ///< area pdf of choosing a point on one of this material's light triangles (0: not a light),
-                              ///< including the (1 - env.select_prob) of choosing an area light at all
+  /// Area pdf of choosing a point on one of this material's light triangles (0: not a light),
+  /// including the factor 1 - env.select_prob of choosing an area light at all.
+  float light_pdf_area = 0;
 };
 
 /// Roughness below which conductor, dielectric and plastic coat become perfectly smooth.

@@ -106,6 +106,34 @@ TEST(EnvironmentNee, PlaneUnderABrightPatchMatchesAnalyticIrradiance) {
   EXPECT_NEAR(bsdf, expected, 0.05 * expected);
 }
 
+TEST(EnvironmentNee, AreaLightAndEnvironmentTogetherStayUnbiased) {
+  // The plane scene plus a square light of half-size a at height h facing the plane: the light
+  // replaces the sky (0.2) inside its solid angle, so the expected radiance is the
+  // environment's plus rho * (le - 0.2) * F, F the form factor to the square (Howell C-11).
+  const float a = 0.25f, h = 2.0f, le = 200.0f;  // the light gives about 40% of the radiance
+  Scene sc = plane_scene();
+  Material light;
+  light.base_color = Vec3(0.0f);
+  light.emission = Vec3(le);
+  sc.materials.push_back(light);
+  MeshBuilder mb(sc.mesh);
+  mb.set_material(1);
+  mb.quad({-a, h, -a}, {2 * a, 0, 0}, {0, 0, 2 * a});  // normal -y
+  sc.finalize();
+  const Bvh8 bvh = build_bvh8(sc.mesh);
+  const std::vector<float> rgb = patch_map();
+  const Environment env = Environment::from_pixels(map_w, map_h, rgb);
+  const double x = a / h;
+  const double f = 4.0 / (2.0 * pi) * 2.0 * (x / std::sqrt(1 + x * x) * std::atan(x / std::sqrt(1 + x * x)));
+  const double expected = analytic_plane_radiance(rgb) + rho * (le - 0.2) * f;
+  const ShadingData shading(sc, env.light());
+  EXPECT_GT(shading.context().env.select_prob, 0.0f);
+  EXPECT_LT(shading.context().env.select_prob, 1.0f);
+  EXPECT_NEAR(mean_of(trace(sc, bvh, env, true, 8, 8, 128, 4)), expected, 0.02 * expected);
+  // area-light NEE only (the environment found by BSDF sampling): same mean
+  EXPECT_NEAR(mean_of(trace(sc, bvh, env, false, 8, 8, 2048, 5)), expected, 0.05 * expected);
+}
+
 TEST(EnvironmentNee, NeeIsFarLessNoisyAtEqualSpp) {
   const Scene sc = plane_scene();
   const Bvh8 bvh = build_bvh8(sc.mesh);
