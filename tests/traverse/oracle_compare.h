@@ -30,7 +30,7 @@ struct KernelVariant {
 
 /// scalar single, avx2 single/packet8/drst/orst, avx512 single/packet8/packet16/drst/orst,
 /// where the CPU has them.
-inline std::vector<KernelVariant> kernel_variants(bool with_scalar = true) {
+inline std::vector<KernelVariant> kernel_variants(bool with_scalar = true, bool with_stream = true) {
   std::vector<KernelVariant> all = {{"single-avx2", Kernel::single, Isa::avx2},
                                     {"single-avx512", Kernel::single, Isa::avx512},
                                     {"packet8-avx2", Kernel::packet8, Isa::avx2},
@@ -43,7 +43,7 @@ inline std::vector<KernelVariant> kernel_variants(bool with_scalar = true) {
   if (with_scalar) all.insert(all.begin(), {"single-scalar", Kernel::single, Isa::scalar});
   std::vector<KernelVariant> out;
   for (auto& v : all)
-    if (kernel_available(v.kernel, v.isa)) out.push_back(v);
+    if (kernel_available(v.kernel, v.isa) && (with_stream || !v.is_stream())) out.push_back(v);
   return out;
 }
 

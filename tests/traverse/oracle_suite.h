@@ -126,10 +126,11 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// Checks every kernel variant against Embree on every set. max_tie_fraction bounds the
-/// boundary ties of the camera, diffuse and shadow sets (0 for closed meshes).
+/// Checks every kernel variant (or those given) against Embree on every set. max_tie_fraction
+/// bounds the boundary ties of the camera, diffuse and shadow sets (0 for closed meshes).
 inline void run_oracle_suite(const std::string& label, const TriangleMesh& mesh, const Scene* scene, const Camera& cam,
-                             size_t n, uint64_t seed, double max_tie_fraction = 1e-3, bool adversarial = true) {
+                             size_t n, uint64_t seed, double max_tie_fraction = 1e-3, bool adversarial = true,
+                             const std::vector<KernelVariant>& variants = kernel_variants()) {
   using clock = std::chrono::steady_clock;
   const auto t_start = clock::now();
   const Bvh8 bvh = build_bvh8(mesh);
@@ -138,7 +139,6 @@ inline void run_oracle_suite(const std::string& label, const TriangleMesh& mesh,
   const EmbreeScene emb(mesh, /*robust=*/true);
   const std::vector<NamedRays> sets = make_ray_sets(mesh, scene, cam, emb, n, seed, adversarial);
   double t_setup = seconds_since(t0), t_ref = 0, t_trace = 0, t_compare = 0;
-  const std::vector<KernelVariant> variants = kernel_variants();
   ASSERT_FALSE(variants.empty());
   size_t rays_per_variant = 0;
   for (size_t si = 0; si < sets.size(); ++si) {

@@ -11,6 +11,10 @@ namespace {
 
 constexpr size_t unit_rays = 4096;  // per set; the full suite uses >= 1M
 
+// The stream kernels (drst, orst) are checked on these meshes by stream_oracle_test.cpp (at
+// every stream size); here only where that file has no counterpart, to keep CI (and ASan) fast.
+std::vector<test::KernelVariant> no_stream() { return test::kernel_variants(true, false); }
+
 TriangleMesh scaled(TriangleMesh m, float s, Vec3 offset) {
   for (Vec3& p : m.positions) p = p * s + offset;
   return m;
@@ -18,12 +22,12 @@ TriangleMesh scaled(TriangleMesh m, float s, Vec3 offset) {
 
 TEST(TraverseVsEmbree, ClosedSphere) {
   const TriangleMesh m = test::closed_sphere(48, 24);
-  test::run_oracle_suite("sphere", m, nullptr, test::bounds_camera(test::mesh_bounds(m)), unit_rays, 11, 0.0);
+  test::run_oracle_suite("sphere", m, nullptr, test::bounds_camera(test::mesh_bounds(m)), unit_rays, 11, 0.0, true, no_stream());
 }
 
 TEST(TraverseVsEmbree, ClosedBox) {
   const TriangleMesh m = test::closed_box(4, {-1, -2, -0.5f}, {2, 1, 0.5f});
-  test::run_oracle_suite("box", m, nullptr, test::bounds_camera(test::mesh_bounds(m)), unit_rays, 12, 0.0);
+  test::run_oracle_suite("box", m, nullptr, test::bounds_camera(test::mesh_bounds(m)), unit_rays, 12, 0.0, true, no_stream());
 }
 
 TEST(TraverseVsEmbree, HugeAndTinyCoordinates) {
@@ -39,7 +43,7 @@ TEST(TraverseVsEmbree, SharedCornellBox) {
   const std::string path = std::string(RS_SCENES_DIR) + "/cornell-box/cornell-box.glb";
   if (!std::filesystem::exists(RS_SCENES_DIR)) GTEST_SKIP() << "no shared scenes at " << RS_SCENES_DIR;
   Scene s = load_scene(path);
-  test::run_oracle_suite("cornell-box.glb", s.mesh, &s, s.camera, unit_rays, 14);
+  test::run_oracle_suite("cornell-box.glb", s.mesh, &s, s.camera, unit_rays, 14, 1e-3, true, no_stream());
 }
 
 TEST(TraverseVsEmbree, LeavesNoRayThroughClosedMeshes) {
