@@ -45,7 +45,10 @@ RS_INLINE TravRay1 make_trav_ray1(const Ray& ray) {
   // 1/0 = +-inf on purpose: the box test's NaN-aware max/min (see box_hits8) then treats an
   // origin exactly on a slab plane as inside, instead of Embree's tiny-epsilon direction
   // that would reject a ray running inside the plane of a box face.
-  Vec3 rd{1.0f / ray.dir.x, 1.0f / ray.dir.y, 1.0f / ray.dir.z};
+  // one vector division for the three reciprocals (IEEE-exact, the same as three scalar ones)
+  alignas(16) float rcp[4];
+  _mm_store_ps(rcp, _mm_div_ps(_mm_set1_ps(1.0f), _mm_setr_ps(ray.dir.x, ray.dir.y, ray.dir.z, 1.0f)));
+  Vec3 rd{rcp[0], rcp[1], rcp[2]};
   r.rdir_x = rd.x; r.rdir_y = rd.y; r.rdir_z = rd.z;
   slab_offsets(ray.org.x, rd.x, r.cnear_x, r.cfar_x);
   slab_offsets(ray.org.y, rd.y, r.cnear_y, r.cfar_y);
@@ -230,9 +233,13 @@ RS_INLINE bool traverse1(const Bvh8& bvh, const TravRay1& r, NodeRef root, float
         // was 1.6-3x slower on rays from surfaces inside rooms (sponza, breakfast-room):
         // the near boxes hold the clutter around the origin, the far ones the walls.
         RS_CHECK(sp + 8 <= single_stack_size, "BVH8 deeper than the traversal stack");
-        const vint8 slots = compress_slots(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), bits);
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(stack_ref + sp),
-                            _mm256_permutevar8x32_epi32(vint8::load(reinterpret_cast<const int32_t*>(n.child)), slots));
+        const vint8 child = vint8::load(reinterpret_cast<const int32_t*>(n.child));
+#if defined(RS_ISA_avx512)
+        const vint8 packed = _mm256_maskz_compress_epi32(__mmask8(bits), child);
+#else
+        const vint8 packed = _mm256_permutevar8x32_epi32(child, compress_permutation8(bits));
+#endif
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(stack_ref + sp), packed);
         sp += __builtin_popcount(bits) - 1;
         ref = stack_ref[sp];
         continue;
