@@ -110,7 +110,9 @@ RS_INLINE vmask<W> packet_tri(const TriBlock4& b, int s, const PacketRays<W>& p,
   const F det = u + v + w;
   const vmask<W> cand = active & ((vmin(vmin(u, v), w) >= zero) | (vmax(vmax(u, v), w) <= zero)) & (det != zero);
   if (none(cand)) return cand;
-  t = fmadd(u, p.sz * a_kz, fmadd(v, p.sz * b_kz, w * (p.sz * c_kz))) / det;
+  // t from the plane (plane_distance), edges from the world-space vertices
+  t = plane_distance(F(b.v1x[s] - b.v0x[s]), F(b.v1y[s] - b.v0y[s]), F(b.v1z[s] - b.v0z[s]), F(b.v2x[s] - b.v0x[s]),
+                     F(b.v2y[s] - b.v0y[s]), F(b.v2z[s] - b.v0z[s]), a0, a1, a2, p.dx, p.dy, p.dz);
   bu = v / det;
   bv = w / det;
   return cand & (t >= p.tnear) & (t <= tfar);

@@ -192,8 +192,10 @@ RS_INLINE vmask<W> lane_tri(const float* p, int kx, int ky, int kz, const vfloat
   const vfloat<W> det = u + v + w;
   const vmask<W> inside = ((vmin(vmin(u, v), w) >= zero) | (vmax(vmax(u, v), w) <= zero)) & (det != zero) & act;
   if (none(inside)) return inside;
-  const vfloat<W> t_scaled = fmadd(u, sz * a_kz, fmadd(v, sz * b_kz, w * (sz * c_kz)));
-  t = t_scaled / det;
+  // t from the plane (plane_distance), in the permuted frame where d = d_kz * (sx, sy, 1)
+  const auto edge = [&](int vtx, int axis) { return comp(vtx, axis) - comp(0, axis); };
+  t = plane_distance(edge(1, kx), edge(1, ky), edge(1, kz), edge(2, kx), edge(2, ky), edge(2, kz), comp(0, kx) - okx,
+                     comp(0, ky) - oky, a_kz, sx, sy, vfloat<W>(1.0f)) * sz;
   const vmask<W> ok = inside & (t >= tnear) & (t <= tfar);
   if (none(ok)) return ok;
   bu = v / det;

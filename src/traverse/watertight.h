@@ -39,6 +39,19 @@ RS_INLINE void woop_edges_double(float ax, float ay, float bx, float by, float c
   w = float(double(bx) * double(ay) - double(by) * double(ax));
 }
 
+/// Distance to the plane of a triangle, dot(n, a) / dot(n, d) with n = e1 x e2: e1, e2 its edges
+/// from vertex a, a relative to the ray origin, d the direction, all in one axis order (any
+/// permutation: num and den change sign together). The watertight test decides hit or miss
+/// from the signs of U, V, W; its t = sum(U * z) / det, though, loses most bits on long thin
+/// triangles (U, V, W are tiny differences of large products), up to 1e-2 relative on the
+/// shared scenes' trim strips. The plane form, as Embree's robust kernel uses, keeps a few
+/// ulps. T is float or a SIMD float type.
+template <class T>
+RS_INLINE T plane_distance(T e1x, T e1y, T e1z, T e2x, T e2y, T e2z, T ax, T ay, T az, T dx, T dy, T dz) {
+  const T nx = e1y * e2z - e1z * e2y, ny = e1z * e2x - e1x * e2z, nz = e1x * e2y - e1y * e2x;
+  return (nx * ax + ny * ay + nz * az) / (nx * dx + ny * dy + nz * dz);
+}
+
 /// Slab padding for boxes (Woop et al. 4.1, Embree's robust mode): scaling the near distance
 /// down and the far distance up by 3 ulps covers the rounding of (plane - org) * (1 / dir), so
 /// the box test never rejects a ray that the watertight triangle test would accept.
