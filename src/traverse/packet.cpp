@@ -110,9 +110,12 @@ RS_INLINE vmask<W> packet_tri(const TriBlock4& b, int s, const PacketRays<W>& p,
   const F det = u + v + w;
   const vmask<W> cand = active & ((vmin(vmin(u, v), w) >= zero) | (vmax(vmax(u, v), w) <= zero)) & (det != zero);
   if (none(cand)) return cand;
-  // t from the plane (plane_distance), edges from the world-space vertices
-  t = plane_distance(F(b.v1x[s] - b.v0x[s]), F(b.v1y[s] - b.v0y[s]), F(b.v1z[s] - b.v0z[s]), F(b.v2x[s] - b.v0x[s]),
-                     F(b.v2y[s] - b.v0y[s]), F(b.v2z[s] - b.v0z[s]), a0, a1, a2, p.dx, p.dy, p.dz);
+  // t from the plane (plane_distance), world-space vertices
+  {
+    const F va[3] = {F(b.v0x[s]), F(b.v0y[s]), F(b.v0z[s])}, vb[3] = {F(b.v1x[s]), F(b.v1y[s]), F(b.v1z[s])},
+            vc[3] = {F(b.v2x[s]), F(b.v2y[s]), F(b.v2z[s])}, ao[3] = {a0, a1, a2}, d[3] = {p.dx, p.dy, p.dz};
+    t = plane_distance(va, vb, vc, ao, d);
+  }
   bu = v / det;
   bv = w / det;
   return cand & (t >= p.tnear) & (t <= tfar);

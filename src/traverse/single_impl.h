@@ -156,10 +156,11 @@ RS_INLINE Tri8Result intersect_tri8(const TriBlock4& b0, const TriBlock4& b1, ui
   const uint32_t cand = movemask(inside) & valid;
   if (cand == 0) return {0, det, v, w, det};
   // t from the plane (plane_distance), in the ray's permuted frame where d = d_kz * (sx, sy, 1)
-  const auto edge = [&](int vtx, int axis) { return comp(vtx, axis) - comp(0, axis); };
-  const vfloat8 t = plane_distance(edge(1, r.w.kx), edge(1, r.w.ky), edge(1, r.w.kz), edge(2, r.w.kx), edge(2, r.w.ky),
-                                   edge(2, r.w.kz), comp(0, r.w.kx) - r.org_kx, comp(0, r.w.ky) - r.org_ky, a_kz, sx, sy,
-                                   vfloat8(1.0f)) * sz;
+  const vfloat8 va[3] = {comp(0, r.w.kx), comp(0, r.w.ky), comp(0, r.w.kz)};
+  const vfloat8 vb[3] = {comp(1, r.w.kx), comp(1, r.w.ky), comp(1, r.w.kz)};
+  const vfloat8 vc[3] = {comp(2, r.w.kx), comp(2, r.w.ky), comp(2, r.w.kz)};
+  const vfloat8 ao[3] = {va[0] - r.org_kx, va[1] - r.org_ky, a_kz}, d[3] = {sx, sy, vfloat8(1.0f)};
+  const vfloat8 t = plane_distance(va, vb, vc, ao, d) * sz;
   const vmask8 ok = (t >= vfloat8(tnear)) & (t <= vfloat8(tfar));
   return {movemask(ok) & cand, t, v, w, det};
 }

@@ -193,9 +193,10 @@ RS_INLINE vmask<W> lane_tri(const float* p, int kx, int ky, int kz, const vfloat
   const vmask<W> inside = ((vmin(vmin(u, v), w) >= zero) | (vmax(vmax(u, v), w) <= zero)) & (det != zero) & act;
   if (none(inside)) return inside;
   // t from the plane (plane_distance), in the permuted frame where d = d_kz * (sx, sy, 1)
-  const auto edge = [&](int vtx, int axis) { return comp(vtx, axis) - comp(0, axis); };
-  t = plane_distance(edge(1, kx), edge(1, ky), edge(1, kz), edge(2, kx), edge(2, ky), edge(2, kz), comp(0, kx) - okx,
-                     comp(0, ky) - oky, a_kz, sx, sy, vfloat<W>(1.0f)) * sz;
+  const vfloat<W> va[3] = {comp(0, kx), comp(0, ky), comp(0, kz)}, vb[3] = {comp(1, kx), comp(1, ky), comp(1, kz)},
+                  vc[3] = {comp(2, kx), comp(2, ky), comp(2, kz)};
+  const vfloat<W> ao[3] = {va[0] - okx, va[1] - oky, a_kz}, d[3] = {sx, sy, vfloat<W>(1.0f)};
+  t = plane_distance(va, vb, vc, ao, d) * sz;
   const vmask<W> ok = inside & (t >= tnear) & (t <= tfar);
   if (none(ok)) return ok;
   bu = v / det;

@@ -54,9 +54,11 @@ bool tri_hit(const TriBlock4& b, int s, const ScalarRay& r, float tfar, float& t
   if ((eu < 0 || ev < 0 || ew < 0) && (eu > 0 || ev > 0 || ew > 0)) return false;
   const float det = eu + ev + ew;
   if (det == 0.0f) return false;
-  auto edge = [&](int vtx, int axis) { return p[(vtx * 3 + axis) * 4 + s] - p[axis * 4 + s]; };
-  const float tt = plane_distance(edge(1, 0), edge(1, 1), edge(1, 2), edge(2, 0), edge(2, 1), edge(2, 2), rel(0, 0),
-                                  rel(0, 1), rel(0, 2), r.dir.x, r.dir.y, r.dir.z);
+  auto vtx = [&](int v, int axis) { return p[(v * 3 + axis) * 4 + s]; };
+  const float va[3] = {vtx(0, 0), vtx(0, 1), vtx(0, 2)}, vb[3] = {vtx(1, 0), vtx(1, 1), vtx(1, 2)},
+              vc[3] = {vtx(2, 0), vtx(2, 1), vtx(2, 2)}, ao[3] = {rel(0, 0), rel(0, 1), rel(0, 2)},
+              d[3] = {r.dir.x, r.dir.y, r.dir.z};
+  const float tt = plane_distance(va, vb, vc, ao, d);
   if (!(tt >= r.tnear && tt <= tfar)) return false;
   t = tt;
   u = ev / det;

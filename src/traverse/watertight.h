@@ -3,6 +3,7 @@
 // baseline scalar kernel and the per-ISA kernels, hence RS_INLINE only.
 #pragma once
 #include <cmath>
+#include <type_traits>
 #include "core/platform.h"
 #include "core/vec3.h"
 
@@ -39,17 +40,34 @@ RS_INLINE void woop_edges_double(float ax, float ay, float bx, float by, float c
   w = float(double(bx) * double(ay) - double(by) * double(ax));
 }
 
-/// Distance to the plane of a triangle, dot(n, a) / dot(n, d) with n = e1 x e2: e1, e2 its edges
-/// from vertex a, a relative to the ray origin, d the direction, all in one axis order (any
-/// permutation: num and den change sign together). The watertight test decides hit or miss
-/// from the signs of U, V, W; its t = sum(U * z) / det, though, loses most bits on long thin
-/// triangles (U, V, W are tiny differences of large products), up to 1e-2 relative on the
-/// shared scenes' trim strips. The plane form, as Embree's robust kernel uses, keeps a few
-/// ulps. T is float or a SIMD float type.
+/// Distance to the plane of triangle (a, b, c) along d, dot(n, a - org) / dot(n, d): vertices
+/// a, b, c, the offset ao = a - org and d all in one axis order (any permutation: numerator and
+/// denominator change sign together). The watertight test decides hit or miss from the signs of
+/// U, V, W; its t = sum(U * z) / det, though, loses most bits on long thin triangles, up to 1e-2
+/// relative on the shared scenes' trim strips. The plane form keeps a few ulps provided n is
+/// taken at the corner opposite the longest edge: there the two edges meet at 60 degrees or
+/// more, while the two long edges of a sliver are nearly parallel and their cross product
+/// cancels. T is float or a SIMD float type.
 template <class T>
-RS_INLINE T plane_distance(T e1x, T e1y, T e1z, T e2x, T e2y, T e2z, T ax, T ay, T az, T dx, T dy, T dz) {
-  const T nx = e1y * e2z - e1z * e2y, ny = e1z * e2x - e1x * e2z, nz = e1x * e2y - e1y * e2x;
-  return (nx * ax + ny * ay + nz * az) / (nx * dx + ny * dy + nz * dz);
+RS_INLINE T plane_distance(const T (&a)[3], const T (&b)[3], const T (&c)[3], const T (&ao)[3], const T (&d)[3]) {
+  const auto pick = [](auto m, T x, T y) {
+    if constexpr (std::is_same_v<T, float>) return m ? x : y;
+    else return select(m, x, y);
+  };
+  T ab[3], bc[3], ca[3];
+  for (int k = 0; k < 3; ++k) ab[k] = b[k] - a[k], bc[k] = c[k] - b[k], ca[k] = a[k] - c[k];
+  const T lab = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
+  const T lbc = bc[0] * bc[0] + bc[1] * bc[1] + bc[2] * bc[2];
+  const T lca = ca[0] * ca[0] + ca[1] * ca[1] + ca[2] * ca[2];
+  // n = ab x (-ca) at a, bc x (-ab) at b, ca x (-bc) at c: the same vector, exact arithmetic
+  const auto at_a = (lbc >= lab) & (lbc >= lca), at_b = (lca >= lab) & !at_a;
+  T p[3], q[3];  // the two edges leaving the chosen corner, n = p x q
+  for (int k = 0; k < 3; ++k) {
+    p[k] = pick(at_a, ab[k], pick(at_b, bc[k], ca[k]));
+    q[k] = T(0.0f) - pick(at_a, ca[k], pick(at_b, ab[k], bc[k]));
+  }
+  const T nx = p[1] * q[2] - p[2] * q[1], ny = p[2] * q[0] - p[0] * q[2], nz = p[0] * q[1] - p[1] * q[0];
+  return (nx * ao[0] + ny * ao[1] + nz * ao[2]) / (nx * d[0] + ny * d[1] + nz * d[2]);
 }
 
 /// Slab padding for boxes (Woop et al. 4.1, Embree's robust mode): scaling the near distance
