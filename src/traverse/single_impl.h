@@ -25,14 +25,19 @@ struct TravRay1 {
   uint32_t octant;
   WoopSetup w;
   float tnear;
+  /// Bit a set: dir[a] == 0. Then cnear/cfar of axis a hold the origin and the box test uses
+  /// (plane - org) * inf, which is -inf / +inf / NaN (ignored) as the origin lies inside, outside
+  /// or on the plane. The fma form cannot express that: plane * inf - org * inf is NaN or inf by
+  /// the signs alone, which ignored the axis and let axis-aligned rays enter every box along
+  /// their line (thousands of nodes per ray on a closed sphere).
+  uint32_t zero_axes;
 };
 
 /// Offsets c for the one-fma slab distance t = fma(plane, rdir, c) ~ (plane - org) * rdir.
 /// Unlike (plane - org) * rdir, the fma form has an absolute error of up to 2 ulps of
 /// |org * rdir| (from rounding org * rdir); moving c by 4 ulps of it, outwards (down for near
 /// planes, up for far planes), keeps the test conservative; the 3-ulp scaling in box_hits8
-/// covers the relative error. With rdir = inf, c is inf or NaN and the axis is ignored
-/// (conservative too).
+/// covers the relative error. Axes with rdir = inf use the exact form instead (TravRay1::zero_axes).
 RS_INLINE void slab_offsets(float org, float rdir, vfloat8& cnear, vfloat8& cfar) {
   const float q = org * rdir;
   const float e = std::fabs(q) * 0x1p-22f;
@@ -53,6 +58,14 @@ RS_INLINE TravRay1 make_trav_ray1(const Ray& ray) {
   slab_offsets(ray.org.x, rd.x, r.cnear_x, r.cfar_x);
   slab_offsets(ray.org.y, rd.y, r.cnear_y, r.cfar_y);
   slab_offsets(ray.org.z, rd.z, r.cnear_z, r.cfar_z);
+  r.zero_axes = 0;
+  vfloat8* cn[3] = {&r.cnear_x, &r.cnear_y, &r.cnear_z};
+  vfloat8* cf[3] = {&r.cfar_x, &r.cfar_y, &r.cfar_z};
+  for (int a = 0; a < 3; ++a)
+    if (ray.dir[a] == 0.0f) {
+      r.zero_axes |= 1u << a;
+      *cn[a] = *cf[a] = vfloat8(ray.org[a]);
+    }
   bool nx = std::signbit(rd.x), ny = std::signbit(rd.y), nz = std::signbit(rd.z);
   r.near_x = nx ? 32u : 0u;
   r.near_y = ny ? 96u : 64u;
@@ -71,7 +84,21 @@ RS_INLINE vfloat8 node_plane(const Bvh8Node& n, uint32_t byte_offset) {
 /// Bits of the children whose (padded) slab interval overlaps [tnear, tfar]; tn gets their
 /// entry distances. _mm256_max_ps/min_ps return the second operand when the first is NaN:
 /// a slab axis giving NaN (direction 0 along it, rdir = inf) is thereby ignored.
+RS_NOINLINE inline uint32_t box_hits8_zero_axes(const Bvh8Node& n, const TravRay1& r, float tnear, float tfar,
+                                                vfloat8& tn) {
+  const auto slab = [&](uint32_t off, vfloat8 rdir, vfloat8 c, int axis) {
+    return (r.zero_axes >> axis & 1u) ? (node_plane(n, off) - c) * rdir : fmadd(node_plane(n, off), rdir, c);
+  };
+  const vfloat8 tnx = slab(r.near_x, r.rdir_x, r.cnear_x, 0), tfx = slab(r.near_x ^ 32u, r.rdir_x, r.cfar_x, 0);
+  const vfloat8 tny = slab(r.near_y, r.rdir_y, r.cnear_y, 1), tfy = slab(r.near_y ^ 32u, r.rdir_y, r.cfar_y, 1);
+  const vfloat8 tnz = slab(r.near_z, r.rdir_z, r.cnear_z, 2), tfz = slab(r.near_z ^ 32u, r.rdir_z, r.cfar_z, 2);
+  tn = vmax(tnx, vmax(tny, vmax(tnz, vfloat8(tnear))));
+  const vfloat8 tf = vmin(tfx, vmin(tfy, vmin(tfz, vfloat8(tfar))));
+  return movemask(tn * vfloat8(box_round_down) <= tf * vfloat8(box_round_up));
+}
+
 RS_INLINE uint32_t box_hits8(const Bvh8Node& n, const TravRay1& r, float tnear, float tfar, vfloat8& tn) {
+  if (RS_UNLIKELY(r.zero_axes)) return box_hits8_zero_axes(n, r, tnear, tfar, tn);
   const vfloat8 tnx = fmadd(node_plane(n, r.near_x), r.rdir_x, r.cnear_x);
   const vfloat8 tny = fmadd(node_plane(n, r.near_y), r.rdir_y, r.cnear_y);
   const vfloat8 tnz = fmadd(node_plane(n, r.near_z), r.rdir_z, r.cnear_z);

@@ -158,5 +158,35 @@ TEST(Traverse, EmptyMeshAlwaysMisses) {
   }
 }
 
+// A direction component of 0 must still cull boxes on that axis (origin outside the slab):
+// the fma slab form once ignored such an axis, so axis-aligned rays entered every box along
+// their line (4548 nodes per ray here, against 8.4 for the scalar kernel).
+TEST(Traverse, AxisAlignedRaysCullOnTheirZeroAxes) {
+  const TriangleMesh m = test::closed_sphere(256, 128);
+  const Bvh8 bvh = build_bvh8(m);
+  test::RayBatch rb;
+  test::TestRng rng(5);
+  for (int i = 0; i < 512; ++i) {
+    // from just inside the top, down through the whole sphere
+    const Vec3 o{rng.uniform() * 0.1f - 0.05f, rng.uniform() * 0.1f - 0.05f, 0.99f};
+    rb.rays.push_back(Ray{o, 1e-6f, Vec3{0.0f, 0.0f, -1.0f}, inf});
+  }
+  rb.finish();
+  TraversalStats ref;
+  for (const Ray& r : rb.rays) (void)intersect1(Isa::scalar, bvh, r, &ref);
+  for (const test::KernelVariant& kv : test::kernel_variants()) {
+    // packet8/16 keep their own slab code, which still ignores a zero axis (slower, not wrong)
+    if (kv.kernel == Kernel::packet8 || kv.kernel == Kernel::packet16) continue;
+    TraversalStats st;
+    test::HitBatch hb(rb.size());
+    intersect_stream(kv.kernel, kv.isa, bvh, rb.soa(), nullptr, rb.size(), hb.soa(), &st);
+    EXPECT_LT(st.nodes_per_ray(), 3.0 * ref.nodes_per_ray() + 4.0) << kv.name;
+    TraversalStats so;
+    std::vector<uint8_t> occ(rb.size());
+    occluded_stream(kv.kernel, kv.isa, bvh, rb.soa(), nullptr, rb.size(), occ.data(), &so);
+    EXPECT_LT(so.nodes_per_ray(), 3.0 * ref.nodes_per_ray() + 4.0) << kv.name;
+  }
+}
+
 }  // namespace
 }  // namespace rs
