@@ -2,6 +2,7 @@
 // patch matches the analytic irradiance with and without environment NEE, and NEE is far less
 // noisy at equal spp; the three modes agree under an environment map.
 #include <gtest/gtest.h>
+#include "integrator/film_compare.h"
 #include <cmath>
 #include <filesystem>
 #include <vector>
@@ -144,19 +145,7 @@ TEST(EnvironmentNee, NeeIsFarLessNoisyAtEqualSpp) {
   EXPECT_GT(var_bsdf, 20.0 * var_nee) << "variance with env NEE " << var_nee << ", BSDF only " << var_bsdf;
 }
 
-/// Fraction of pixels whose channels differ by more than rel * max(1, |a|) + 1e-4.
-double mismatch_fraction(const Film& a, const Film& b, double rel) {
-  size_t bad = 0;
-  for (size_t i = 0; i < a.pixel_count(); ++i) {
-    bool ok = true;
-    for (int c = 0; c < 3; ++c) {
-      const double x = a.rgb[3 * i + c], y = b.rgb[3 * i + c];
-      ok &= std::fabs(x - y) <= rel * std::max(1.0, std::fabs(x)) + 1e-4;
-    }
-    bad += !ok;
-  }
-  return double(bad) / double(a.pixel_count());
-}
+using test::mismatch_fraction;
 
 /// The patch map written as an EXR file (tinted so channels differ).
 std::string write_patch_exr(const std::string& name) {

@@ -1,6 +1,7 @@
 // Path tracer tests: the three modes render the same image, renders do not depend on the
 // thread count, the estimator converges and matches analytic scenes, streams stay compact.
 #include <gtest/gtest.h>
+#include "integrator/film_compare.h"
 #include <tbb/task_arena.h>
 #include <cmath>
 #include "bvh/builder.h"
@@ -31,19 +32,7 @@ RenderOutput render_with_threads(const Scene& scene, const Bvh8& bvh, const Rend
   return out;
 }
 
-/// Fraction of pixels whose channels differ by more than rel * max(1, |a|) (plus abs_tol).
-double mismatch_fraction(const Film& a, const Film& b, double rel) {
-  size_t bad = 0;
-  for (size_t i = 0; i < a.pixel_count(); ++i) {
-    bool ok = true;
-    for (int c = 0; c < 3; ++c) {
-      const double x = a.rgb[3 * i + c], y = b.rgb[3 * i + c];
-      ok &= std::fabs(x - y) <= rel * std::max(1.0, std::fabs(x)) + 1e-4;
-    }
-    bad += !ok;
-  }
-  return double(bad) / double(a.pixel_count());
-}
+using test::mismatch_fraction;
 
 struct Loaded {
   Scene scene;
