@@ -12,6 +12,7 @@
 // --sizes: stream sizes of the stream variants; --no-embree-1m: skip rtcIntersect1M (quick runs;
 // its ratio columns are then empty).
 // SCENE: a path or builtin:NAME; default: every shared scene (RS_SCENES_DIR) + builtin:materials-100.
+#include <CLI/CLI.hpp>
 #include <embree3/rtcore.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -93,27 +94,26 @@ void embree_1m(RTCScene scene, const std::vector<RTCRayHit>& aos, size_t b, size
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int bench_main(int argc, char** argv) {
   size_t n = 1 << 18;
   int repeats = 5, threads = 0;
   Isa isa = cpu_supports(Isa::avx512) ? Isa::avx512 : Isa::avx2;
   std::vector<std::string> scenes;
   std::string set_filter;
   bool embree_1m_on = true;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--rays") && i + 1 < argc) n = std::stoul(argv[++i]);
-    else if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::stoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::stoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--isa") && i + 1 < argc) isa = parse_isa(argv[++i]);
-    else if (!std::strcmp(argv[i], "--set") && i + 1 < argc) set_filter = argv[++i];
-    else if (!std::strcmp(argv[i], "--cpu")) cpu_time = true;
-    else if (!std::strcmp(argv[i], "--no-embree-1m")) embree_1m_on = false;
-    else if (!std::strcmp(argv[i], "--sizes") && i + 1 < argc) {
-      stream_sizes.clear();
-      for (char* tok = std::strtok(argv[++i], ","); tok; tok = std::strtok(nullptr, ",")) stream_sizes.push_back(std::stoul(tok));
-    }
-    else scenes.push_back(argv[i]);
-  }
+  std::string isa_arg;
+  CLI::App app{"Ray-stream traversal benchmark: drst/orst vs single-ray and Embree rtcIntersect1/1M"};
+  app.add_option("--rays", n, "rays per set")->check(CLI::PositiveNumber);
+  app.add_option("--repeats", repeats, "repeats (the median is reported)")->check(CLI::PositiveNumber);
+  app.add_option("--threads", threads, "worker threads (0: all)")->check(CLI::NonNegativeNumber);
+  app.add_option("--isa", isa_arg, "kernel ISA")->check(CLI::IsMember({"avx2", "avx512"}));
+  app.add_option("--set", set_filter, "only this ray set")->check(CLI::IsMember({"camera", "diffuse", "shadow"}));
+  app.add_flag("--cpu", cpu_time, "one thread, timed by its CPU time");
+  app.add_flag("--no-embree-1m{false}", embree_1m_on, "skip Embree's rtcIntersect1M rows");
+  app.add_option("--sizes", stream_sizes, "stream sizes")->delimiter(',')->check(CLI::Range(1, 1 << 20));
+  app.add_option("scenes", scenes, "paths or builtin:NAME (default: every shared scene + builtin:materials-100)");
+  CLI11_PARSE(app, argc, argv);
+  if (!isa_arg.empty()) isa = parse_isa(isa_arg.c_str());
   if (scenes.empty()) scenes = default_scenes();
   std::unique_ptr<tbb::global_control> gc;
   if (threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
@@ -215,5 +215,16 @@ int main(int argc, char** argv) {
       std::printf("\n");
       std::fflush(stdout);
     }
+  }
+  return 0;
+}
+
+// A bad scene path or file is a one-line error, as in the CLI.
+int main(int argc, char** argv) {
+  try {
+    return bench_main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", "bench_stream", e.what());
+    return 2;
   }
 }

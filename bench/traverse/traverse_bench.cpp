@@ -7,6 +7,7 @@
 //                  [--max-leaf N] [--spatial] [--cpu-time] [SCENE ...]
 // --cpu-time (with --threads 1): the calling thread's CPU time instead of wall time.
 // SCENE: a path or builtin:NAME; default: every shared scene (RS_SCENES_DIR) + builtin:materials-100.
+#include <CLI/CLI.hpp>
 #include <embree3/rtcore.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -102,23 +103,23 @@ std::vector<std::string> default_scenes() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int bench_main(int argc, char** argv) {
   size_t n = 1 << 20;
   int repeats = 5, threads = 0;
   std::vector<std::string> scenes;
   std::string filter, set_filter;
   BuildConfig build;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--filter") && i + 1 < argc) { filter = argv[++i]; continue; }
-    if (!std::strcmp(argv[i], "--set") && i + 1 < argc) { set_filter = argv[++i]; continue; }
-    if (!std::strcmp(argv[i], "--max-leaf") && i + 1 < argc) { build.max_leaf_size = std::stoi(argv[++i]); continue; }
-    if (!std::strcmp(argv[i], "--spatial")) { build.spatial_splits = true; continue; }
-    if (!std::strcmp(argv[i], "--cpu-time")) { use_cpu_time = true; continue; }
-    if (!std::strcmp(argv[i], "--rays") && i + 1 < argc) n = std::stoul(argv[++i]);
-    else if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::stoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::stoi(argv[++i]);
-    else scenes.push_back(argv[i]);
-  }
+  CLI::App app{"Traversal benchmark: our kernels against Embree rtcIntersect1/8/16 on the same rays"};
+  app.add_option("--rays", n, "rays per set")->check(CLI::PositiveNumber);
+  app.add_option("--repeats", repeats, "repeats (the median is reported)")->check(CLI::PositiveNumber);
+  app.add_option("--threads", threads, "worker threads (0: all)")->check(CLI::NonNegativeNumber);
+  app.add_option("--filter", filter, "only kernels whose name contains this");
+  app.add_option("--set", set_filter, "only this ray set")->check(CLI::IsMember({"camera", "diffuse", "shadow"}));
+  app.add_option("--max-leaf", build.max_leaf_size, "BVH leaf size limit")->check(CLI::Range(1, 32));
+  app.add_flag("--spatial", build.spatial_splits, "build with spatial splits");
+  app.add_flag("--cpu-time", use_cpu_time, "the calling thread's CPU time (needs --threads 1)");
+  app.add_option("scenes", scenes, "paths or builtin:NAME (default: every shared scene + builtin:materials-100)");
+  CLI11_PARSE(app, argc, argv);
   if (scenes.empty()) scenes = default_scenes();
   std::unique_ptr<tbb::global_control> gc;
   if (use_cpu_time && threads != 1) {
@@ -241,4 +242,14 @@ int main(int argc, char** argv) {
     }
   }
   return 0;
+}
+
+// A bad scene path or file is a one-line error, as in the CLI.
+int main(int argc, char** argv) {
+  try {
+    return bench_main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", "bench_traverse", e.what());
+    return 2;
+  }
 }

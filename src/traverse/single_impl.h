@@ -187,7 +187,7 @@ RS_INLINE Tri8Result intersect_tri8(const TriBlock4& b0, const TriBlock4& b1, ui
   const vfloat8 vb[3] = {comp(1, r.w.kx), comp(1, r.w.ky), comp(1, r.w.kz)};
   const vfloat8 vc[3] = {comp(2, r.w.kx), comp(2, r.w.ky), comp(2, r.w.kz)};
   const vfloat8 ao[3] = {va[0] - r.org_kx, va[1] - r.org_ky, a_kz}, d[3] = {sx, sy, vfloat8(1.0f)};
-  const vfloat8 t = plane_distance(va, vb, vc, ao, d) * sz;
+  const vfloat8 t = plane_distance(va, vb, vc, ao, d, cand) * sz;
   const vmask8 ok = (t >= vfloat8(tnear)) & (t <= vfloat8(tfar));
   return {movemask(ok) & cand, t, v, w, det};
 }

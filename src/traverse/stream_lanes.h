@@ -130,7 +130,7 @@ RS_INLINE vint<W> lane_records(const uint32_t* ids) {
   return loadu<W>(reinterpret_cast<const int32_t*>(ids)) << 4;
 }
 
-/// Child c of n against W rays of one direction octant: the slab test of stream_box_hits
+/// Child c of n against W rays of one direction octant: the slab test of ray_box_hits
 /// (and the single-ray kernel) lane for lane: (plane - org) * rdir, 3-ulp padding of the
 /// distances (box_round_down/up, conservative against the watertight triangle test), and
 /// max/min that return the second operand for NaN, so that 0 * inf (origin on a plane,
@@ -196,7 +196,7 @@ RS_INLINE vmask<W> lane_tri(const float* p, int kx, int ky, int kz, const vfloat
   const vfloat<W> va[3] = {comp(0, kx), comp(0, ky), comp(0, kz)}, vb[3] = {comp(1, kx), comp(1, ky), comp(1, kz)},
                   vc[3] = {comp(2, kx), comp(2, ky), comp(2, kz)};
   const vfloat<W> ao[3] = {va[0] - okx, va[1] - oky, a_kz}, d[3] = {sx, sy, vfloat<W>(1.0f)};
-  t = plane_distance(va, vb, vc, ao, d) * sz;
+  t = plane_distance(va, vb, vc, ao, d, movemask(inside)) * sz;
   const vmask<W> ok = inside & (t >= tnear) & (t <= tfar);
   if (none(ok)) return ok;
   bu = v / det;
@@ -305,8 +305,12 @@ RS_INLINE void lane_finish_single(const Bvh8& bvh, LaneScratch& sc, uint32_t r, 
 
 namespace rs::RS_ISA {
 
-/// stream_box_hits for any ray record with org, tnear, rdir, tfar (a StreamRay or a LaneRay)
-/// and the ray's octant given: SIMD over the 8 children, one ray.
+/// Child hit bits of one ray record with org, tnear, rdir, tfar (a LaneRay) at node n, with
+/// entry distances in tn; SIMD over the 8 children. The single-ray kernel's slab test in its
+/// plain form: (plane - org) * rdir, near planes by octant, the 3-ulp padding of
+/// box_round_down/up (conservative against the watertight triangle test, Woop et al. 4.1), and
+/// max/min returning the second operand for NaN so that 0 * inf (origin on a plane, direction
+/// 0 along it) ignores the axis.
 template <class R>
 RS_INLINE uint32_t ray_box_hits(const Bvh8Node& n, const R& s, uint32_t octant, vfloat8& tn) {
   const uint32_t nx = near_x(octant), ny = near_y(octant), nz = near_z(octant);
@@ -324,7 +328,8 @@ RS_INLINE uint32_t ray_box_hits(const Bvh8Node& n, const R& s, uint32_t octant, 
 
 #if defined(RS_ISA_avx512)
 /// ray_box_hits of two rays (octants oa, ob) in one 16-wide op (bits 0..7: a, 8..15: b),
-/// bit-identical to two ray_box_hits calls, as stream_box_hits2.
+/// bit-identical to two ray_box_hits calls. A node's lo and hi planes of an axis are one
+/// 64-byte line, so each axis is one load and two permutes.
 template <class R>
 RS_INLINE uint32_t ray_box_hits2(const Bvh8Node& n, const R& a, const R& b, uint32_t oa, uint32_t ob, vfloat16& tn) {
   const __m512i nx = near_index(oa & 1, ob & 1), ny = near_index(oa & 2, ob & 2), nz = near_index(oa & 4, ob & 4);
@@ -346,7 +351,7 @@ RS_INLINE uint32_t ray_box_hits2(const Bvh8Node& n, const R& a, const R& b, uint
 }
 #endif
 
-/// for_each_box_hits over LaneRays with their octants: f(i, bits, tn) for rays rays[idx[i]],
+/// Child hit bits of LaneRays with their octants: f(i, bits, tn) for rays rays[idx[i]],
 /// i < count, W / 8 rays per box-test instruction.
 template <int W, class F>
 RS_INLINE void for_each_lane_ray_box_hits(const Bvh8Node& n, const LaneRay* rays, const uint8_t* octant, const uint32_t* idx,
