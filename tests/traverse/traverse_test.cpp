@@ -188,5 +188,63 @@ TEST(Traverse, AxisAlignedRaysCullOnTheirZeroAxes) {
   }
 }
 
+// Nearly collinear ("cap") triangles: the angle at one corner is near 180 degrees, so no corner
+// gives a well-conditioned float cross product, and t from a float normal was off by up to
+// 2.3e-5 relative on macross-city-diorama (1e-5 allowed). Such lanes redo the plane in double.
+TEST(Traverse, NearlyCollinearTrianglesGiveAccurateT) {
+  TriangleMesh m;
+  test::TestRng rng(11);
+  test::RayBatch rb;
+  std::vector<double> exact;
+  for (int k = 0; k < 64; ++k) {
+    // a, b along a random direction, c above the middle of ab at height h = 1e-4 .. 1e-3
+    const Vec3 base{3.0f * float(k % 8) + 0.3f * rng.uniform(), 3.0f * float(k / 8) + 0.7f, 0.1f * rng.uniform()};
+    const Vec3 e = rng.unit_vector(), up = normalize(cross(e, rng.unit_vector()));
+    const float h = 1e-4f + 9e-4f * rng.uniform();
+    const Vec3 a = base - e * 0.5f, b = base + e * 0.5f, c = base + e * (0.2f * rng.uniform()) + up * h;
+    const uint32_t v0 = uint32_t(m.positions.size());
+    m.positions.insert(m.positions.end(), {a, b, c});
+    m.indices.insert(m.indices.end(), {v0, v0 + 1, v0 + 2});
+    m.material.push_back(0);
+    m.valid.push_back(1);
+    // the plane of the float vertices, in double
+    const double da[3] = {a.x, a.y, a.z}, ab[3] = {double(b.x) - a.x, double(b.y) - a.y, double(b.z) - a.z},
+                 ac[3] = {double(c.x) - a.x, double(c.y) - a.y, double(c.z) - a.z};
+    const double n[3] = {ab[1] * ac[2] - ab[2] * ac[1], ab[2] * ac[0] - ab[0] * ac[2], ab[0] * ac[1] - ab[1] * ac[0]};
+    for (int j = 0; j < 64; ++j) {
+      // aim well inside the sliver, from 0.02 .. 0.1 away, at least 70 degrees from grazing
+      const float u = 0.2f + 0.3f * rng.uniform(), v = 0.2f + 0.3f * rng.uniform();
+      const Vec3 target = a + (b - a) * u + (c - a) * (v * (1.0f - u));
+      const Vec3 side = rng.unit_vector();
+      const Vec3 o = target + (normalize(cross(e, up)) + side * 0.3f) * (0.02f + 0.08f * rng.uniform());
+      const Vec3 d = normalize(target - o);
+      rb.rays.push_back(Ray{o, 0.0f, d, inf});
+      const double num = n[0] * (da[0] - o.x) + n[1] * (da[1] - o.y) + n[2] * (da[2] - o.z);
+      exact.push_back(num / (n[0] * d.x + n[1] * d.y + n[2] * d.z));
+    }
+  }
+  rb.finish();
+  const Bvh8 bvh = build_bvh8(m);
+  for (const test::KernelVariant& kv : test::kernel_variants()) {
+    test::HitBatch hb(rb.size());
+    intersect_stream(kv.kernel, kv.isa, bvh, rb.soa(), nullptr, rb.size(), hb.soa(), nullptr);
+    int bad = 0, missed = 0;
+    double worst = 0.0;
+    for (size_t i = 0; i < rb.size(); ++i) {
+      // a sliver only 1e-5 .. 1e-4 high at the target: rounding may put a few rays beside it
+      if (hb.prim[i] == invalid_prim) {
+        ++missed;
+        continue;
+      }
+      ASSERT_EQ(hb.prim[i], uint32_t(i / 64)) << kv.name << " ray " << i;
+      const double rel = std::abs(hb.t[i] - exact[i]) / exact[i];
+      worst = std::max(worst, rel);
+      bad += rel > 1e-6;
+    }
+    EXPECT_EQ(bad, 0) << kv.name << ": worst relative t error " << worst;
+    EXPECT_LT(missed, int(rb.size() / 100)) << kv.name;
+  }
+}
+
 }  // namespace
 }  // namespace rs
