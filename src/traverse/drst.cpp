@@ -15,7 +15,6 @@
 // flags once inlined (GCC PR 105593); the pragma must precede <immintrin.h>.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <bit>
-#include <cstdlib>
 #include <vector>
 #include "traverse/kernel_table.h"
 #include "traverse/stream_lanes.h"
@@ -236,9 +235,9 @@ void drst_occluded(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, siz
 }  // namespace
 
 void register_drst_kernels(KernelTable& t) {
-  if (const char* s = std::getenv("RS_DRST_MIN_RAYS")) drst_min_rays = uint32_t(std::atoi(s));
-  if (const char* s = std::getenv("RS_DRST_LEAF_MIN_RAYS")) drst_leaf_min_rays = uint32_t(std::atoi(s));
-  if (const char* s = std::getenv("RS_DRST_PREFETCH")) drst_prefetch = uint32_t(std::atoi(s));
+  drst_min_rays = tuning_switch("RS_DRST_MIN_RAYS", drst_min_rays);
+  drst_leaf_min_rays = tuning_switch("RS_DRST_LEAF_MIN_RAYS", drst_leaf_min_rays);
+  drst_prefetch = tuning_switch("RS_DRST_PREFETCH", drst_prefetch);
 #if defined(RS_ISA_avx512)
   constexpr int w = 16;
 #else

@@ -20,6 +20,10 @@ struct KernelTable {
   OccludedStreamFn occluded[kernel_count] = {};
 };
 
+/// A research switch of the stream kernels from the environment (README, "Research switches"):
+/// its value, or `fallback` where unset. Anything but a whole number is an InputError.
+uint32_t tuning_switch(const char* name, uint32_t fallback);
+
 /// Baseline (no SIMD assumption) reference kernels: single ray only.
 void register_scalar_kernels(KernelTable& t);
 

@@ -16,7 +16,6 @@
 // flags once inlined (GCC PR 105593); the pragma must precede <immintrin.h>.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <bit>
-#include <cstdlib>
 #include <vector>
 #include "traverse/kernel_table.h"
 #include "traverse/stream_lanes.h"
@@ -323,13 +322,13 @@ void orst_occluded(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, siz
 }  // namespace
 
 void register_orst_kernels(KernelTable& t) {
-  if (const char* s = std::getenv("RS_ORST_MIN_RAYS")) orst_min_rays = uint32_t(std::atoi(s));
-  if (const char* s = std::getenv("RS_ORST_LEAF_MIN_RAYS")) orst_leaf_min_rays = uint32_t(std::atoi(s));
-  if (const char* s = std::getenv("RS_ORST_LANE_MIN")) orst_lane_min = uint32_t(std::atoi(s));
-  if (const char* s = std::getenv("RS_ORST_FRUSTUM")) orst_frustum = uint32_t(std::atoi(s));
-  if (const char* s = std::getenv("RS_ORST_CULL")) orst_cull = uint32_t(std::atoi(s));
-  if (const char* s = std::getenv("RS_ORST_VPART")) orst_vector_partition = uint32_t(std::atoi(s));
-  if (const char* s = std::getenv("RS_ORST_PREFETCH")) orst_prefetch = uint32_t(std::atoi(s));
+  orst_min_rays = tuning_switch("RS_ORST_MIN_RAYS", orst_min_rays);
+  orst_leaf_min_rays = tuning_switch("RS_ORST_LEAF_MIN_RAYS", orst_leaf_min_rays);
+  orst_lane_min = tuning_switch("RS_ORST_LANE_MIN", orst_lane_min);
+  orst_frustum = tuning_switch("RS_ORST_FRUSTUM", orst_frustum);
+  orst_cull = tuning_switch("RS_ORST_CULL", orst_cull);
+  orst_vector_partition = tuning_switch("RS_ORST_VPART", orst_vector_partition);
+  orst_prefetch = tuning_switch("RS_ORST_PREFETCH", orst_prefetch);
 #if defined(RS_ISA_avx512)
   constexpr int w = 16;
 #else

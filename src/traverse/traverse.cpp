@@ -1,11 +1,24 @@
 // Baseline dispatch of the public traversal API to the per-ISA kernel tables.
 #include "traverse/traverse.h"
+#include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include "core/error.h"
 #include "traverse/kernel_table.h"
 
 namespace rs {
+
+uint32_t tuning_switch(const char* name, uint32_t fallback) {
+  const char* s = std::getenv(name);
+  if (!s || !*s) return fallback;
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long v = std::strtoull(s, &end, 10);
+  if (*s < '0' || *s > '9' || *end || errno || v > 0xFFFFFFFFull)
+    throw InputError(std::string(name) + "='" + s + "': not a whole number from 0 to 4294967295");
+  return uint32_t(v);
+}
 
 namespace {
 

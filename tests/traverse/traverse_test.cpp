@@ -1,7 +1,9 @@
 // API behaviour of the traversal entry points on small hand-made scenes.
 #include <gtest/gtest.h>
+#include <cstdlib>
 #include "bvh/builder.h"
 #include "core/error.h"
+#include "traverse/kernel_table.h"
 #include "traverse/oracle_compare.h"
 #include "traverse/ray_sets.h"
 #include "traverse/traverse.h"
@@ -244,6 +246,28 @@ TEST(Traverse, NearlyCollinearTrianglesGiveAccurateT) {
     EXPECT_EQ(bad, 0) << kv.name << ": worst relative t error " << worst;
     EXPECT_LT(missed, int(rb.size() / 100)) << kv.name;
   }
+}
+
+// The stream kernels' research switches: whole numbers only, named in the error otherwise
+// (their non-default settings run the stream tests in tests/traverse/CMakeLists.txt).
+TEST(Traverse, TuningSwitchesTakeWholeNumbersOnly) {
+  const char* name = "RS_TEST_TUNING_SWITCH";
+  ::unsetenv(name);
+  EXPECT_EQ(tuning_switch(name, 7), 7u);
+  ::setenv(name, "", 1);
+  EXPECT_EQ(tuning_switch(name, 7), 7u);
+  ::setenv(name, "16", 1);
+  EXPECT_EQ(tuning_switch(name, 7), 16u);
+  for (const char* bad : {"yes", "-1", "8x", " 8", "4294967296", "1e3"}) {
+    ::setenv(name, bad, 1);
+    try {
+      (void)tuning_switch(name, 7);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  }
+  ::unsetenv(name);
 }
 
 }  // namespace
