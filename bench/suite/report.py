@@ -31,7 +31,9 @@ INTRO = {
     5: ("Stream mode with `--stream-size` 256 … 16K, with and without `--regenerate` (refilling the stream with new "
         "camera paths as paths end; with the default single-ray traversal), and with each extension-ray traversal "
         "(`--traversal single|drst|orst`, without regeneration). The single-"
-        "mode baseline ran inside every repeat. `stream KiB/thread` is `stream_bytes_per_thread`."),
+        "mode baseline ran inside every repeat. `stream KiB/thread` is `stream_bytes_per_thread`. A stream holds "
+        "the paths of one 16x16 tile at the pass's spp, so the sweep renders at least size / 256 spp (64 for "
+        "16K) and every stream starts full."),
     6: ("`bench/traverse` executables (`bench_traverse`: single AVX2 / AVX-512, packet8 / packet16, Embree "
         "rtcIntersect1 / 8 / 16; `bench_stream`: drst / orst and Embree rtcIntersect1M at stream sizes 256 … 16K). "
         "Each executable interleaves all its variants on the same rays within every repeat and reports the median "
@@ -64,9 +66,10 @@ def assemble(m, P, a, scenes, notes, errors, body, goal_md, goal_notes, timings,
                ["git commit", m["commit"]],
                ["load average (1/5/15 min) at start / end", f"{m['load_start']} / {m['load_end']}"],
            ], "ll"),
-           ("\nThe machine is shared: other jobs (compilers of other sessions) ran during this run, so absolute figures "
-            "are lower and noisier than on an idle machine. Compare ratios, which are always taken inside one run "
-            "between configurations run back to back, in alternating order across repeats.\n"),
+           ("\nThe machine is shared and may have run other jobs during this run (compare the load averages with "
+            "the CPU count above), so absolute figures can be lower and noisier than on an idle machine. Compare "
+            "ratios, which are always taken inside one run between configurations run back to back, in alternating "
+            "order across repeats.\n"),
            f"\nPreset: {'quick' if a.quick else 'full'} — renders {P['res']} at {P['spp']} spp × {P['repeats']} repeats; "
            f"materials sweep {P['mat_res']} at {P['mat_spp']} spp × {P['mat_repeats']}; stream sweep on "
            f"`{P['sweep_scene']}` {P['sweep_res']} at {P['sweep_spp']} spp × {P['sweep_repeats']}; traversal "

@@ -22,12 +22,14 @@ from render_suite import scene_name  # noqa: E402
 MODES = ["single", "packet", "stream"]
 TRAVERSALS = ["single", "drst", "orst"]
 
-# Presets. Full: about 20 minutes on 2 busy cores. Quick: under 3 minutes (CI smoke run).
-FULL = dict(builtins=["builtin:cornell", "builtin:default", "builtin:materials-100"], shared=True, res="320x180",
-            spp=8, repeats=3, mat_counts=[1, 2, 4, 8, 16, 32, 64, 128, 256], mat_res="192x108", mat_spp=4,
+# Presets. Full: about 20 minutes on 2 busy cores, 5 on 2 idle ones. Quick: under 3 minutes (CI smoke run).
+# A stream holds the paths of one 16x16 tile at the pass's spp (stream size / 256), so renders that
+# measure streams use spp >= size / 256: 8 spp fills the default 2K stream, 64 the sweep's 16K.
+FULL = dict(builtins=["builtin:cornell", "builtin:default", "builtin:materials-100"], shared=True, res="480x270",
+            spp=8, repeats=3, mat_counts=[1, 2, 4, 8, 16, 32, 64, 128, 256], mat_res="192x108", mat_spp=8,
             mat_repeats=2, sweep_scene="sponza-dabrovic", sweep_sizes=[256, 1024, 2048, 4096, 8192, 16384],
-            sweep_res="256x144", sweep_spp=4, sweep_repeats=2,
-            thread_scenes=["builtin:materials-100", "sponza-dabrovic"], thread_res="320x180",
+            sweep_res="128x72", sweep_spp=64, sweep_repeats=2,
+            thread_scenes=["builtin:materials-100", "sponza-dabrovic"], thread_res="640x360",
             thread_spp=8, thread_repeats=3, trav_rays=131072, trav_runs=1, trav_repeats=5,
             trav_scenes=["builtin:materials-100", "cornell-box", "sponza-dabrovic", "stanford-bunny", "breakfast-room"],
             bvh_runs=1, bvh_repeats=3, shade_repeats=3, shade_min_time=0.1)
@@ -127,6 +129,9 @@ def main():
         raw["sweep"] = {f"{n}|{g}|{t}": v for (n, g, t), v in sweep_data.items()}
         body[5] = report_render.sweep(sweep_data, sw, P["sweep_sizes"], TRAVERSALS, res_dir,
                                       cfg(P["sweep_res"], P["sweep_spp"], tmax))
+        if P["sweep_spp"] * 256 < max(P["sweep_sizes"]):
+            notes.append(f"section 5: at {P['sweep_spp']} spp a 16x16 tile has only {P['sweep_spp'] * 256} paths, so "
+                         f"streams larger than that are not filled (quick preset)")
     if 8 in sections:
         ts = [by_name[n] if n in by_name else n for n in P["thread_scenes"] if n in by_name or n.startswith("builtin:")]
         thr_data = timed("8", lambda: render_suite.run_threads(rd, ts, thread_counts, P["thread_repeats"], P["thread_res"],
