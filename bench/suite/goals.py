@@ -9,7 +9,7 @@ def _verdict(ok):
     return "–" if ok is None else ("holds" if ok else "does not hold")
 
 
-def check(main, scenes, mat, mat_counts, sweep, thr, thr_counts, paper_scenes):
+def check(main, scenes, mat, mat_counts, sweep, thr, thr_counts, paper_scenes, widths=None, width_cfgs=()):
     """Markdown table: goal, measured figure(s), verdict; plus a list of text findings."""
     rows, notes = [], []
     judged = [s for s in scenes if s in paper_scenes]
@@ -24,6 +24,18 @@ def check(main, scenes, mat, mat_counts, sweep, thr, thr_counts, paper_scenes):
                      f"median over {len(utils)} scenes {100 * med[0]:.1f} % (min {100 * med[1]:.1f} %, max "
                      f"{100 * med[2]:.1f} %); ≥ 90 % on {len(ok)}/{len(utils)}",
                      _verdict(len(ok) == len(utils)) if len(ok) in (0, len(utils)) else "holds on some scenes"])
+        # the same at the paper's 8 lanes and at a 4K stream (section 2, second table)
+        for label, _, _ in width_cfgs:
+            wu = {scene_name(s): summary(series(widths.get((s, label), []), "shading", "simd_utilization"))[0]
+                  for s in judged}
+            wu = {k: v for k, v in wu.items() if v is not None}
+            if wu:
+                ok = [k for k, v in wu.items() if v >= 0.9]
+                med = summary(list(wu.values()))
+                rows.append([f"… stream mode {label}",
+                             f"median {100 * med[0]:.1f} % (min {100 * med[1]:.1f} %, max {100 * med[2]:.1f} %); "
+                             f"≥ 90 % on {len(ok)}/{len(wu)}",
+                             _verdict(len(ok) == len(wu)) if len(ok) in (0, len(wu)) else "holds on some scenes"])
 
     # 2. shading time >= 2x lower than packet and single
     for other in ("packet", "single"):

@@ -111,6 +111,17 @@ def run_sweep(rd, scene, sizes, traversals, repeats, res, spp, threads):
     return out
 
 
+def run_widths(rd, scenes, widths, res, spp, threads):
+    """{(scene, label): [stats]} of stream mode per (label, simd width, stream size) in `widths`, one
+    repeat: shading utilization is deterministic (same random decisions), and only it is reported."""
+    out = {}
+    for i, s in enumerate(scenes):
+        log(f"simd widths: {scene_name(s)} ({i + 1}/{len(scenes)})")
+        for label, w, n in widths:
+            out[(s, label)] = [rd.render(s, "stream", res, spp, threads, simd=w, stream_size=n)]
+    return out
+
+
 def run_threads(rd, scenes, thread_counts, repeats, res, spp, mode="stream"):
     """{(scene, threads): [stats]}, thread counts alternating within each repeat."""
     out = {(s, t): [] for s in scenes for t in thread_counts}

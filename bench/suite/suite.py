@@ -21,6 +21,8 @@ from render_suite import scene_name  # noqa: E402
 
 MODES = ["single", "packet", "stream"]
 TRAVERSALS = ["single", "drst", "orst"]
+# Stream mode at other SIMD widths / stream sizes for section 2: (label, --simd, --stream-size)
+WIDTHS = [("8-wide, 2K", 8, 2048), ("16-wide, 4K", 16, 4096)]
 
 # Presets. Full: about 20 minutes on 2 busy cores, 5 on 2 idle ones. Quick: under 3 minutes (CI smoke run).
 # A stream holds the paths of one 16x16 tile at the pass's spp (stream size / 256), so renders that
@@ -106,14 +108,20 @@ def main():
         timings[key] = time.time() - t0
         return r
 
-    main_data = mat_data = sweep_data = thr_data = None
+    main_data = mat_data = sweep_data = thr_data = width_data = None
+    widths = []
     if sections & {1, 2, 3}:
         main_data = timed("1-3", lambda: render_suite.run_modes(rd, scenes, MODES, P["repeats"], P["res"], P["spp"], tmax,
                                                                "modes"))
         raw["modes"] = {f"{scene_name(s)}|{m}": v for (s, m), v in main_data.items()}
         c = cfg(P["res"], P["spp"], tmax)
         body[1] = report_render.perf(main_data, scenes, MODES, res_dir, c)
-        body[2] = report_render.utilization(main_data, scenes, MODES, res_dir)
+        widths = [w for w in WIDTHS if w[1] <= (16 if mach["isa"] == "avx512" else 8)]
+        width_data = timed("2b", lambda: render_suite.run_widths(rd, scenes, widths, P["res"], 2 * P["spp"], tmax))
+        raw["widths"] = {f"{scene_name(s)}|{w}": v for (s, w), v in width_data.items()}
+        body[2] = (report_render.utilization(main_data, scenes, MODES, res_dir) +
+                   report_render.utilization_widths(main_data, width_data, scenes, widths, res_dir,
+                                                    cfg(P["res"], 2 * P["spp"], tmax)))
         body[3] = report_render.breakdown(main_data, scenes, MODES, res_dir)
     if 4 in sections:
         ms = [f"builtin:materials-{n}" for n in P["mat_counts"]]
@@ -167,7 +175,7 @@ def main():
         cheap = set(goals.CHEAP_SCENES)
         paper = [s for s in scenes if scene_name(s) not in cheap]
         goal_md, goal_notes = goals.check(main_data, scenes, mat_data or {}, P["mat_counts"], sweep_data or {},
-                                          thr_data or {}, thread_counts, paper)
+                                          thr_data or {}, thread_counts, paper, width_data or {}, widths)
     import report
     text = report.assemble(mach, P, a, scenes, notes, errors, body, goal_md, goal_notes, timings, time.time() - t_start,
                            thread_counts)
