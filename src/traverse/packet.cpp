@@ -8,6 +8,7 @@
 // GCC 12.2 warns about the _mm512_undefined_ps() inside its own max/gather intrinsics
 // (GCC bug 105593, fixed in 12.3).
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 
 namespace rs::RS_ISA {
 
@@ -22,6 +23,10 @@ struct PacketRays {
   vfloat<W> ox, oy, oz, dx, dy, dz, rdx, rdy, rdz, tnear;
   vfloat<W> cnx, cny, cnz, cfx, cfy, cfz;  ///< fma slab offsets, as slab_offsets
   vmask<W> negx, negy, negz;
+  /// Lanes with dir == 0 per axis, as TravRay1::zero_axes: there cn = cf = org and the box test
+  /// takes the exact (plane - org) * inf form (packet_box_zero_axes).
+  vmask<W> zerox, zeroy, zeroz;
+  bool any_zero;
   // watertight setup per lane: masks selecting the axis of kx/ky/kz (== 0, == 1, else 2)
   vmask<W> kx0, kx1, ky0, ky1, kz0, kz1;
   vfloat<W> sx, sy, sz;
@@ -46,6 +51,14 @@ template <int W> RS_INLINE PacketRays<W> make_packet(vfloat<W> ox, vfloat<W> oy,
   offsets(ox, p.rdx, p.cnx, p.cfx);
   offsets(oy, p.rdy, p.cny, p.cfy);
   offsets(oz, p.rdz, p.cnz, p.cfz);
+  const F zero(0.0f);
+  p.zerox = dx == zero; p.zeroy = dy == zero; p.zeroz = dz == zero;
+  p.any_zero = any(p.zerox | p.zeroy | p.zeroz);
+  if (RS_UNLIKELY(p.any_zero)) {
+    p.cnx = select(p.zerox, ox, p.cnx); p.cfx = select(p.zerox, ox, p.cfx);
+    p.cny = select(p.zeroy, oy, p.cny); p.cfy = select(p.zeroy, oy, p.cfy);
+    p.cnz = select(p.zeroz, oz, p.cnz); p.cfz = select(p.zeroz, oz, p.cfz);
+  }
   const I sign(int32_t(0x80000000u));
   p.negx = (as_int(p.rdx) & sign) == sign;
   p.negy = (as_int(p.rdy) & sign) == sign;
@@ -67,12 +80,29 @@ template <int W> RS_INLINE PacketRays<W> make_packet(vfloat<W> ox, vfloat<W> oy,
   return p;
 }
 
+/// packet_box for packets with a zero direction component in some lane: those lanes' axes use
+/// (plane - org) * inf, as box_hits8_zero_axes, so that the axis still culls.
+template <int W>
+RS_NOINLINE vmask<W> packet_box_zero_axes(const Bvh8Node& n, int c, const PacketRays<W>& p, vfloat<W> tfar,
+                                          vmask<W> active, vfloat<W>& tn) {
+  using F = vfloat<W>;
+  const F lx(n.lo_x[c]), hx(n.hi_x[c]), ly(n.lo_y[c]), hy(n.hi_y[c]), lz(n.lo_z[c]), hz(n.hi_z[c]);
+  const auto slab = [](F plane, F rd, F cofs, vmask<W> z) { return select(z, (plane - cofs) * rd, fmadd(plane, rd, cofs)); };
+  const F tnx = slab(select(p.negx, hx, lx), p.rdx, p.cnx, p.zerox), tfx = slab(select(p.negx, lx, hx), p.rdx, p.cfx, p.zerox);
+  const F tny = slab(select(p.negy, hy, ly), p.rdy, p.cny, p.zeroy), tfy = slab(select(p.negy, ly, hy), p.rdy, p.cfy, p.zeroy);
+  const F tnz = slab(select(p.negz, hz, lz), p.rdz, p.cnz, p.zeroz), tfz = slab(select(p.negz, lz, hz), p.rdz, p.cfz, p.zeroz);
+  tn = vmax(tnx, vmax(tny, vmax(tnz, p.tnear)));
+  const F tf = vmin(tfx, vmin(tfy, vmin(tfz, tfar)));
+  return active & (tn * F(box_round_down) <= tf * F(box_round_up));
+}
+
 /// Lanes of `active` whose padded slab interval of child c overlaps [tnear, tfar]; tn gets the
 /// entry distances. Same one-fma slab test and NaN rule as box_hits8.
 template <int W>
 RS_INLINE vmask<W> packet_box(const Bvh8Node& n, int c, const PacketRays<W>& p, vfloat<W> tfar, vmask<W> active,
                               vfloat<W>& tn) {
   using F = vfloat<W>;
+  if (RS_UNLIKELY(p.any_zero)) return packet_box_zero_axes(n, c, p, tfar, active, tn);
   const F lx(n.lo_x[c]), hx(n.hi_x[c]), ly(n.lo_y[c]), hy(n.hi_y[c]), lz(n.lo_z[c]), hz(n.hi_z[c]);
   const F tnx = fmadd(select(p.negx, hx, lx), p.rdx, p.cnx), tfx = fmadd(select(p.negx, lx, hx), p.rdx, p.cfx);
   const F tny = fmadd(select(p.negy, hy, ly), p.rdy, p.cny), tfy = fmadd(select(p.negy, ly, hy), p.rdy, p.cfy);

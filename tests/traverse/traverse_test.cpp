@@ -177,8 +177,6 @@ TEST(Traverse, AxisAlignedRaysCullOnTheirZeroAxes) {
   TraversalStats ref;
   for (const Ray& r : rb.rays) (void)intersect1(Isa::scalar, bvh, r, &ref);
   for (const test::KernelVariant& kv : test::kernel_variants()) {
-    // packet8/16 keep their own slab code, which still ignores a zero axis (slower, not wrong)
-    if (kv.kernel == Kernel::packet8 || kv.kernel == Kernel::packet16) continue;
     TraversalStats st;
     test::HitBatch hb(rb.size());
     intersect_stream(kv.kernel, kv.isa, bvh, rb.soa(), nullptr, rb.size(), hb.soa(), &st);
