@@ -143,8 +143,10 @@ RS_INLINE vmask<W> packet_tri(const TriBlock4& b, int s, const PacketRays<W>& p,
   // t from the plane (plane_distance), world-space vertices
   {
     const F va[3] = {F(b.v0x[s]), F(b.v0y[s]), F(b.v0z[s])}, vb[3] = {F(b.v1x[s]), F(b.v1y[s]), F(b.v1z[s])},
-            vc[3] = {F(b.v2x[s]), F(b.v2y[s]), F(b.v2z[s])}, ao[3] = {a0, a1, a2}, d[3] = {p.dx, p.dy, p.dz};
-    t = plane_distance(va, vb, vc, ao, d, movemask(cand));
+            vc[3] = {F(b.v2x[s]), F(b.v2y[s]), F(b.v2z[s])}, o[3] = {p.ox, p.oy, p.oz}, d[3] = {p.dx, p.dy, p.dz};
+    vmask<W> redo;
+    t = plane_distance(va, vb, vc, o, d, redo);
+    if (const uint32_t m = movemask(redo & cand); RS_UNLIKELY(m)) plane_distance_redo(t, m, va, vb, vc, o, d);
   }
   bu = v / det;
   bv = w / det;

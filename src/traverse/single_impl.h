@@ -31,6 +31,7 @@ struct TravRay1 {
   /// the signs alone, which ignored the axis and let axis-aligned rays enter every box along
   /// their line (thousands of nodes per ray on a closed sphere).
   uint32_t zero_axes;
+  float dir_k[3];  ///< dir in the order kx, ky, kz, for plane_distance_exact
 };
 
 /// Offsets c for the one-fma slab distance t = fma(plane, rdir, c) ~ (plane - org) * rdir.
@@ -73,6 +74,7 @@ RS_INLINE TravRay1 make_trav_ray1(const Ray& ray) {
   r.octant = uint32_t(nx) | uint32_t(ny) << 1 | uint32_t(nz) << 2;
   r.w = woop_setup(ray.dir);
   r.org_kx = ray.org[r.w.kx]; r.org_ky = ray.org[r.w.ky]; r.org_kz = ray.org[r.w.kz];
+  r.dir_k[0] = ray.dir[r.w.kx]; r.dir_k[1] = ray.dir[r.w.ky]; r.dir_k[2] = ray.dir[r.w.kz];
   r.tnear = ray.tnear;
   return r;
 }
@@ -186,8 +188,13 @@ RS_INLINE Tri8Result intersect_tri8(const TriBlock4& b0, const TriBlock4& b1, ui
   const vfloat8 va[3] = {comp(0, r.w.kx), comp(0, r.w.ky), comp(0, r.w.kz)};
   const vfloat8 vb[3] = {comp(1, r.w.kx), comp(1, r.w.ky), comp(1, r.w.kz)};
   const vfloat8 vc[3] = {comp(2, r.w.kx), comp(2, r.w.ky), comp(2, r.w.kz)};
-  const vfloat8 ao[3] = {va[0] - r.org_kx, va[1] - r.org_ky, a_kz}, d[3] = {sx, sy, vfloat8(1.0f)};
-  const vfloat8 t = plane_distance(va, vb, vc, ao, d, cand) * sz;
+  const vfloat8 o[3] = {r.org_kx, r.org_ky, r.org_kz}, d[3] = {sx, sy, vfloat8(1.0f)};
+  vmask8 redo;
+  vfloat8 t = plane_distance(va, vb, vc, o, d, redo) * sz;
+  if (const uint32_t m = movemask(redo) & cand; RS_UNLIKELY(m)) {
+    const vfloat8 dk[3] = {vfloat8(r.dir_k[0]), vfloat8(r.dir_k[1]), vfloat8(r.dir_k[2])};  // unsheared
+    plane_distance_redo(t, m, va, vb, vc, o, dk);
+  }
   const vmask8 ok = (t >= vfloat8(tnear)) & (t <= vfloat8(tfar));
   return {movemask(ok) & cand, t, v, w, det};
 }

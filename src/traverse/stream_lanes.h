@@ -164,11 +164,12 @@ RS_INLINE uint32_t node_slots(const Bvh8Node& n) {
 /// permutation kx, ky, kz: intersect_tri8's operations lane for lane (fma only in the shear,
 /// edges without, exact-zero edges redone in double). p points at the triangle's v0x in its
 /// TriBlock4 (components 4 floats apart). Returns the lanes of `act` hit in [tnear, tfar] and
-/// for them t and the barycentrics.
+/// for them t and the barycentrics. dir (3 floats per local ray) and lane_ids give the lanes'
+/// unsheared directions for plane_distance's rare exact path.
 template <int W>
 RS_INLINE vmask<W> lane_tri(const float* p, int kx, int ky, int kz, const vfloat<W> (&o)[3], vfloat<W> sx,
                             vfloat<W> sy, vfloat<W> sz, vfloat<W> tnear, vfloat<W> tfar, vmask<W> act, vfloat<W>& t,
-                            vfloat<W>& bu, vfloat<W>& bv) {
+                            vfloat<W>& bu, vfloat<W>& bv, const float* dir, const uint32_t* lane_ids) {
   auto comp = [&](int vtx, int axis) { return vfloat<W>(p[(vtx * 3 + axis) * 4]); };
   const vfloat<W> okx = o[kx], oky = o[ky], okz = o[kz];
   const vfloat<W> a_kz = comp(0, kz) - okz, b_kz = comp(1, kz) - okz, c_kz = comp(2, kz) - okz;
@@ -195,8 +196,19 @@ RS_INLINE vmask<W> lane_tri(const float* p, int kx, int ky, int kz, const vfloat
   // t from the plane (plane_distance), in the permuted frame where d = d_kz * (sx, sy, 1)
   const vfloat<W> va[3] = {comp(0, kx), comp(0, ky), comp(0, kz)}, vb[3] = {comp(1, kx), comp(1, ky), comp(1, kz)},
                   vc[3] = {comp(2, kx), comp(2, ky), comp(2, kz)};
-  const vfloat<W> ao[3] = {va[0] - okx, va[1] - oky, a_kz}, d[3] = {sx, sy, vfloat<W>(1.0f)};
-  t = plane_distance(va, vb, vc, ao, d, movemask(inside)) * sz;
+  const vfloat<W> op[3] = {okx, oky, okz}, d[3] = {sx, sy, vfloat<W>(1.0f)};
+  vmask<W> redo;
+  t = plane_distance(va, vb, vc, op, d, redo) * sz;
+  if (const uint32_t m = movemask(redo & inside); RS_UNLIKELY(m)) {
+    alignas(64) float de[3][W] = {};  // the lanes' unsheared directions, order kx, ky, kz
+    for (uint32_t b = m; b; b &= b - 1) {
+      const int i = __builtin_ctz(b);
+      const float* di = dir + 3 * size_t(lane_ids[i]);
+      de[0][i] = di[kx]; de[1][i] = di[ky]; de[2][i] = di[kz];
+    }
+    const vfloat<W> dk[3] = {vfloat<W>::loadu(de[0]), vfloat<W>::loadu(de[1]), vfloat<W>::loadu(de[2])};
+    plane_distance_redo(t, m, va, vb, vc, op, dk);
+  }
   const vmask<W> ok = inside & (t >= tnear) & (t <= tfar);
   if (none(ok)) return ok;
   bu = v / det;
@@ -249,7 +261,8 @@ RS_INLINE void lane_leaf(const Bvh8& bvh, NodeRef ref, LaneScratch& sc, const ui
           const uint32_t prim = blk.prim[j];
           if (prim == invalid_prim) continue;
           vfloat<W> t, bu, bv;
-          const vmask<W> ok = lane_tri<W>(blk.v0x + j, kx, ky, kz, o, sx, sy, sz, tnear, tfar, act, t, bu, bv);
+          const vmask<W> ok = lane_tri<W>(blk.v0x + j, kx, ky, kz, o, sx, sy, sz, tnear, tfar, act, t, bu, bv,
+                                                  sc.dir.data(), ids + i);
           if (none(ok)) continue;
           hit |= ok;
           if constexpr (Any) {

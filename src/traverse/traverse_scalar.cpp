@@ -56,9 +56,11 @@ bool tri_hit(const TriBlock4& b, int s, const ScalarRay& r, float tfar, float& t
   if (det == 0.0f) return false;
   auto vtx = [&](int v, int axis) { return p[(v * 3 + axis) * 4 + s]; };
   const float va[3] = {vtx(0, 0), vtx(0, 1), vtx(0, 2)}, vb[3] = {vtx(1, 0), vtx(1, 1), vtx(1, 2)},
-              vc[3] = {vtx(2, 0), vtx(2, 1), vtx(2, 2)}, ao[3] = {rel(0, 0), rel(0, 1), rel(0, 2)},
+              vc[3] = {vtx(2, 0), vtx(2, 1), vtx(2, 2)}, o[3] = {r.org.x, r.org.y, r.org.z},
               d[3] = {r.dir.x, r.dir.y, r.dir.z};
-  const float tt = plane_distance(va, vb, vc, ao, d);
+  bool redo;
+  float tt = plane_distance(va, vb, vc, o, d, redo);
+  if (RS_UNLIKELY(redo)) tt = plane_distance_exact(va, vb, vc, o, d);
   if (!(tt >= r.tnear && tt <= tfar)) return false;
   t = tt;
   u = ev / det;

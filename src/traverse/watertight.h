@@ -41,19 +41,22 @@ RS_INLINE void woop_edges_double(float ax, float ay, float bx, float by, float c
   w = float(double(bx) * double(ay) - double(by) * double(ax));
 }
 
-/// Distance to the plane of triangle (a, b, c) along d, dot(n, a - org) / dot(n, d): vertices
-/// a, b, c, the offset ao = a - org and d all in one axis order (any permutation: numerator and
-/// denominator change sign together). The watertight test decides hit or miss from the signs of
-/// U, V, W; its t = sum(U * z) / det, though, loses most bits on long thin triangles, up to 1e-2
-/// relative on the shared scenes' trim strips. The plane form keeps a few ulps provided n is
-/// taken at the corner opposite the longest edge: there the two edges meet at 60 degrees or
-/// more, while the two long edges of a sliver are nearly parallel and their cross product
-/// cancels. Nearly collinear "caps" have no good corner (the angle is near 180 degrees): where
-/// |p x q|^2 < 1e-3 |p|^2 |q|^2 the lane is redone in double (rare; within `lanes` only).
+/// Distance to the plane of triangle (a, b, c) from origin o along d, dot(n, a - o) / dot(n, d),
+/// with all points and d in one axis order (any permutation: numerator and denominator change
+/// sign together). The watertight test decides hit or miss from the signs of U, V, W; its
+/// t = sum(U * z) / det, though, loses most bits on long thin triangles, up to 1e-2 relative on
+/// the shared scenes' trim strips. The plane form keeps a few ulps provided n is taken at the
+/// corner opposite the longest edge: there the two edges meet at 60 degrees or more, while the
+/// two long edges of a sliver are nearly parallel and their cross product cancels.
+///
+/// Two cases stay ill-conditioned in float and set `redo` (bool, or a SIMD mask) for the caller
+/// to recompute the lane with plane_distance_exact: nearly collinear "caps", which have no good
+/// corner (|p x q|^2 < 1e-3 |p|^2 |q|^2), and grazing rays (|cos(n, d)| < 1e-3), where the
+/// float dot products lose up to eps / cos relative (1e-3 seen on builtin:cornell). Both are rare.
 /// T is float, double, or a SIMD float type.
-template <class T>
-RS_INLINE T plane_distance(const T (&a)[3], const T (&b)[3], const T (&c)[3], const T (&ao)[3], const T (&d)[3],
-                           [[maybe_unused]] uint32_t lanes = ~0u) {
+template <class T, class M>
+RS_INLINE T plane_distance(const T (&a)[3], const T (&b)[3], const T (&c)[3], const T (&o)[3], const T (&d)[3],
+                           M& redo) {
   constexpr bool scalar = std::is_floating_point_v<T>;
   const auto pick = [](auto m, T x, T y) {
     if constexpr (scalar) return m ? x : y;
@@ -72,39 +75,42 @@ RS_INLINE T plane_distance(const T (&a)[3], const T (&b)[3], const T (&c)[3], co
     q[k] = T(0.0f) - pick(at_a, ca[k], pick(at_b, ab[k], bc[k]));
   }
   const T nx = p[1] * q[2] - p[2] * q[1], ny = p[2] * q[0] - p[0] * q[2], nz = p[0] * q[1] - p[1] * q[0];
-  T t = (nx * ao[0] + ny * ao[1] + nz * ao[2]) / (nx * d[0] + ny * d[1] + nz * d[2]);
-  if constexpr (!std::is_same_v<T, double>) {
-    const T lp = pick(at_a, lab, pick(at_b, lbc, lca)), lq = pick(at_a, lca, pick(at_b, lab, lbc));
-    const auto thin = (nx * nx + ny * ny + nz * nz) < T(1e-3f) * lp * lq;
-    const auto redo = [](const float* a3, const float* b3, const float* c3, const float* ao3, const float* d3) {
-      const double da[3] = {a3[0], a3[1], a3[2]}, db[3] = {b3[0], b3[1], b3[2]}, dc[3] = {c3[0], c3[1], c3[2]},
-                   dao[3] = {ao3[0], ao3[1], ao3[2]}, dd[3] = {d3[0], d3[1], d3[2]};
-      return float(plane_distance<double>(da, db, dc, dao, dd));
-    };
-    if constexpr (scalar) {
-      if (RS_UNLIKELY(thin)) {
-        const float a3[3] = {a[0], a[1], a[2]}, b3[3] = {b[0], b[1], b[2]}, c3[3] = {c[0], c[1], c[2]};
-        const float ao3[3] = {ao[0], ao[1], ao[2]}, d3[3] = {d[0], d[1], d[2]};
-        t = redo(a3, b3, c3, ao3, d3);
-      }
-    } else if (uint32_t m = movemask(thin) & lanes; RS_UNLIKELY(m)) {
-      constexpr int W = int(sizeof(T) / sizeof(float));
-      alignas(64) float f[16][W];  // a, b, c, ao, d (x, y, z each), t
-      for (int k = 0; k < 3; ++k) {
-        a[k].storeu(f[k]); b[k].storeu(f[3 + k]); c[k].storeu(f[6 + k]); ao[k].storeu(f[9 + k]); d[k].storeu(f[12 + k]);
-      }
-      t.storeu(f[15]);
-      for (; m; m &= m - 1) {
-        const int i = __builtin_ctz(m);
-        const float a3[3] = {f[0][i], f[1][i], f[2][i]}, b3[3] = {f[3][i], f[4][i], f[5][i]},
-                    c3[3] = {f[6][i], f[7][i], f[8][i]}, ao3[3] = {f[9][i], f[10][i], f[11][i]},
-                    d3[3] = {f[12][i], f[13][i], f[14][i]};
-        f[15][i] = redo(a3, b3, c3, ao3, d3);
-      }
-      t = T::loadu(f[15]);
-    }
+  const T den = nx * d[0] + ny * d[1] + nz * d[2];
+  const T nn = nx * nx + ny * ny + nz * nz;
+  const T lp = pick(at_a, lab, pick(at_b, lbc, lca)), lq = pick(at_a, lca, pick(at_b, lab, lbc));
+  const T dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  redo = (nn < T(1e-3f) * lp * lq) | (den * den < T(1e-6f) * nn * dd);
+  return (nx * (a[0] - o[0]) + ny * (a[1] - o[1]) + nz * (a[2] - o[2])) / den;
+}
+
+/// plane_distance of one lane in double from the exact float inputs (a - o included): the
+/// rare path for the lanes plane_distance flags.
+RS_INLINE float plane_distance_exact(const float (&a)[3], const float (&b)[3], const float (&c)[3],
+                                     const float (&o)[3], const float (&d)[3]) {
+  double da[3], db[3], dc[3], dz[3] = {0.0, 0.0, 0.0}, dd[3];
+  for (int k = 0; k < 3; ++k) da[k] = double(a[k]) - o[k], db[k] = double(b[k]) - o[k], dc[k] = double(c[k]) - o[k], dd[k] = d[k];
+  bool unused;
+  return float(plane_distance<double>(da, db, dc, dz, dd, unused));
+}
+
+/// Recomputes lanes m of the SIMD plane distance t with plane_distance_exact.
+template <class V>
+RS_INLINE void plane_distance_redo(V& t, uint32_t m, const V (&a)[3], const V (&b)[3], const V (&c)[3],
+                                   const V (&o)[3], const V (&d)[3]) {
+  constexpr int W = int(sizeof(V) / sizeof(float));
+  alignas(64) float f[16][W];  // a, b, c, o, d (x, y, z each), t
+  for (int k = 0; k < 3; ++k) {
+    a[k].storeu(f[k]); b[k].storeu(f[3 + k]); c[k].storeu(f[6 + k]); o[k].storeu(f[9 + k]); d[k].storeu(f[12 + k]);
   }
-  return t;
+  t.storeu(f[15]);
+  for (; m; m &= m - 1) {
+    const int i = __builtin_ctz(m);
+    const float a3[3] = {f[0][i], f[1][i], f[2][i]}, b3[3] = {f[3][i], f[4][i], f[5][i]},
+                c3[3] = {f[6][i], f[7][i], f[8][i]}, o3[3] = {f[9][i], f[10][i], f[11][i]},
+                d3[3] = {f[12][i], f[13][i], f[14][i]};
+    f[15][i] = plane_distance_exact(a3, b3, c3, o3, d3);
+  }
+  t = V::loadu(f[15]);
 }
 
 /// Slab padding for boxes (Woop et al. 4.1, Embree's robust mode): scaling the near distance

@@ -246,6 +246,59 @@ TEST(Traverse, NearlyCollinearTrianglesGiveAccurateT) {
   }
 }
 
+// Grazing rays (|cos(n, d)| 1e-5 .. 1e-3): the float dot products of the plane distance lose
+// up to eps / cos relative (packet16 put a ray 1.2e-3 short, and so inside a tight tfar, on
+// builtin:cornell at 1M rays); such lanes redo the plane in double from the exact inputs.
+TEST(Traverse, GrazingRaysGiveAccurateT) {
+  TriangleMesh m;
+  test::TestRng rng(12);
+  test::RayBatch rb;
+  std::vector<double> exact;
+  for (int k = 0; k < 32; ++k) {
+    const Vec3 base{1000.0f * float(k) + 265.3f * rng.uniform(), 330.7f * rng.uniform(), 296.1f * rng.uniform()};
+    const Vec3 a = base, b = base + rng.unit_vector() * 300.0f, c = base + rng.unit_vector() * 300.0f;
+    const uint32_t v0 = uint32_t(m.positions.size());
+    m.positions.insert(m.positions.end(), {a, b, c});
+    m.indices.insert(m.indices.end(), {v0, v0 + 1, v0 + 2});
+    m.material.push_back(0);
+    m.valid.push_back(1);
+    const double da[3] = {a.x, a.y, a.z}, ab[3] = {double(b.x) - a.x, double(b.y) - a.y, double(b.z) - a.z},
+                 ac[3] = {double(c.x) - a.x, double(c.y) - a.y, double(c.z) - a.z};
+    const double n[3] = {ab[1] * ac[2] - ab[2] * ac[1], ab[2] * ac[0] - ab[0] * ac[2], ab[0] * ac[1] - ab[1] * ac[0]};
+    const Vec3 nf = normalize(Vec3{float(n[0]), float(n[1]), float(n[2])});
+    for (int j = 0; j < 64; ++j) {
+      const float u = 0.2f + 0.3f * rng.uniform(), v = 0.2f + 0.3f * rng.uniform() * (1.0f - u);
+      const Vec3 target = a + (b - a) * u + (c - a) * v;
+      // an in-plane direction tilted by cos = 1e-5 .. 1e-3 towards the plane
+      const Vec3 along = normalize(cross(nf, rng.unit_vector()));
+      const float cosine = std::pow(10.0f, -5.0f + 2.0f * rng.uniform());
+      const Vec3 d = (along - nf * cosine) * (1.0f + 300.0f * rng.uniform());
+      const Vec3 o = target - d * (0.05f + 0.2f * rng.uniform());
+      rb.rays.push_back(Ray{o, 0.0f, d, inf});
+      const double num = n[0] * (da[0] - o.x) + n[1] * (da[1] - o.y) + n[2] * (da[2] - o.z);
+      exact.push_back(num / (n[0] * d.x + n[1] * d.y + n[2] * d.z));
+    }
+  }
+  rb.finish();
+  const Bvh8 bvh = build_bvh8(m);
+  for (const test::KernelVariant& kv : test::kernel_variants()) {
+    test::HitBatch hb(rb.size());
+    intersect_stream(kv.kernel, kv.isa, bvh, rb.soa(), nullptr, rb.size(), hb.soa(), nullptr);
+    int bad = 0, hits = 0;
+    double worst = 0.0;
+    for (size_t i = 0; i < rb.size(); ++i) {
+      // rounding moves a grazing ray's plane crossing far along the plane: score only the hits
+      if (hb.prim[i] != uint32_t(i / 64)) continue;
+      ++hits;
+      const double rel = std::abs(hb.t[i] - exact[i]) / std::abs(exact[i]);
+      worst = std::max(worst, rel);
+      bad += rel > 1e-6;
+    }
+    EXPECT_EQ(bad, 0) << kv.name << ": worst relative t error " << worst;
+    EXPECT_GT(hits, int(rb.size() / 2)) << kv.name;
+  }
+}
+
 // The stream kernels' research switches: whole numbers only, named in the error otherwise
 // (their non-default settings run the stream tests in tests/traverse/CMakeLists.txt).
 TEST(Traverse, TuningSwitchesTakeWholeNumbersOnly) {
