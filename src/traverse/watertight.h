@@ -85,7 +85,7 @@ RS_INLINE T plane_distance(const T (&a)[3], const T (&b)[3], const T (&c)[3], co
 
 /// plane_distance of one lane in double from the exact float inputs (a - o included): the
 /// rare path for the lanes plane_distance flags.
-RS_INLINE float plane_distance_exact(const float (&a)[3], const float (&b)[3], const float (&c)[3],
+RS_NOINLINE inline float plane_distance_exact(const float (&a)[3], const float (&b)[3], const float (&c)[3],
                                      const float (&o)[3], const float (&d)[3]) {
   double da[3], db[3], dc[3], dz[3] = {0.0, 0.0, 0.0}, dd[3];
   for (int k = 0; k < 3; ++k) da[k] = double(a[k]) - o[k], db[k] = double(b[k]) - o[k], dc[k] = double(c[k]) - o[k], dd[k] = d[k];
@@ -95,7 +95,7 @@ RS_INLINE float plane_distance_exact(const float (&a)[3], const float (&b)[3], c
 
 /// Recomputes lanes m of the SIMD plane distance t with plane_distance_exact.
 template <class V>
-RS_INLINE void plane_distance_redo(V& t, uint32_t m, const V (&a)[3], const V (&b)[3], const V (&c)[3],
+RS_NOINLINE void plane_distance_redo(V& t, uint32_t m, const V (&a)[3], const V (&b)[3], const V (&c)[3],
                                    const V (&o)[3], const V (&d)[3]) {
   constexpr int W = int(sizeof(V) / sizeof(float));
   alignas(64) float f[16][W];  // a, b, c, o, d (x, y, z each), t
