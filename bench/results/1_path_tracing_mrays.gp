@@ -1,6 +1,6 @@
 set terminal pngcairo size 1100,480 font "sans,10"
 set output "1_path_tracing_mrays.png"
-set title "Path tracing Mray/s (320x180, 8 spp, 2 thr)" noenhanced
+set title "Path tracing Mray/s (480x270, 8 spp, 2 thr)" noenhanced
 set ylabel "Mray/s (median, min-max)" noenhanced
 set key top left noenhanced
 set grid ytics

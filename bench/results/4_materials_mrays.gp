@@ -1,6 +1,6 @@
 set terminal pngcairo size 900,480 font "sans,10"
 set output "4_materials_mrays.png"
-set title "Mray/s vs materials (192x108, 4 spp, 2 thr)" noenhanced
+set title "Mray/s vs materials (192x108, 8 spp, 2 thr)" noenhanced
 set ylabel "Mray/s" noenhanced
 set key outside right top noenhanced
 set grid ytics

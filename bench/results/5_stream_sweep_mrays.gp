@@ -1,6 +1,6 @@
 set terminal pngcairo size 900,480 font "sans,10"
 set output "5_stream_sweep_mrays.png"
-set title "sponza-dabrovic: Mray/s vs stream size (256x144, 4 spp, 2 thr)" noenhanced
+set title "sponza-dabrovic: Mray/s vs stream size (128x72, 64 spp, 2 thr)" noenhanced
 set ylabel "Mray/s" noenhanced
 set key outside right top noenhanced
 set grid ytics

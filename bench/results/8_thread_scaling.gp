@@ -1,6 +1,6 @@
 set terminal pngcairo size 900,480 font "sans,10"
 set output "8_thread_scaling.png"
-set title "Stream mode thread scaling (320x180, 8 spp, T thr)" noenhanced
+set title "Stream mode thread scaling (640x360, 8 spp, T thr)" noenhanced
 set ylabel "speed-up over 1 thread(s)" noenhanced
 set key outside right top noenhanced
 set grid ytics
