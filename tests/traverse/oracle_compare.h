@@ -2,9 +2,10 @@
 // Embree (robust mode). Agreement: same hit/miss, t within 1e-5 relative, the same triangle
 // unless two triangles tie at that t (re-intersected in double). The only tolerated hit/miss
 // differences are exact boundary ties (hit point on a triangle's outer boundary within
-// rounding, or t on tnear/tfar within 1e-5); they are counted and reported. One t exception:
-// where Embree's t on the same triangle is itself outside the tolerance of the exact
-// (double-precision) intersection, ours is held to the exact t instead (compare_hits).
+// rounding, or t on tnear/tfar within 1e-5); they are counted and reported. Exceptions where
+// Embree is the one off the exact (double-precision) intersection and ours is on it: its t on
+// the same triangle is outside the tolerance, or it returned a farther triangle than the one we
+// hit inside (compare_hits). Both are counted and printed.
 #pragma once
 #include <algorithm>
 #include <cinttypes>
@@ -98,7 +99,9 @@ struct SetReport {
   /// double-precision plane intersection.
   size_t mism_hit = 0, mism_prim = 0, mism_t = 0;
   double worst_t_kernel = 0, worst_t_embree = 0;
-  size_t embree_t_off = 0;  ///< same triangle, Embree's t off the exact one, ours within tolerance of it
+  /// Embree off the exact (double) result where ours is on it: its t on the same triangle, or
+  /// a nearer triangle it missed (compare_hits).
+  size_t embree_t_off = 0;
   std::string first_embree_t_off;
   std::string first;      ///< the first mismatch, printable
   std::string first_tie;  ///< the first boundary tie, printable
@@ -195,6 +198,19 @@ inline SetReport compare_hits(const std::vector<Ray>& rays, const HitBatch& ours
           if (tie) tie = false;  // a same-t tie is agreement, not a boundary tie
           else ok = tie = o.t < e.t ? boundary_tie(co, r) || near_bounds(o.t, r, co)
                                     : boundary_tie(ce, r) || near_bounds(e.t, r, ce);
+          // Ours is nearer and exact: inside its triangle, t within tolerance of the exact one
+          // and in [tnear, tfar], and nearer than Embree's triangle in exact arithmetic. Embree
+          // missed that hit (seen with a grazing triangle, cos 2.5e-4, on macross-city-diorama),
+          // so agreeing with it is no criterion; counted with the t exception below.
+          if (!ok && o.t < e.t && !co.parallel && !ce.parallel && co.edge_dist > 0.0 && co.t < ce.t &&
+              co.t >= r.tnear && co.t <= r.tfar && std::fabs(double(o.t) - co.t) <= t_tolerance(co.t, r, co)) {
+            ok = true;
+            tie = false;
+            ++rep.embree_t_off;
+            if (rep.first_embree_t_off.empty())
+              rep.first_embree_t_off = describe_ray(i, r) + ": kernel " + describe_hit(o) + ", embree " + describe_hit(e) +
+                                       " kernel " + describe_check(co) + " embree " + describe_check(ce);
+          }
         } else {
           ok = t_ok;
           // Same triangle, but Embree's own t is outside the tolerance of the exact (double)

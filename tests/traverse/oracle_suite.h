@@ -180,7 +180,7 @@ inline void run_oracle_suite(const std::string& label, const TriangleMesh& mesh,
         std::printf("  intersect mismatches: %zu hit/miss, %zu triangle, %zu t (max rel. t error vs double: kernel %.2g, embree %.2g)\n",
                     rh.mism_hit, rh.mism_prim, rh.mism_t, rh.worst_t_kernel, rh.worst_t_embree);
       if (rh.embree_t_off)
-        std::printf("  %zu rays where Embree's t is off the exact (double) one and ours is not; first: %s\n",
+        std::printf("  %zu rays where Embree is off the exact (double) hit and ours is not; first: %s\n",
                     rh.embree_t_off, rh.first_embree_t_off.c_str());
       if (std::getenv("RS_ORACLE_VERBOSE")) {
         if (!rh.first_tie.empty()) std::printf("  first intersect tie: %s\n", rh.first_tie.c_str());
