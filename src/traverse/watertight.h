@@ -1,6 +1,7 @@
 // Per-ray setup of the watertight ray/triangle test (Woop, Benthin and Wald, "Watertight
-// Ray/Triangle Intersection", JCGT 2013) and its double-precision edge fallback. Shared by the
-// baseline scalar kernel and the per-ISA kernels, hence RS_INLINE only.
+// Ray/Triangle Intersection", JCGT 2013), its double-precision edge fallback and the plane
+// distance t. Shared by the baseline scalar kernel and the per-ISA kernels, hence RS_INLINE or
+// static only: no function here may have one out-of-line copy for all ISAs.
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -84,19 +85,23 @@ RS_INLINE T plane_distance(const T (&a)[3], const T (&b)[3], const T (&c)[3], co
 }
 
 /// plane_distance of one lane in double from the exact float inputs (a - o included): the
-/// rare path for the lanes plane_distance flags.
-RS_NOINLINE inline float plane_distance_exact(const float (&a)[3], const float (&b)[3], const float (&c)[3],
-                                     const float (&o)[3], const float (&d)[3]) {
+/// rare path for the lanes plane_distance flags. Out of line to keep the hot test compact, and
+/// static (internal linkage) so that every TU keeps its own copy: this header is compiled for
+/// several ISAs, and the linker may merge an inline function's copies into one that uses
+/// instructions the running CPU lacks.
+RS_NOINLINE static inline float plane_distance_exact(const float (&a)[3], const float (&b)[3], const float (&c)[3],
+                                                   const float (&o)[3], const float (&d)[3]) {
   double da[3], db[3], dc[3], dz[3] = {0.0, 0.0, 0.0}, dd[3];
   for (int k = 0; k < 3; ++k) da[k] = double(a[k]) - o[k], db[k] = double(b[k]) - o[k], dc[k] = double(c[k]) - o[k], dd[k] = d[k];
   bool unused;
   return float(plane_distance<double>(da, db, dc, dz, dd, unused));
 }
 
-/// Recomputes lanes m of the SIMD plane distance t with plane_distance_exact.
+/// Recomputes lanes m of the SIMD plane distance t with plane_distance_exact (static for the
+/// same reason: vfloat8 instances exist in both the AVX2 and the AVX-512 TUs).
 template <class V>
-RS_NOINLINE void plane_distance_redo(V& t, uint32_t m, const V (&a)[3], const V (&b)[3], const V (&c)[3],
-                                   const V (&o)[3], const V (&d)[3]) {
+RS_NOINLINE static inline void plane_distance_redo(V& t, uint32_t m, const V (&a)[3], const V (&b)[3], const V (&c)[3],
+                                                const V (&o)[3], const V (&d)[3]) {
   constexpr int W = int(sizeof(V) / sizeof(float));
   alignas(64) float f[16][W];  // a, b, c, o, d (x, y, z each), t
   for (int k = 0; k < 3; ++k) {
