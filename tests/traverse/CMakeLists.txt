@@ -8,7 +8,7 @@ endif()
 # must still agree with Embree and with the single-ray kernel.
 if(test_sources)
   # (not the stats test: how many rays share a node visit is what these switches change)
-  set(stream_tests "StreamVsEmbree.*:StreamTraversal.*:Traverse.NearlyCollinear*:Traverse.AxisAligned*-StreamTraversal.StatsCountRaysPerNodeVisit")
+  set(stream_tests "StreamVsEmbree.*:StreamTraversal.*:Traverse.NearlyCollinear*:Traverse.Grazing*:Traverse.AxisAligned*-StreamTraversal.StatsCountRaysPerNodeVisit")
   add_test(NAME StreamSwitches.LanesCullNoPrefetch COMMAND test_traverse --gtest_filter=${stream_tests})
   set_tests_properties(StreamSwitches.LanesCullNoPrefetch PROPERTIES LABELS unit ENVIRONMENT
     "RS_ORST_LANE_MIN=8;RS_ORST_CULL=1;RS_ORST_VPART=0;RS_ORST_PREFETCH=0;RS_ORST_MIN_RAYS=1;RS_ORST_LEAF_MIN_RAYS=1;RS_DRST_MIN_RAYS=1;RS_DRST_LEAF_MIN_RAYS=1;RS_DRST_PREFETCH=0")
