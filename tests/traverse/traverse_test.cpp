@@ -188,61 +188,86 @@ TEST(Traverse, AxisAlignedRaysCullOnTheirZeroAxes) {
   }
 }
 
+/// One-triangle-at-a-time test scene for the t-accuracy tests: each ray aims at the triangle
+/// added last, and its exact t is the distance to that triangle's plane in double, from the
+/// float vertices and the float ray.
+struct ExactTScene {
+  TriangleMesh mesh;
+  test::RayBatch rays;
+  std::vector<double> exact;
+  double a[3] = {}, n[3] = {};  ///< the last triangle's first vertex and normal
+
+  void add_triangle(Vec3 p0, Vec3 p1, Vec3 p2) {
+    const uint32_t v0 = uint32_t(mesh.positions.size());
+    mesh.positions.insert(mesh.positions.end(), {p0, p1, p2});
+    mesh.indices.insert(mesh.indices.end(), {v0, v0 + 1, v0 + 2});
+    mesh.material.push_back(0);
+    mesh.valid.push_back(1);
+    const double ab[3] = {double(p1.x) - p0.x, double(p1.y) - p0.y, double(p1.z) - p0.z},
+                 ac[3] = {double(p2.x) - p0.x, double(p2.y) - p0.y, double(p2.z) - p0.z};
+    a[0] = p0.x, a[1] = p0.y, a[2] = p0.z;
+    n[0] = ab[1] * ac[2] - ab[2] * ac[1], n[1] = ab[2] * ac[0] - ab[0] * ac[2], n[2] = ab[0] * ac[1] - ab[1] * ac[0];
+  }
+  Vec3 unit_normal() const { return normalize(Vec3{float(n[0]), float(n[1]), float(n[2])}); }
+  void add_ray(Vec3 o, Vec3 d) {
+    rays.rays.push_back(Ray{o, 0.0f, d, inf});
+    const double num = n[0] * (a[0] - o.x) + n[1] * (a[1] - o.y) + n[2] * (a[2] - o.z);
+    exact.push_back(num / (n[0] * d.x + n[1] * d.y + n[2] * d.z));
+  }
+};
+
+/// Closest hits of one kernel variant on an ExactTScene with rays_per_tri rays per triangle:
+/// hits on the aimed triangle are scored against the exact t.
+struct TAccuracy {
+  int missed = 0, other_prim = 0, scored = 0, bad = 0;  ///< bad: relative t error > 1e-6
+  double worst = 0.0;
+};
+TAccuracy t_accuracy(const test::KernelVariant& kv, const Bvh8& bvh, const ExactTScene& sc, uint32_t rays_per_tri) {
+  test::HitBatch hb(sc.rays.size());
+  intersect_stream(kv.kernel, kv.isa, bvh, sc.rays.soa(), nullptr, sc.rays.size(), hb.soa(), nullptr);
+  TAccuracy acc;
+  for (size_t i = 0; i < sc.rays.size(); ++i) {
+    if (hb.prim[i] == invalid_prim) ++acc.missed;
+    else if (hb.prim[i] != uint32_t(i / rays_per_tri)) ++acc.other_prim;
+    if (hb.prim[i] != uint32_t(i / rays_per_tri)) continue;
+    ++acc.scored;
+    const double rel = std::abs(hb.t[i] - sc.exact[i]) / std::abs(sc.exact[i]);
+    acc.worst = std::max(acc.worst, rel);
+    acc.bad += rel > 1e-6;
+  }
+  return acc;
+}
+
 // Nearly collinear ("cap") triangles: the angle at one corner is near 180 degrees, so no corner
 // gives a well-conditioned float cross product, and t from a float normal was off by up to
 // 2.3e-5 relative on macross-city-diorama (1e-5 allowed). Such lanes redo the plane in double.
 TEST(Traverse, NearlyCollinearTrianglesGiveAccurateT) {
-  TriangleMesh m;
+  ExactTScene sc;
   test::TestRng rng(11);
-  test::RayBatch rb;
-  std::vector<double> exact;
   for (int k = 0; k < 64; ++k) {
     // a, b along a random direction, c above the middle of ab at height h = 1e-4 .. 1e-3
     const Vec3 base{3.0f * float(k % 8) + 0.3f * rng.uniform(), 3.0f * float(k / 8) + 0.7f, 0.1f * rng.uniform()};
     const Vec3 e = rng.unit_vector(), up = normalize(cross(e, rng.unit_vector()));
     const float h = 1e-4f + 9e-4f * rng.uniform();
     const Vec3 a = base - e * 0.5f, b = base + e * 0.5f, c = base + e * (0.2f * rng.uniform()) + up * h;
-    const uint32_t v0 = uint32_t(m.positions.size());
-    m.positions.insert(m.positions.end(), {a, b, c});
-    m.indices.insert(m.indices.end(), {v0, v0 + 1, v0 + 2});
-    m.material.push_back(0);
-    m.valid.push_back(1);
-    // the plane of the float vertices, in double
-    const double da[3] = {a.x, a.y, a.z}, ab[3] = {double(b.x) - a.x, double(b.y) - a.y, double(b.z) - a.z},
-                 ac[3] = {double(c.x) - a.x, double(c.y) - a.y, double(c.z) - a.z};
-    const double n[3] = {ab[1] * ac[2] - ab[2] * ac[1], ab[2] * ac[0] - ab[0] * ac[2], ab[0] * ac[1] - ab[1] * ac[0]};
+    sc.add_triangle(a, b, c);
     for (int j = 0; j < 64; ++j) {
       // aim well inside the sliver, from 0.02 .. 0.1 away, at least 70 degrees from grazing
       const float u = 0.2f + 0.3f * rng.uniform(), v = 0.2f + 0.3f * rng.uniform();
       const Vec3 target = a + (b - a) * u + (c - a) * (v * (1.0f - u));
       const Vec3 side = rng.unit_vector();
       const Vec3 o = target + (normalize(cross(e, up)) + side * 0.3f) * (0.02f + 0.08f * rng.uniform());
-      const Vec3 d = normalize(target - o);
-      rb.rays.push_back(Ray{o, 0.0f, d, inf});
-      const double num = n[0] * (da[0] - o.x) + n[1] * (da[1] - o.y) + n[2] * (da[2] - o.z);
-      exact.push_back(num / (n[0] * d.x + n[1] * d.y + n[2] * d.z));
+      sc.add_ray(o, normalize(target - o));
     }
   }
-  rb.finish();
-  const Bvh8 bvh = build_bvh8(m);
+  sc.rays.finish();
+  const Bvh8 bvh = build_bvh8(sc.mesh);
   for (const test::KernelVariant& kv : test::kernel_variants()) {
-    test::HitBatch hb(rb.size());
-    intersect_stream(kv.kernel, kv.isa, bvh, rb.soa(), nullptr, rb.size(), hb.soa(), nullptr);
-    int bad = 0, missed = 0;
-    double worst = 0.0;
-    for (size_t i = 0; i < rb.size(); ++i) {
-      // a sliver only 1e-5 .. 1e-4 high at the target: rounding may put a few rays beside it
-      if (hb.prim[i] == invalid_prim) {
-        ++missed;
-        continue;
-      }
-      ASSERT_EQ(hb.prim[i], uint32_t(i / 64)) << kv.name << " ray " << i;
-      const double rel = std::abs(hb.t[i] - exact[i]) / exact[i];
-      worst = std::max(worst, rel);
-      bad += rel > 1e-6;
-    }
-    EXPECT_EQ(bad, 0) << kv.name << ": worst relative t error " << worst;
-    EXPECT_LT(missed, int(rb.size() / 100)) << kv.name;
+    const TAccuracy acc = t_accuracy(kv, bvh, sc, 64);
+    EXPECT_EQ(acc.other_prim, 0) << kv.name;
+    EXPECT_EQ(acc.bad, 0) << kv.name << ": worst relative t error " << acc.worst;
+    // a sliver only 1e-5 .. 1e-4 high at the target: rounding may put a few rays beside it
+    EXPECT_LT(acc.missed, int(sc.rays.size() / 100)) << kv.name;
   }
 }
 
@@ -250,22 +275,13 @@ TEST(Traverse, NearlyCollinearTrianglesGiveAccurateT) {
 // up to eps / cos relative (packet16 put a ray 1.2e-3 short, and so inside a tight tfar, on
 // builtin:cornell at 1M rays); such lanes redo the plane in double from the exact inputs.
 TEST(Traverse, GrazingRaysGiveAccurateT) {
-  TriangleMesh m;
+  ExactTScene sc;
   test::TestRng rng(12);
-  test::RayBatch rb;
-  std::vector<double> exact;
   for (int k = 0; k < 32; ++k) {
     const Vec3 base{1000.0f * float(k) + 265.3f * rng.uniform(), 330.7f * rng.uniform(), 296.1f * rng.uniform()};
     const Vec3 a = base, b = base + rng.unit_vector() * 300.0f, c = base + rng.unit_vector() * 300.0f;
-    const uint32_t v0 = uint32_t(m.positions.size());
-    m.positions.insert(m.positions.end(), {a, b, c});
-    m.indices.insert(m.indices.end(), {v0, v0 + 1, v0 + 2});
-    m.material.push_back(0);
-    m.valid.push_back(1);
-    const double da[3] = {a.x, a.y, a.z}, ab[3] = {double(b.x) - a.x, double(b.y) - a.y, double(b.z) - a.z},
-                 ac[3] = {double(c.x) - a.x, double(c.y) - a.y, double(c.z) - a.z};
-    const double n[3] = {ab[1] * ac[2] - ab[2] * ac[1], ab[2] * ac[0] - ab[0] * ac[2], ab[0] * ac[1] - ab[1] * ac[0]};
-    const Vec3 nf = normalize(Vec3{float(n[0]), float(n[1]), float(n[2])});
+    sc.add_triangle(a, b, c);
+    const Vec3 nf = sc.unit_normal();
     for (int j = 0; j < 64; ++j) {
       const float u = 0.2f + 0.3f * rng.uniform(), v = 0.2f + 0.3f * rng.uniform() * (1.0f - u);
       const Vec3 target = a + (b - a) * u + (c - a) * v;
@@ -273,29 +289,16 @@ TEST(Traverse, GrazingRaysGiveAccurateT) {
       const Vec3 along = normalize(cross(nf, rng.unit_vector()));
       const float cosine = std::pow(10.0f, -5.0f + 2.0f * rng.uniform());
       const Vec3 d = (along - nf * cosine) * (1.0f + 300.0f * rng.uniform());
-      const Vec3 o = target - d * (0.05f + 0.2f * rng.uniform());
-      rb.rays.push_back(Ray{o, 0.0f, d, inf});
-      const double num = n[0] * (da[0] - o.x) + n[1] * (da[1] - o.y) + n[2] * (da[2] - o.z);
-      exact.push_back(num / (n[0] * d.x + n[1] * d.y + n[2] * d.z));
+      sc.add_ray(target - d * (0.05f + 0.2f * rng.uniform()), d);
     }
   }
-  rb.finish();
-  const Bvh8 bvh = build_bvh8(m);
+  sc.rays.finish();
+  const Bvh8 bvh = build_bvh8(sc.mesh);
   for (const test::KernelVariant& kv : test::kernel_variants()) {
-    test::HitBatch hb(rb.size());
-    intersect_stream(kv.kernel, kv.isa, bvh, rb.soa(), nullptr, rb.size(), hb.soa(), nullptr);
-    int bad = 0, hits = 0;
-    double worst = 0.0;
-    for (size_t i = 0; i < rb.size(); ++i) {
-      // rounding moves a grazing ray's plane crossing far along the plane: score only the hits
-      if (hb.prim[i] != uint32_t(i / 64)) continue;
-      ++hits;
-      const double rel = std::abs(hb.t[i] - exact[i]) / std::abs(exact[i]);
-      worst = std::max(worst, rel);
-      bad += rel > 1e-6;
-    }
-    EXPECT_EQ(bad, 0) << kv.name << ": worst relative t error " << worst;
-    EXPECT_GT(hits, int(rb.size() / 2)) << kv.name;
+    // rounding moves a grazing ray's plane crossing far along the plane: score only the hits
+    const TAccuracy acc = t_accuracy(kv, bvh, sc, 64);
+    EXPECT_EQ(acc.bad, 0) << kv.name << ": worst relative t error " << acc.worst;
+    EXPECT_GT(acc.scored, int(sc.rays.size() / 2)) << kv.name;
   }
 }
 
