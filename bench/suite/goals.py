@@ -9,33 +9,40 @@ def _verdict(ok):
     return "–" if ok is None else ("holds" if ok else "does not hold")
 
 
+def _share_verdict(ok, n):
+    """Verdict for a goal judged per scene: holds on all n, on none, or on some."""
+    return _verdict(ok == n) if ok in (0, n) else "holds on some scenes"
+
+
+def _utilization_row(title, runs_of, judged, name_count=False):
+    """Goal-table row for stream shading utilization >= 90 % over the judged scenes, or None;
+    runs_of(scene) gives that scene's stats runs."""
+    u = {scene_name(s): summary(series(runs_of(s), "shading", "simd_utilization"))[0] for s in judged}
+    u = {k: v for k, v in u.items() if v is not None}
+    if not u:
+        return None
+    ok = sum(v >= 0.9 for v in u.values())
+    med = summary(list(u.values()))
+    over = f"over {len(u)} scenes " if name_count else ""
+    return [title, f"median {over}{100 * med[0]:.1f} % (min {100 * med[1]:.1f} %, max {100 * med[2]:.1f} %); "
+                   f"≥ 90 % on {ok}/{len(u)}", _share_verdict(ok, len(u))]
+
+
 def check(main, scenes, mat, mat_counts, sweep, thr, thr_counts, paper_scenes, widths=None, width_cfgs=()):
     """Markdown table: goal, measured figure(s), verdict; plus a list of text findings."""
     rows, notes = [], []
     judged = [s for s in scenes if s in paper_scenes]
 
-    # 1. stream shading utilization >= 90 %
-    utils = {scene_name(s): summary(series(main[(s, "stream")], "shading", "simd_utilization"))[0] for s in judged}
-    utils = {k: v for k, v in utils.items() if v is not None}
-    if utils:
-        ok = [k for k, v in utils.items() if v >= 0.9]
-        med = summary(list(utils.values()))
-        rows.append(["stream-mode shading SIMD utilization ≥ 90 %",
-                     f"median over {len(utils)} scenes {100 * med[0]:.1f} % (min {100 * med[1]:.1f} %, max "
-                     f"{100 * med[2]:.1f} %); ≥ 90 % on {len(ok)}/{len(utils)}",
-                     _verdict(len(ok) == len(utils)) if len(ok) in (0, len(utils)) else "holds on some scenes"])
-        # the same at the paper's 8 lanes and at a 4K stream (section 2, second table)
+    # 1. stream shading utilization >= 90 %, then the same at the paper's 8 lanes and at a 4K
+    # stream (section 2, second table)
+    row = _utilization_row("stream-mode shading SIMD utilization ≥ 90 %", lambda s: main[(s, "stream")], judged,
+                           name_count=True)
+    if row:
+        rows.append(row)
         for label, _, _ in width_cfgs:
-            wu = {scene_name(s): summary(series(widths.get((s, label), []), "shading", "simd_utilization"))[0]
-                  for s in judged}
-            wu = {k: v for k, v in wu.items() if v is not None}
-            if wu:
-                ok = [k for k, v in wu.items() if v >= 0.9]
-                med = summary(list(wu.values()))
-                rows.append([f"… stream mode {label}",
-                             f"median {100 * med[0]:.1f} % (min {100 * med[1]:.1f} %, max {100 * med[2]:.1f} %); "
-                             f"≥ 90 % on {len(ok)}/{len(wu)}",
-                             _verdict(len(ok) == len(wu)) if len(ok) in (0, len(wu)) else "holds on some scenes"])
+            row = _utilization_row(f"… stream mode {label}", lambda s: widths.get((s, label), []), judged)
+            if row:
+                rows.append(row)
 
     # 2. shading time >= 2x lower than packet and single
     for other in ("packet", "single"):
@@ -52,7 +59,7 @@ def check(main, scenes, mat, mat_counts, sweep, thr, thr_counts, paper_scenes, w
             rows.append([f"shading time ≥ 2× lower than {other} mode",
                          f"{other} ÷ stream shading time: median {fmt(m[0])}× (range {fmt(m[1])}–{fmt(m[2])}×); "
                          f"≥ 2× on {len(ok)}/{len(rs)}",
-                         _verdict(len(ok) == len(rs)) if len(ok) in (0, len(rs)) else "holds on some scenes"])
+                         _share_verdict(len(ok), len(rs))])
 
     # 3. total Mray/s >= 1.3x single
     rs = {}
@@ -65,7 +72,7 @@ def check(main, scenes, mat, mat_counts, sweep, thr, thr_counts, paper_scenes, w
         m = summary(list(rs.values()))
         rows.append(["total Mray/s ≥ 1.3× single mode",
                      f"stream ÷ single: median {fmt(m[0])}× (range {fmt(m[1])}–{fmt(m[2])}×); ≥ 1.3× on {len(ok)}/{len(rs)}",
-                     _verdict(len(ok) == len(rs)) if len(ok) in (0, len(rs)) else "holds on some scenes"])
+                     _share_verdict(len(ok), len(rs))])
         if "builtin:materials-100" in rs:
             notes.append(f"builtin:materials-100: stream ÷ single = {fmt(rs['builtin:materials-100'])}×")
 
