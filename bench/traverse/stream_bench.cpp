@@ -12,13 +12,11 @@
 // --sizes: stream sizes of the stream variants; --no-embree-1m: skip rtcIntersect1M (quick runs;
 // its ratio columns are then empty).
 // SCENE: a path or builtin:NAME; default: every shared scene (RS_SCENES_DIR) + builtin:materials-100.
-#include <CLI/CLI.hpp>
 #include <embree3/rtcore.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -26,6 +24,7 @@
 #include <memory>
 #include <string>
 #include <vector>
+#include "bench_common.h"
 #include "bvh/builder.h"
 #include "scene/load_scene.h"
 #include "support/shared_camera.h"
@@ -34,6 +33,7 @@
 #include "traverse/traverse.h"
 
 using namespace rs;
+using namespace rs::bench;
 using namespace rs::test;
 
 namespace {
@@ -48,36 +48,17 @@ struct Variant {
 
 bool cpu_time = false;  ///< --cpu: one thread, timed by its CPU time (robust on a shared machine)
 
-double thread_seconds() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
-
 double seconds_of(const Variant& v, size_t n) {
   const size_t task = v.stream ? v.stream : 1024;
   if (cpu_time) {
-    const double t0 = thread_seconds();
+    const double t0 = thread_cpu_seconds();
     for (size_t b = 0; b < n; b += task) v.run(b, std::min(n, b + task), nullptr);
-    return thread_seconds() - t0;
+    return thread_cpu_seconds() - t0;
   }
   const auto t0 = std::chrono::steady_clock::now();
   tbb::parallel_for(size_t(0), (n + task - 1) / task,
                     [&](size_t c) { v.run(c * task, std::min(n, (c + 1) * task), nullptr); });
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-std::vector<std::string> default_scenes() {
-  std::vector<std::string> out;
-  if (std::filesystem::exists(RS_SCENES_DIR))
-    for (const auto& d : std::filesystem::directory_iterator(RS_SCENES_DIR))
-      if (d.is_directory()) {
-        auto glb = d.path() / (d.path().filename().string() + ".glb");
-        if (std::filesystem::exists(glb)) out.push_back(glb.string());
-      }
-  std::sort(out.begin(), out.end());
-  out.push_back("builtin:materials-100");
-  return out;
 }
 
 /// Embree's stream call on rays [b, e) of a prepared AoS copy (copied per call, as a caller
@@ -103,15 +84,11 @@ static int bench_main(int argc, char** argv) {
   bool embree_1m_on = true;
   std::string isa_arg;
   CLI::App app{"Ray-stream traversal benchmark: drst/orst vs single-ray and Embree rtcIntersect1/1M"};
-  app.add_option("--rays", n, "rays per set")->check(CLI::PositiveNumber);
-  app.add_option("--repeats", repeats, "repeats (the median is reported)")->check(CLI::PositiveNumber);
-  app.add_option("--threads", threads, "worker threads (0: all)")->check(CLI::NonNegativeNumber);
   app.add_option("--isa", isa_arg, "kernel ISA")->check(CLI::IsMember({"avx2", "avx512"}));
-  app.add_option("--set", set_filter, "only this ray set")->check(CLI::IsMember({"camera", "diffuse", "shadow"}));
   app.add_flag("--cpu", cpu_time, "one thread, timed by its CPU time");
   app.add_flag("--no-embree-1m{false}", embree_1m_on, "skip Embree's rtcIntersect1M rows");
   app.add_option("--sizes", stream_sizes, "stream sizes")->delimiter(',')->check(CLI::Range(1, 1 << 20));
-  app.add_option("scenes", scenes, "paths or builtin:NAME (default: every shared scene + builtin:materials-100)");
+  add_common_options(app, n, repeats, threads, set_filter, scenes);
   CLI11_PARSE(app, argc, argv);
   if (!isa_arg.empty()) isa = parse_isa(isa_arg.c_str());
   if (scenes.empty()) scenes = default_scenes();
@@ -219,12 +196,4 @@ static int bench_main(int argc, char** argv) {
   return 0;
 }
 
-// A bad scene path or file is a one-line error, as in the CLI.
-int main(int argc, char** argv) {
-  try {
-    return bench_main(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: %s\n", "bench_stream", e.what());
-    return 2;
-  }
-}
+int main(int argc, char** argv) { return guarded_main("bench_stream", bench_main, argc, argv); }

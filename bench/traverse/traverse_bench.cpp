@@ -7,19 +7,18 @@
 //                  [--max-leaf N] [--spatial] [--cpu-time] [SCENE ...]
 // --cpu-time (with --threads 1): the calling thread's CPU time instead of wall time.
 // SCENE: a path or builtin:NAME; default: every shared scene (RS_SCENES_DIR) + builtin:materials-100.
-#include <CLI/CLI.hpp>
 #include <embree3/rtcore.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
+#include "bench_common.h"
 #include "bvh/builder.h"
 #include "bvh/stats.h"
 #include "scene/load_scene.h"
@@ -29,6 +28,7 @@
 #include "traverse/traverse.h"
 
 using namespace rs;
+using namespace rs::bench;
 using namespace rs::test;
 
 namespace {
@@ -44,12 +44,6 @@ struct Variant {
 // --cpu-time: with --threads 1 the loop runs on the calling thread, and its CPU time leaves
 // out the time the thread spent descheduled (the shared machine's main noise).
 bool use_cpu_time = false;
-
-double thread_cpu_seconds() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
 
 double seconds_of(const std::function<void(size_t, size_t)>& fn, size_t n) {
   const double c0 = use_cpu_time ? thread_cpu_seconds() : 0.0;
@@ -88,19 +82,6 @@ void embree_packets(RTCScene scene, const RayBatch& rb, size_t b, size_t e, bool
   }
 }
 
-std::vector<std::string> default_scenes() {
-  std::vector<std::string> out;
-  if (std::filesystem::exists(RS_SCENES_DIR))
-    for (const auto& d : std::filesystem::directory_iterator(RS_SCENES_DIR))
-      if (d.is_directory()) {
-        auto glb = d.path() / (d.path().filename().string() + ".glb");
-        if (std::filesystem::exists(glb)) out.push_back(glb.string());
-      }
-  std::sort(out.begin(), out.end());
-  out.push_back("builtin:materials-100");
-  return out;
-}
-
 }  // namespace
 
 static int bench_main(int argc, char** argv) {
@@ -110,15 +91,11 @@ static int bench_main(int argc, char** argv) {
   std::string filter, set_filter;
   BuildConfig build;
   CLI::App app{"Traversal benchmark: our kernels against Embree rtcIntersect1/8/16 on the same rays"};
-  app.add_option("--rays", n, "rays per set")->check(CLI::PositiveNumber);
-  app.add_option("--repeats", repeats, "repeats (the median is reported)")->check(CLI::PositiveNumber);
-  app.add_option("--threads", threads, "worker threads (0: all)")->check(CLI::NonNegativeNumber);
   app.add_option("--filter", filter, "only kernels whose name contains this");
-  app.add_option("--set", set_filter, "only this ray set")->check(CLI::IsMember({"camera", "diffuse", "shadow"}));
   app.add_option("--max-leaf", build.max_leaf_size, "BVH leaf size limit")->check(CLI::Range(1, 32));
   app.add_flag("--spatial", build.spatial_splits, "build with spatial splits");
   app.add_flag("--cpu-time", use_cpu_time, "the calling thread's CPU time (needs --threads 1)");
-  app.add_option("scenes", scenes, "paths or builtin:NAME (default: every shared scene + builtin:materials-100)");
+  add_common_options(app, n, repeats, threads, set_filter, scenes);
   CLI11_PARSE(app, argc, argv);
   if (scenes.empty()) scenes = default_scenes();
   std::unique_ptr<tbb::global_control> gc;
@@ -244,12 +221,4 @@ static int bench_main(int argc, char** argv) {
   return 0;
 }
 
-// A bad scene path or file is a one-line error, as in the CLI.
-int main(int argc, char** argv) {
-  try {
-    return bench_main(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: %s\n", "bench_traverse", e.what());
-    return 2;
-  }
-}
+int main(int argc, char** argv) { return guarded_main("bench_traverse", bench_main, argc, argv); }
