@@ -179,6 +179,12 @@ inline SetReport compare_hits(const std::vector<Ray>& rays, const HitBatch& ours
         continue;
       bool ok = true, tie = false;
       std::string detail;
+      // counts an Embree-off exception (see SetReport::embree_t_off), printing the first
+      const auto embree_off = [&](const std::string& check) {
+        ++rep.embree_t_off;
+        if (rep.first_embree_t_off.empty())
+          rep.first_embree_t_off = describe_ray(i, r) + ": kernel " + describe_hit(o) + ", embree " + describe_hit(e) + check;
+      };
       if (o.hit() != e.hit()) {
         const Hit& h = o.hit() ? o : e;
         const TriCheck c = check_triangle(m, h.prim, r);
@@ -206,10 +212,7 @@ inline SetReport compare_hits(const std::vector<Ray>& rays, const HitBatch& ours
               co.t >= r.tnear && co.t <= r.tfar && std::fabs(double(o.t) - co.t) <= t_tolerance(co.t, r, co)) {
             ok = true;
             tie = false;
-            ++rep.embree_t_off;
-            if (rep.first_embree_t_off.empty())
-              rep.first_embree_t_off = describe_ray(i, r) + ": kernel " + describe_hit(o) + ", embree " + describe_hit(e) +
-                                       " kernel " + describe_check(co) + " embree " + describe_check(ce);
+            embree_off(" kernel " + describe_check(co) + " embree " + describe_check(ce));
           }
         } else {
           ok = t_ok;
@@ -220,10 +223,7 @@ inline SetReport compare_hits(const std::vector<Ray>& rays, const HitBatch& ours
           if (!ok && std::fabs(double(e.t) - ce.t) > t_tolerance(ce.t, r, ce) &&
               std::fabs(double(o.t) - ce.t) <= t_tolerance(ce.t, r, ce)) {
             ok = true;
-            ++rep.embree_t_off;
-            if (rep.first_embree_t_off.empty())
-              rep.first_embree_t_off = describe_ray(i, r) + ": kernel " + describe_hit(o) + ", embree " + describe_hit(e) +
-                                       " " + describe_check(ce);
+            embree_off(" " + describe_check(ce));
           }
           if (!ok) {
             ++rep.mism_t;
