@@ -56,6 +56,9 @@ CLI::App* add_render(CLI::App& app, RenderArgs& a) {
   c->add_option("--stream-size", a.stream_size, "Rays per local stream (256..16384)")
       ->check(CLI::Range(256, 16384))->capture_default_str();
   c->add_flag("--regenerate", a.regenerate, "Stream mode: refill the stream with new camera paths as paths end");
+  c->add_flag("--no-tail-merge", a.no_tail_merge,
+              "Stream mode: shade each material's last partial SIMD batch on its own instead of merging the "
+              "remainders of materials that share a shader kind (the paper's scheme; lowers SIMD utilization)");
   c->add_option("--env", a.env, "Equirectangular EXR environment light (+y up; importance-sampled)");
   c->add_option("--env-scale", a.env_scale, "Environment radiance scale (also of the white default without lights)")
       ->capture_default_str();
@@ -134,6 +137,7 @@ static RenderSettings make_settings(const RenderArgs& a) {
     throw InputError("--simd 16 needs AVX-512, which this CPU lacks");
   s.stream_size = a.stream_size;
   s.regenerate = a.regenerate;
+  s.merge_tails = !a.no_tail_merge;
   s.env_map = a.env;
   s.env_scale = a.env_scale;
   s.time_limit = a.time_limit;
@@ -157,7 +161,8 @@ static void write_stats(const std::string& path, const RenderArgs& a, const Rend
                {"total", st.total_rays()}};
   j["mrays_per_second"] = st.render_seconds > 0 ? double(st.total_rays()) / st.render_seconds * 1e-6 : 0.0;
   j["shading"] = {{"lanes_active", st.lanes_active}, {"lanes_executed", st.lanes_executed},
-                  {"simd_utilization", st.lanes_executed ? double(st.lanes_active) / double(st.lanes_executed) : 0.0}};
+                  {"simd_utilization", st.lanes_executed ? double(st.lanes_active) / double(st.lanes_executed) : 0.0},
+                  {"batches", st.shading_batches}, {"merged_batches", st.merged_batches}};
   j["time_breakdown_seconds"] = {{"ray_generation", st.t_ray_generation}, {"intersection", st.t_intersection},
                                  {"sorting", st.t_sorting},               {"shading", st.t_shading},
                                  {"shadow_intersection", st.t_shadow},    {"accumulation", st.t_accumulation}};

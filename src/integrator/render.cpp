@@ -73,6 +73,7 @@ TracerConfig make_config(const RenderSettings& s, int frame_width) {
       c.shade_isa = w == 16 ? Isa::avx512 : Isa::avx2;
       c.sort_by_material = true;
       c.regenerate = s.regenerate;
+      c.merge_tails = s.merge_tails;
       break;
     }
   }
@@ -199,6 +200,8 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
   st.shadow_rays = total.shadow_rays;
   st.lanes_active = total.shading.lanes_active;
   st.lanes_executed = total.shading.lanes_executed;
+  st.merged_batches = total.shading.merged_batches;
+  st.shading_batches = total.shading.batches;
   st.samples_accumulated = total.samples + total.dropped_samples - discarded_samples;
   st.dropped_samples = total.dropped_samples;
   st.trace_batches = total.trace_batches;

@@ -36,6 +36,7 @@ struct RenderSettings {
   int simd_width = 0;            ///< packet / stream shading width: 8 or 16; 0 = widest available
   int stream_size = 2048;
   bool regenerate = false;
+  bool merge_tails = true;       ///< stream mode: shade material remainders together per shader kind
   std::optional<Region> region;  ///< crop of the full width x height frame
   std::string env_map;           ///< equirectangular EXR environment, empty = none
   float env_scale = 1.0f;
@@ -47,6 +48,7 @@ struct RenderSettings {
 struct RenderStats {
   uint64_t camera_rays = 0, extension_rays = 0, shadow_rays = 0;
   uint64_t lanes_active = 0, lanes_executed = 0;
+  uint64_t shading_batches = 0, merged_batches = 0;  ///< SIMD shading calls; of them, merged kind tails
   double render_seconds = 0;
   double t_ray_generation = 0, t_intersection = 0, t_sorting = 0, t_shading = 0, t_shadow = 0, t_accumulation = 0;
   uint64_t samples_accumulated = 0;  ///< path samples that reached the image (width x height x spp)

@@ -124,13 +124,12 @@ void TileTracer::trace_and_shade() {
   if (cfg_.sort_by_material) {
     {
       StageScope scope(counters_.timers, Stage::sorting);
-      sorter_.sort(cur_.prim.data(), n, ctx.geom.material, ctx.material_count);
+      sorter_.sort(cur_.prim.data(), n, ctx.geom.material, ctx.material_count, ctx.sort_rank);
     }
     StageScope scope(counters_.timers, Stage::shading);
-    for (uint32_t m = 0; m < ctx.material_count; ++m) {
-      const uint32_t b = sorter_.begin(m), e = sorter_.end(m);
-      if (b != e) shade(cfg_.shade_isa, ctx, cfg_.shade, m, sorter_.ids() + b, e - b, rh, paths_, out_.out, stats);
-    }
+    // hit_ids_ is free in sorted mode: it collects the tails merged by shader kind
+    shade_sorted(cfg_.shade_isa, ctx, cfg_.shade, sorter_, cfg_.merge_tails, hit_ids_.data(), rh, paths_, out_.out,
+                 stats);
     misses = sorter_.end(ctx.material_count) - sorter_.begin(ctx.material_count);
     std::copy_n(sorter_.ids() + sorter_.begin(ctx.material_count), misses, miss_ids_.data());
   } else {
@@ -197,7 +196,14 @@ void TileTracer::resolve_shadows() {
 
 void TileTracer::accumulate(const TileJob& job, float* accum) {
   StageScope scope(counters_.timers, Stage::accumulation);
-  const FinishedOut& fin = out_.out.finished;
+  FinishedOut& fin = out_.out.finished;
+  // Which paths of a pixel finish in one bounce depends only on the paths, but the order they
+  // are listed in depends on the rest of the stream (merged shading remainders). Summing a
+  // pixel's samples in sample order keeps an image independent of the tiling (--region, merge).
+  std::sort(fin.path, fin.path + fin.count, [&](uint32_t a, uint32_t b) {
+    return paths_.sample[a] != paths_.sample[b] ? paths_.sample[a] < paths_.sample[b]
+                                                : paths_.pixel[a] < paths_.pixel[b];
+  });
   const uint32_t tw = uint32_t(job.x1 - job.x0), fw = uint32_t(cfg_.frame_width);
   for (size_t k = 0; k < fin.count; ++k) {
     const uint32_t p = fin.path[k];

@@ -7,6 +7,7 @@
 //   single: capacity 1,        single-ray kernel,       scalar shading
 //   packet: capacity W,        packet8/16 kernel,       SIMD shading once per material in the packet
 //   stream: capacity 256..16K, single/DRST/ORST kernel, counting sort + SIMD shading per material
+//           (remainders merged per shader kind)
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -27,6 +28,7 @@ struct TracerConfig {
   Kernel kernel = Kernel::single;
   Isa shade_isa = Isa::scalar;
   bool sort_by_material = false;
+  bool merge_tails = true;      ///< sorted mode: shade material remainders together per shader kind
   bool regenerate = false;      ///< top the stream up with new camera paths after every bounce
   int frame_width = 0;          ///< full-frame width: pixel index = y * frame_width + x
   ShadeConfig shade;

@@ -1,6 +1,6 @@
-// Bsdf<W>: the BSDF a material shader builds at W surface points. The kind (material type) and
-// the smooth flag are uniform over the batch (one material per call); everything else is per
-// lane. eval() returns f * |cos(wi)| (cosine included), pdf() is per solid angle, sample()
+// Bsdf<W>: the BSDF a material shader builds at W surface points. The material type and the
+// smooth / complex-IOR flags are uniform over the batch (one shader kind per call, see
+// ShaderKind); everything else is per lane. eval() returns f * |cos(wi)| (cosine included), pdf() is per solid angle, sample()
 // returns wi, the weight f*|cos|/pdf, the pdf and a delta flag. World-space directions point
 // away from the surface (wo = -ray.dir). Opaque kinds are two-sided.
 #pragma once
@@ -23,7 +23,7 @@ struct Bsdf {
   MaterialType type = MaterialType::diffuse;  ///< uniform over the batch
   bool smooth = false;                        ///< uniform: delta coat/reflection/refraction
   bool complex_ior = false;                   ///< uniform: conductor Fresnel from eta, k
-  float ior = 1.5f;                           ///< uniform: dielectric IOR (inside / outside)
+  vfloat<W> ior = vfloat<W>(1.5f);            ///< dielectric IOR (inside / outside)
   Frame<W> frame;        ///< shading frame; frame.n is the outward (front) shading normal
   Vec3v<W> ng;           ///< geometric normal, same side as frame.n
   Vec3v<W> albedo;       ///< diffuse / plastic base albedo, dielectric transmission tint

@@ -83,14 +83,14 @@ RS_INLINE Vec3v<W> conductor_fresnel(bool complex_ior, const Vec3v<W>& f0, const
 // ---- dielectric (smooth and rough), pbrt-v4 DielectricBxDF; tint multiplies transmission ----
 
 template <int W>
-RS_INLINE LobeSample<W> dielectric_smooth_sample(const Vec3v<W>& tint, float ior, const Vec3v<W>& wo, vfloat<W> ul) {
+RS_INLINE LobeSample<W> dielectric_smooth_sample(const Vec3v<W>& tint, vfloat<W> ior, const Vec3v<W>& wo, vfloat<W> ul) {
   using F = vfloat<W>;
-  F r = fresnel_dielectric<W>(wo.z, F(ior));
+  F r = fresnel_dielectric<W>(wo.z, ior);
   F t = F(1.0f) - r;
   auto refl = ul < r;
   Vec3v<W> wt;
   F etap;
-  refract<W>(wo, Vec3v<W>(F(0.0f), F(0.0f), F(1.0f)), F(ior), wt, etap);
+  refract<W>(wo, Vec3v<W>(F(0.0f), F(0.0f), F(1.0f)), ior, wt, etap);
   LobeSample<W> s;
   s.wi = select(refl, Vec3v<W>(-wo.x, -wo.y, wo.z), wt);
   s.pdf = select(refl, r, t);
@@ -102,12 +102,12 @@ RS_INLINE LobeSample<W> dielectric_smooth_sample(const Vec3v<W>& tint, float ior
 
 /// Rough dielectric f*|cos wi| and pdf for a given pair (reflection or transmission).
 template <int W>
-RS_INLINE void dielectric_rough_eval_pdf(const Vec3v<W>& tint, float ior, vfloat<W> alpha, const Vec3v<W>& wo,
+RS_INLINE void dielectric_rough_eval_pdf(const Vec3v<W>& tint, vfloat<W> ior, vfloat<W> alpha, const Vec3v<W>& wo,
                                          const Vec3v<W>& wi, Vec3v<W>& f, vfloat<W>& pdf) {
   using F = vfloat<W>;
   F co = wo.z, ci = wi.z;
   auto reflect_ = (co * ci) > F(0.0f);
-  F etap = select(reflect_, F(1.0f), select(co > F(0.0f), F(ior), F(1.0f / ior)));
+  F etap = select(reflect_, F(1.0f), select(co > F(0.0f), ior, F(1.0f) / ior));
   Vec3v<W> wm = wi * etap + wo;
   F l2 = dot(wm, wm);
   auto ok = (ci != F(0.0f)) & (co != F(0.0f)) & (l2 > F(1e-20f));
@@ -115,7 +115,7 @@ RS_INLINE void dielectric_rough_eval_pdf(const Vec3v<W>& tint, float ior, vfloat
   wm = select(wm.z < F(0.0f), -wm, wm);
   F dwi = dot(wm, wi), dwo = dot(wm, wo);
   ok = ok & ((dwi * ci) >= F(0.0f)) & ((dwo * co) >= F(0.0f));  // back-facing microfacets
-  F fr = fresnel_dielectric<W>(dwo, F(ior));
+  F fr = fresnel_dielectric<W>(dwo, ior);
   F ft = F(1.0f) - fr;
   F d = ggx_d(wm, alpha), g = ggx_g(wo, wi, alpha);
   F vis = ggx_visible_pdf(wo, wm, alpha);
@@ -133,15 +133,15 @@ RS_INLINE void dielectric_rough_eval_pdf(const Vec3v<W>& tint, float ior, vfloat
 }
 
 template <int W>
-RS_INLINE LobeSample<W> dielectric_rough_sample(const Vec3v<W>& tint, float ior, vfloat<W> alpha,
+RS_INLINE LobeSample<W> dielectric_rough_sample(const Vec3v<W>& tint, vfloat<W> ior, vfloat<W> alpha,
                                                 const Vec3v<W>& wo, vfloat<W> ul, vfloat<W> u1, vfloat<W> u2) {
   using F = vfloat<W>;
   Vec3v<W> wm = ggx_sample_visible<W>(wo, alpha, u1, u2);
-  F fr = fresnel_dielectric<W>(dot(wo, wm), F(ior));
+  F fr = fresnel_dielectric<W>(dot(wo, wm), ior);
   auto refl = ul < fr;
   Vec3v<W> wt;
   F etap;
-  auto ok_t = refract<W>(wo, wm, F(ior), wt, etap);
+  auto ok_t = refract<W>(wo, wm, ior, wt, etap);
   LobeSample<W> s;
   s.wi = select(refl, reflect(wo, wm), wt);
   // sampled side must match the chosen event

@@ -21,14 +21,18 @@ void counting_sort(const uint32_t* keys, size_t n, uint32_t num_keys, uint32_t* 
   for (size_t i = 0; i < n; ++i) out_ids[counts[keys[i]]++] = uint32_t(i);
 }
 
-void MaterialSorter::sort(const uint32_t* prim, size_t n, const uint32_t* material, uint32_t material_count) {
+void MaterialSorter::sort(const uint32_t* prim, size_t n, const uint32_t* material, uint32_t material_count,
+                          const uint32_t* rank) {
   RS_CHECK(n <= 0xFFFFFFFFu, "stream too large for 32-bit ray ids");
   const uint32_t num_keys = material_count + 1;
   keys_.resize(n);
   ids_.resize(n);
   offsets_.resize(num_keys + 1);
   counts_.resize(num_keys);
-  for (size_t i = 0; i < n; ++i) keys_[i] = prim[i] == invalid_prim ? material_count : material[prim[i]];
+  if (rank)
+    for (size_t i = 0; i < n; ++i) keys_[i] = prim[i] == invalid_prim ? material_count : rank[material[prim[i]]];
+  else
+    for (size_t i = 0; i < n; ++i) keys_[i] = prim[i] == invalid_prim ? material_count : material[prim[i]];
   counting_sort(keys_.data(), n, num_keys, ids_.data(), offsets_.data(), counts_.data());
 }
 

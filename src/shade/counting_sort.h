@@ -17,13 +17,17 @@ void counting_sort(const uint32_t* keys, size_t n, uint32_t num_keys, uint32_t* 
 /// (key = material_count). Reuses its buffers across calls; not thread-safe per object.
 class MaterialSorter {
  public:
-  /// Sorts ray ids 0..n-1: key = material[prim[id]], or material_count for prim == invalid_prim.
-  void sort(const uint32_t* prim, size_t n, const uint32_t* material, uint32_t material_count);
+  /// Sorts ray ids 0..n-1: key = rank[material[prim[id]]] (rank: a permutation of the
+  /// materials, e.g. ShadingContext::sort_rank; null = the material id itself), or
+  /// material_count for prim == invalid_prim.
+  void sort(const uint32_t* prim, size_t n, const uint32_t* material, uint32_t material_count,
+            const uint32_t* rank = nullptr);
   /// Sorted ray ids (n entries).
   const uint32_t* ids() const { return ids_.data(); }
-  /// Ray ids of material m (or the misses for m == material_count): [begin(m), end(m)) in ids().
-  uint32_t begin(uint32_t m) const { return offsets_[m]; }
-  uint32_t end(uint32_t m) const { return offsets_[m + 1]; }
+  /// Ray ids of key k (the material of rank k, or the misses for k == material_count):
+  /// [begin(k), end(k)) in ids().
+  uint32_t begin(uint32_t k) const { return offsets_[k]; }
+  uint32_t end(uint32_t k) const { return offsets_[k + 1]; }
   uint32_t key_count() const { return uint32_t(offsets_.size() - 1); }
 
  private:

@@ -1,4 +1,5 @@
 #include "shade/shade.h"
+#include <algorithm>
 #include <string>
 #include "core/error.h"
 
@@ -22,6 +23,68 @@ void shade(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, uint32_t 
     case Isa::scalar: break;
   }
   scalar::shade_material(ctx, cfg, material_id, ray_ids, count, rays, paths, out, stats);
+}
+
+void shade_kind(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, const uint32_t* ray_ids, size_t count,
+                const RayHitSoA& rays, const PathStateSoA& paths, ShadeOutputs& out, ShadeStats& stats) {
+  if (count == 0) return;
+  check_outputs(out, count);
+  uint32_t kind = 0;
+  for (size_t i = 0; i < count; ++i) {
+    const uint32_t prim = rays.prim[ray_ids[i]];
+    RS_CHECK(prim != invalid_prim, "shade_kind on a miss");
+    const uint32_t m = ctx.geom.material[prim];
+    if (m >= ctx.material_count) shade_bad_material(m);
+    if (i == 0) kind = ctx.material_kind[m];
+    RS_CHECK(ctx.material_kind[m] == kind, "shade_kind on materials of different kinds");
+  }
+  switch (isa) {
+    case Isa::avx512: return avx512::shade_kind(ctx, cfg, ray_ids, count, rays, paths, out, stats);
+    case Isa::avx2: return avx2::shade_kind(ctx, cfg, ray_ids, count, rays, paths, out, stats);
+    case Isa::scalar: break;
+  }
+  scalar::shade_kind(ctx, cfg, ray_ids, count, rays, paths, out, stats);
+}
+
+void shade_sorted(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, const MaterialSorter& sorted,
+                  bool merge_tails, uint32_t* scratch, const RayHitSoA& rays, const PathStateSoA& paths,
+                  ShadeOutputs& out, ShadeStats& stats) {
+  RS_CHECK(sorted.key_count() == ctx.material_count + 1, "sorter keys do not match the materials");
+  const size_t width = size_t(isa_width(isa));
+  const uint32_t* ids = sorted.ids();
+  // Remainders of the current kind: ids in scratch[0, tail), first from material tail_material.
+  size_t tail = 0;
+  uint32_t tail_material = 0;
+  bool tail_mixed = false;
+  auto flush = [&] {
+    if (tail == 0) return;
+    if (tail_mixed)
+      shade_kind(isa, ctx, cfg, scratch, tail, rays, paths, out, stats);
+    else
+      shade(isa, ctx, cfg, tail_material, scratch, tail, rays, paths, out, stats);
+    tail = 0;
+    tail_mixed = false;
+  };
+  for (uint32_t r = 0; r < ctx.material_count; ++r) {
+    const uint32_t m = ctx.by_rank[r], b = sorted.begin(r), n = sorted.end(r) - b;
+    if (n == 0) continue;
+    if (!merge_tails) {
+      shade(isa, ctx, cfg, m, ids + b, n, rays, paths, out, stats);
+      continue;
+    }
+    if (tail > 0 && ctx.material_kind[m] != ctx.material_kind[tail_material]) flush();
+    const size_t full = n / width * width;
+    if (full > 0) shade(isa, ctx, cfg, m, ids + b, full, rays, paths, out, stats);
+    if (full < n) {
+      if (tail == 0)
+        tail_material = m;
+      else
+        tail_mixed = true;
+      std::copy(ids + b + full, ids + b + n, scratch + tail);
+      tail += n - full;
+    }
+  }
+  flush();
 }
 
 void shade_mixed(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, const uint32_t* ray_ids, size_t count,

@@ -28,7 +28,7 @@
 // Stream integrator loop (per thread, per local stream; two ShadeOutBuffers, double-buffered):
 //   camera rays -> paths {throughput 1, radiance 0, pixel, sample, bounce 0, prev_pdf 0}
 //   repeat: trace the ray stream into RayHitBuffers (hits), MaterialSorter::sort(prim, ...),
-//           shade() per material range, shade_misses() for the miss range (key material_count),
+//           shade_sorted() over the material ranges, the miss range (key material_count) ends,
 //           trace out.shadow for occlusion and add contrib to radiance[path] if unoccluded,
 //           splat radiance of out.finished paths, then out.ext is the next ray stream.
 // Packet mode: shade_mixed() on the packet's W ray ids. Scalar reference / single ray: call
@@ -38,6 +38,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include "shade/counting_sort.h"
 #include "shade/path_state.h"
 #include "shade/shading_data.h"
 #include "simd/isa.h"
@@ -60,9 +61,11 @@ struct ShadeConfig {
 /// active = lanes holding a ray. utilization = active / executed.
 struct ShadeStats {
   uint64_t batches = 0, lanes_executed = 0, lanes_active = 0;
+  uint64_t merged_batches = 0;  ///< of batches, those holding several materials of one kind (shade_kind)
   double utilization() const { return lanes_executed ? double(lanes_active) / double(lanes_executed) : 0.0; }
   ShadeStats& operator+=(const ShadeStats& o) {
     batches += o.batches; lanes_executed += o.lanes_executed; lanes_active += o.lanes_active;
+    merged_batches += o.merged_batches;
     return *this;
   }
 };
@@ -74,6 +77,24 @@ struct ShadeStats {
 void shade(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, uint32_t material_id,
            const uint32_t* ray_ids, size_t count, const RayHitSoA& rays, const PathStateSoA& paths,
            ShadeOutputs& out, ShadeStats& stats);
+
+/// Shades `count` rays whose materials differ but share one shader kind (ctx.material_kind):
+/// the shader's branches are uniform and its parameters are gathered per lane. A batch that
+/// mixes textures looks texels up once per distinct texture, masked. Same effects per ray as
+/// shade() with each ray's own material.
+void shade_kind(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, const uint32_t* ray_ids, size_t count,
+                const RayHitSoA& rays, const PathStateSoA& paths, ShadeOutputs& out, ShadeStats& stats);
+
+/// Stream mode: shades every hit of a stream that `sorted` ordered by material rank
+/// (MaterialSorter::sort with ctx.sort_rank). Each material's rays run in full SIMD batches
+/// through shade(). With merge_tails, the remainder of each material (fewer rays than lanes) is
+/// collected with the remainders of the other materials of its kind and shaded by shade_kind(),
+/// so a kind idles lanes in its last batch only, not in one batch per material; without it,
+/// each material's last batch is shaded on its own, masked (the scheme of Áfra et al.).
+/// `scratch` must hold as many ids as the stream has rays.
+void shade_sorted(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, const MaterialSorter& sorted,
+                  bool merge_tails, uint32_t* scratch, const RayHitSoA& rays, const PathStateSoA& paths,
+                  ShadeOutputs& out, ShadeStats& stats);
 
 /// Packet / unsorted mode: rays with mixed materials (all must hit). Each W-wide batch is
 /// shaded once per distinct material in it, masked to that material's lanes, so SIMD
@@ -94,18 +115,24 @@ void shade_misses(const uint32_t* ray_ids, size_t count, const RayHitSoA& rays, 
 namespace scalar {
 void shade_material(const ShadingContext&, const ShadeConfig&, uint32_t, const uint32_t*, size_t, const RayHitSoA&,
                     const PathStateSoA&, ShadeOutputs&, ShadeStats&);
+void shade_kind(const ShadingContext&, const ShadeConfig&, const uint32_t*, size_t, const RayHitSoA&,
+                const PathStateSoA&, ShadeOutputs&, ShadeStats&);
 void shade_mixed_materials(const ShadingContext&, const ShadeConfig&, const uint32_t*, size_t, const RayHitSoA&,
                            const PathStateSoA&, ShadeOutputs&, ShadeStats&);
 }  // namespace scalar
 namespace avx2 {
 void shade_material(const ShadingContext&, const ShadeConfig&, uint32_t, const uint32_t*, size_t, const RayHitSoA&,
                     const PathStateSoA&, ShadeOutputs&, ShadeStats&);
+void shade_kind(const ShadingContext&, const ShadeConfig&, const uint32_t*, size_t, const RayHitSoA&,
+                const PathStateSoA&, ShadeOutputs&, ShadeStats&);
 void shade_mixed_materials(const ShadingContext&, const ShadeConfig&, const uint32_t*, size_t, const RayHitSoA&,
                            const PathStateSoA&, ShadeOutputs&, ShadeStats&);
 }  // namespace avx2
 namespace avx512 {
 void shade_material(const ShadingContext&, const ShadeConfig&, uint32_t, const uint32_t*, size_t, const RayHitSoA&,
                     const PathStateSoA&, ShadeOutputs&, ShadeStats&);
+void shade_kind(const ShadingContext&, const ShadeConfig&, const uint32_t*, size_t, const RayHitSoA&,
+                const PathStateSoA&, ShadeOutputs&, ShadeStats&);
 void shade_mixed_materials(const ShadingContext&, const ShadeConfig&, const uint32_t*, size_t, const RayHitSoA&,
                            const PathStateSoA&, ShadeOutputs&, ShadeStats&);
 }  // namespace avx512

@@ -87,10 +87,12 @@ RS_INLINE NeeSample<W> nee_env(const EnvLightView& env, const SurfacePoint<W>& s
   return s;
 }
 
-/// Shades the `active` lanes (ray ids rid) with material m. Inactive lanes hold valid ids.
+/// Shades the `active` lanes (ray ids rid): m gives the shader kind, p each lane's material
+/// parameters. Inactive lanes hold valid ids.
 template <int W>
-RS_INLINE void shade_lanes(const ShadingContext& ctx, const ShadeConfig& cfg, const MaterialDesc& m, vint<W> rid,
-                           vmask<W> active, const RayHitSoA& rays, const PathStateSoA& paths, ShadeOutputs& out) {
+RS_INLINE void shade_lanes(const ShadingContext& ctx, const ShadeConfig& cfg, const MaterialDesc& m,
+                           const MaterialParams<W>& p, vint<W> rid, vmask<W> active, const RayHitSoA& rays,
+                           const PathStateSoA& paths, ShadeOutputs& out) {
   using F = vfloat<W>;
   using I = vint<W>;
   using U = vuint<W>;
@@ -109,15 +111,15 @@ RS_INLINE void shade_lanes(const ShadingContext& ctx, const ShadeConfig& cfg, co
   auto rnd = [&](uint32_t dim) { return unit_float<W>(rng_bits<U>(cfg.seed, pixel, sample, bounce, dim)); };
 
   // the shader builds the BSDF
-  Bsdf<W> bsdf = make_bsdf<W>(ctx, m, sp);
+  Bsdf<W> bsdf = make_bsdf<W>(ctx, m, p, sp);
 
   // emission of a hit light, MIS-weighted against light sampling from the previous vertex
   if (m.light_pdf_area > 0.0f) {
-    V le = emitted<W>(m, sp);
+    V le = emitted<W>(m, p, sp);
     F prev_pdf = gather(paths.prev_pdf, path);
     F dist2 = t * t * dot(dir, dir);
     F cos_l = vmax(vabs(dot(sp.ngw, sp.wo)), F(1e-8f));
-    F pdf_light = F(m.light_pdf_area) * dist2 / cos_l;
+    F pdf_light = p.light_pdf_area * dist2 / cos_l;
     F w = select(prev_pdf > zero, power_heuristic<W>(prev_pdf, pdf_light), F(1.0f));
     V l = gather_soa<W>(paths.radiance, path) + tp * le * w;
     scatter3<W>(active, paths.radiance, path, l);
@@ -217,10 +219,30 @@ void shade_material_t(const ShadingContext& ctx, const ShadeConfig& cfg, uint32_
                       ShadeStats& stats) {
   if (count == 0) return;
   const MaterialDesc& m = ctx.materials[material_id];
+  const MaterialParams<W> p = MaterialParams<W>::uniform(m);
   for (size_t i = 0; i < count; i += W) {
     const int n = int(std::min<size_t>(W, count - i));
-    shade_lanes<W>(ctx, cfg, m, load_ids<W>(ray_ids, i, n), first_lanes<W>(n), rays, paths, out);
+    shade_lanes<W>(ctx, cfg, m, p, load_ids<W>(ray_ids, i, n), first_lanes<W>(n), rays, paths, out);
     stats.batches += 1;
+    stats.lanes_executed += W;
+    stats.lanes_active += uint64_t(n);
+  }
+}
+
+template <int W>
+void shade_kind_t(const ShadingContext& ctx, const ShadeConfig& cfg, const uint32_t* ray_ids, size_t count,
+                  const RayHitSoA& rays, const PathStateSoA& paths, ShadeOutputs& out, ShadeStats& stats) {
+  if (count == 0) return;
+  // any member gives the kind; the dispatcher checked that they all share it
+  const MaterialDesc& kind = ctx.materials[ctx.geom.material[rays.prim[ray_ids[0]]]];
+  for (size_t i = 0; i < count; i += W) {
+    const int n = int(std::min<size_t>(W, count - i));
+    const vint<W> rid = load_ids<W>(ray_ids, i, n);
+    const vint<W> mat = as_int(gather(ctx.geom.material, as_int(gather(rays.prim, rid))));
+    shade_lanes<W>(ctx, cfg, kind, MaterialParams<W>::gather_from(ctx.materials, mat), rid, first_lanes<W>(n), rays,
+                   paths, out);
+    stats.batches += 1;
+    stats.merged_batches += 1;
     stats.lanes_executed += W;
     stats.lanes_active += uint64_t(n);
   }
@@ -240,7 +262,8 @@ void shade_mixed_t(const ShadingContext& ctx, const ShadeConfig& cfg, const uint
       const int32_t mi = lane(mat, __builtin_ctz(movemask(rem)));
       if (RS_UNLIKELY(uint32_t(mi) >= ctx.material_count)) shade_bad_material(uint32_t(mi));
       vmask<W> mm = rem & (mat == vint<W>(mi));
-      shade_lanes<W>(ctx, cfg, ctx.materials[mi], rid, mm, rays, paths, out);
+      const MaterialDesc& m = ctx.materials[mi];
+      shade_lanes<W>(ctx, cfg, m, MaterialParams<W>::uniform(m), rid, mm, rays, paths, out);
       stats.batches += 1;
       stats.lanes_executed += W;
       stats.lanes_active += uint64_t(popcount(mm));

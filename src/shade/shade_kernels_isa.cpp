@@ -19,6 +19,11 @@ void shade_material(const ShadingContext& ctx, const ShadeConfig& cfg, uint32_t 
   shade_material_t<width>(ctx, cfg, material_id, ray_ids, count, rays, paths, out, stats);
 }
 
+void shade_kind(const ShadingContext& ctx, const ShadeConfig& cfg, const uint32_t* ray_ids, size_t count,
+                const RayHitSoA& rays, const PathStateSoA& paths, ShadeOutputs& out, ShadeStats& stats) {
+  shade_kind_t<width>(ctx, cfg, ray_ids, count, rays, paths, out, stats);
+}
+
 void shade_mixed_materials(const ShadingContext& ctx, const ShadeConfig& cfg, const uint32_t* ray_ids, size_t count,
                            const RayHitSoA& rays, const PathStateSoA& paths, ShadeOutputs& out, ShadeStats& stats) {
   shade_mixed_t<width>(ctx, cfg, ray_ids, count, rays, paths, out, stats);

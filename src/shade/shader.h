@@ -1,7 +1,11 @@
 // Material shaders: SurfacePoint<W> from hits, parameter evaluation (constants, bilinear image
-// textures, procedural solid patterns on world position) and the BSDF they build. The material
-// is uniform per call (stream mode); the packet mode calls once per distinct material, masked.
+// textures, procedural solid patterns on world position) and the BSDF they build. What the
+// shader branches on (its ShaderKind) is uniform per call; the parameters are MaterialParams,
+// either one material's broadcast (a sorted batch of one material, or one material's lanes of a
+// packet) or gathered per lane (the merged tails of several materials of one kind).
 #pragma once
+#include <cstddef>
+#include <type_traits>
 #include "shade/bsdf.h"
 #include "shade/noise.h"
 #include "shade/shading_data.h"
@@ -16,6 +20,36 @@ struct SurfacePoint {
   Vec3v<W> ns;   ///< unit shading normal (interpolated, or ng)
   vfloat<W> u, v;  ///< texture coordinates (barycentrics when the mesh has none)
   Vec3v<W> wo;   ///< unit direction toward the viewer (-ray dir)
+};
+
+/// The per-lane parameters of MaterialDesc (the fields ShaderKind does not fix).
+template <int W>
+struct MaterialParams {
+  Vec3v<W> base_color, color2, eta, k, specular, emission;
+  vfloat<W> alpha, ior, pattern_scale, light_pdf_area;
+  vint<W> texture;  ///< texture index (kinds with textured set)
+
+  /// Every lane material m.
+  static RS_INLINE MaterialParams uniform(const MaterialDesc& m) {
+    using F = vfloat<W>;
+    return {Vec3v<W>(m.base_color), Vec3v<W>(m.color2), Vec3v<W>(m.eta), Vec3v<W>(m.k), Vec3v<W>(m.specular),
+            Vec3v<W>(m.emission), F(m.alpha), F(m.ior), F(m.pattern_scale), F(m.light_pdf_area),
+            vint<W>(m.texture)};
+  }
+  /// Lane i material mat[i] of the table (gathers with the table's stride).
+  static RS_INLINE MaterialParams gather_from(const MaterialDesc* table, vint<W> mat) {
+    static_assert(sizeof(MaterialDesc) % sizeof(float) == 0 && std::is_standard_layout_v<MaterialDesc>);
+    const vint<W> idx = mat * vint<W>(int32_t(sizeof(MaterialDesc) / sizeof(float)));
+    const char* base = reinterpret_cast<const char*>(table);
+    auto f = [&](size_t offset) { return gather(reinterpret_cast<const float*>(base + offset), idx); };
+    auto v3 = [&](size_t offset) { return Vec3v<W>(f(offset), f(offset + 4), f(offset + 8)); };
+    return {v3(offsetof(MaterialDesc, base_color)), v3(offsetof(MaterialDesc, color2)), v3(offsetof(MaterialDesc, eta)),
+            v3(offsetof(MaterialDesc, k)),          v3(offsetof(MaterialDesc, specular)),
+            v3(offsetof(MaterialDesc, emission)),   f(offsetof(MaterialDesc, alpha)),
+            f(offsetof(MaterialDesc, ior)),         f(offsetof(MaterialDesc, pattern_scale)),
+            f(offsetof(MaterialDesc, light_pdf_area)),
+            gather(reinterpret_cast<const int32_t*>(base + offsetof(MaterialDesc, texture)), idx)};
+  }
 };
 
 /// Builds surface points for hits (prim, barycentrics b1, b2) seen along dir. Inactive lanes
@@ -79,13 +113,31 @@ RS_INLINE Vec3v<W> texture_bilinear(const TextureDesc& t, vfloat<W> u, vfloat<W>
   return lerp<W>(ay, lerp<W>(ax, texel(o00), texel(o10)), lerp<W>(ax, texel(o01), texel(o11)));
 }
 
+/// Base-colour texture of each lane at (u, v): one bilinear lookup per distinct texture in
+/// the batch (one for a batch of one material), each masked to its lanes.
+template <int W>
+RS_INLINE Vec3v<W> texture_lanes(const TextureDesc* textures, vint<W> texture, vfloat<W> u, vfloat<W> v) {
+  const int32_t first = lane(texture, 0);
+  if (all(texture == vint<W>(first))) return texture_bilinear<W>(textures[first], u, v);
+  Vec3v<W> c;
+  vmask<W> rem(true);
+  while (any(rem)) {
+    const int32_t t = lane(texture, __builtin_ctz(movemask(rem)));
+    const vmask<W> mine = rem & (texture == vint<W>(t));
+    c = select(mine, texture_bilinear<W>(textures[t], u, v), c);
+    rem = andnot(mine, rem);
+  }
+  return c;
+}
+
 /// Procedural pattern value in [0, 1] that blends base colour (0) and color2 (1). Solid
 /// patterns on world position times pattern_scale; `octaves` sets the cost of noise patterns.
+/// m gives the kind (pattern, octaves), p the per-lane parameters.
 template <int W>
-RS_INLINE vfloat<W> pattern_mix(const MaterialDesc& m, const SurfacePoint<W>& sp) {
+RS_INLINE vfloat<W> pattern_mix(const MaterialDesc& m, const MaterialParams<W>& p, const SurfacePoint<W>& sp) {
   using F = vfloat<W>;
   const F one(1.0f), half(0.5f), zero(0.0f);
-  Vec3v<W> q = sp.p * F(m.pattern_scale);
+  Vec3v<W> q = sp.p * p.pattern_scale;
   switch (m.pattern) {
     case Pattern::none: return zero;
     case Pattern::checker: {
@@ -133,41 +185,57 @@ RS_INLINE vfloat<W> pattern_mix(const MaterialDesc& m, const SurfacePoint<W>& sp
 }
 
 /// The material's shader at W surface points: evaluates its parameters and builds the BSDF.
+/// m gives the kind (every lane's material has shader_kind(m)), p the per-lane parameters.
 template <int W>
-RS_INLINE Bsdf<W> make_bsdf(const ShadingContext& ctx, const MaterialDesc& m, const SurfacePoint<W>& sp) {
+RS_INLINE Bsdf<W> make_bsdf(const ShadingContext& ctx, const MaterialDesc& m, const MaterialParams<W>& p,
+                            const SurfacePoint<W>& sp) {
   using F = vfloat<W>;
   Bsdf<W> b;
   b.type = m.type;
   b.smooth = m.smooth;
   b.complex_ior = m.complex_ior;
-  b.ior = m.ior;
+  b.ior = p.ior;
   b.frame = Frame<W>(sp.ns);
   b.ng = sp.ng;
-  Vec3v<W> color(m.base_color);
-  if (m.texture >= 0) color = color * texture_bilinear<W>(ctx.textures[m.texture], sp.u, sp.v);
-  b.alpha = F(m.alpha);
+  Vec3v<W> color = p.base_color;
+  if (m.texture >= 0) color = color * texture_lanes<W>(ctx.textures, p.texture, sp.u, sp.v);
+  b.alpha = p.alpha;
   if (m.pattern != Pattern::none) {
-    F t = pattern_mix<W>(m, sp);
-    color = lerp<W>(t, color, Vec3v<W>(m.color2));
+    F t = pattern_mix<W>(m, p, sp);
+    color = lerp<W>(t, color, p.color2);
     // layered patterns also vary the roughness: the veins are smoother
     if (m.pattern == Pattern::layered && !m.smooth)
       b.alpha = vmax(b.alpha * fnmadd(F(0.6f), t, F(1.0f)), F(min_alpha));
   }
   b.albedo = color;
-  b.f0 = m.type == MaterialType::plastic ? Vec3v<W>(m.specular) : color;
-  b.eta = Vec3v<W>(m.eta);
-  b.k = Vec3v<W>(m.k);
+  b.f0 = m.type == MaterialType::plastic ? p.specular : color;
+  b.eta = p.eta;
+  b.k = p.k;
   return b;
 }
 
 /// Emitted radiance toward sp.wo (front side of the geometric normal unless two-sided).
 template <int W>
-RS_INLINE Vec3v<W> emitted(const MaterialDesc& m, const SurfacePoint<W>& sp) {
+RS_INLINE Vec3v<W> emitted(const MaterialDesc& m, const MaterialParams<W>& p, const SurfacePoint<W>& sp) {
   using F = vfloat<W>;
   if (m.light_pdf_area <= 0.0f) return Vec3v<W>(F(0.0f));
-  if (m.two_sided_emission) return Vec3v<W>(m.emission);
+  if (m.two_sided_emission) return p.emission;
   auto front = dot(sp.wo, sp.ngw) > F(0.0f);
-  return select(front, Vec3v<W>(m.emission), Vec3v<W>(F(0.0f)));
+  return select(front, p.emission, Vec3v<W>(F(0.0f)));
+}
+
+// One material on every lane (tests, and the W = 1 reference).
+template <int W>
+RS_INLINE vfloat<W> pattern_mix(const MaterialDesc& m, const SurfacePoint<W>& sp) {
+  return pattern_mix<W>(m, MaterialParams<W>::uniform(m), sp);
+}
+template <int W>
+RS_INLINE Bsdf<W> make_bsdf(const ShadingContext& ctx, const MaterialDesc& m, const SurfacePoint<W>& sp) {
+  return make_bsdf<W>(ctx, m, MaterialParams<W>::uniform(m), sp);
+}
+template <int W>
+RS_INLINE Vec3v<W> emitted(const MaterialDesc& m, const SurfacePoint<W>& sp) {
+  return emitted<W>(m, MaterialParams<W>::uniform(m), sp);
 }
 
 }  // namespace rs

@@ -1,6 +1,7 @@
 #include "shade/shading_data.h"
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include "core/bbox.h"
 #include "core/error.h"
 
@@ -27,6 +28,24 @@ MaterialDesc make_material_desc(const Material& m) {
   d.ior = std::isfinite(m.ior) && std::fabs(m.ior - 1.0f) > 1e-3f && m.ior > 0.0f ? m.ior : 1.5f;
   d.pattern_scale = m.pattern_scale;
   return d;
+}
+
+ShaderKind shader_kind(const MaterialDesc& m) {
+  ShaderKind k;
+  k.type = m.type;
+  k.pattern = m.pattern;
+  k.smooth = m.smooth;
+  k.complex_ior = m.complex_ior && m.type == MaterialType::conductor;
+  k.textured = m.texture >= 0;
+  k.emitter = m.light_pdf_area > 0.0f;
+  k.two_sided_emission = k.emitter && m.two_sided_emission;
+  switch (m.pattern) {
+    case Pattern::fbm: case Pattern::turbulence: case Pattern::marble: case Pattern::wood: case Pattern::layered:
+      k.octaves = m.octaves;
+      break;
+    case Pattern::none: case Pattern::checker: case Pattern::noise: case Pattern::brick: break;
+  }
+  return k;
 }
 
 // Vose's alias method: O(n) build, O(1) sampling with one gather per lane.
@@ -111,8 +130,25 @@ ShadingData::ShadingData(const Scene& scene, const EnvLight* env) {
     }
   }
 
+  // Kinds numbered in order of first appearance; ranks list the materials kind by kind, in id
+  // order inside a kind.
+  std::map<ShaderKind, uint32_t> kinds;
+  material_kind_.resize(materials_.size());
+  for (size_t m = 0; m < materials_.size(); ++m)
+    material_kind_[m] = kinds.try_emplace(shader_kind(materials_[m]), uint32_t(kinds.size())).first->second;
+  by_rank_.resize(materials_.size());
+  for (size_t m = 0; m < materials_.size(); ++m) by_rank_[m] = uint32_t(m);
+  std::stable_sort(by_rank_.begin(), by_rank_.end(),
+                   [&](uint32_t a, uint32_t b) { return material_kind_[a] < material_kind_[b]; });
+  sort_rank_.resize(materials_.size());
+  for (size_t r = 0; r < by_rank_.size(); ++r) sort_rank_[by_rank_[r]] = uint32_t(r);
+
   ctx_.materials = materials_.data();
   ctx_.material_count = uint32_t(materials_.size());
+  ctx_.material_kind = material_kind_.data();
+  ctx_.sort_rank = sort_rank_.data();
+  ctx_.by_rank = by_rank_.data();
+  ctx_.kind_count = uint32_t(kinds.size());
   ctx_.textures = textures_.data();
   const TriangleMesh& mesh = scene.mesh;
   RS_CHECK(!mesh.has_normals() || mesh.normals.size() == mesh.positions.size(), "normals / positions size mismatch");

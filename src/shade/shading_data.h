@@ -3,6 +3,7 @@
 // power, points uniform on the triangle) and the environment light. Built once per scene in
 // baseline code.
 #pragma once
+#include <compare>
 #include <cstdint>
 #include <vector>
 #include "core/aligned.h"
@@ -12,7 +13,10 @@
 
 namespace rs {
 
-/// One material as the shader sees it (derived from Material; see make_material_desc).
+/// One material as the shader sees it (derived from Material; see make_material_desc). The
+/// fields shader_kind() reads are what the shader branches on, uniform over a SIMD batch; the
+/// others (colours, alpha, ior, pattern scale, texture, light pdf) may differ per lane
+/// (MaterialParams in shader.h).
 struct MaterialDesc {
   MaterialType type = MaterialType::diffuse;
   Pattern pattern = Pattern::none;
@@ -29,6 +33,19 @@ struct MaterialDesc {
   /// including the factor 1 - env.select_prob of choosing an area light at all.
   float light_pdf_area = 0;
 };
+
+/// What a material's shader branches on. Materials of one kind run the same instructions and
+/// differ only in per-lane parameters, so the stream integrator shades the tails of their
+/// sorted batches together in one SIMD call (shade_sorted in shade.h). Fields that a kind does
+/// not read are normalized (octaves of patterns without octaves, complex_ior off conductors).
+struct ShaderKind {
+  MaterialType type = MaterialType::diffuse;
+  Pattern pattern = Pattern::none;
+  bool smooth = false, complex_ior = false, textured = false, emitter = false, two_sided_emission = false;
+  int octaves = 0;
+  auto operator<=>(const ShaderKind&) const = default;
+};
+ShaderKind shader_kind(const MaterialDesc& m);
 
 /// Roughness below which conductor, dielectric and plastic coat become perfectly smooth.
 constexpr float smooth_roughness = 0.03f;
@@ -70,6 +87,13 @@ struct LightTable {
 struct ShadingContext {
   const MaterialDesc* materials = nullptr;
   uint32_t material_count = 0;
+  /// Shader kinds: kind id per material (ids 0..kind_count-1, equal ids = equal ShaderKind),
+  /// and an order of the materials that keeps each kind contiguous: sort_rank[m] is material
+  /// m's place in it, by_rank[r] the material at place r (MaterialSorter sorts by rank).
+  const uint32_t* material_kind = nullptr;
+  const uint32_t* sort_rank = nullptr;
+  const uint32_t* by_rank = nullptr;
+  uint32_t kind_count = 0;
   const TextureDesc* textures = nullptr;
   GeometryView geom;
   LightTable lights;
@@ -100,6 +124,7 @@ class ShadingData {
 
  private:
   std::vector<MaterialDesc> materials_;
+  std::vector<uint32_t> material_kind_, sort_rank_, by_rank_;
   std::vector<TextureDesc> textures_;
   std::vector<float> light_prob_, light_emission_[3], light_pdf_;
   std::vector<uint32_t> light_alias_, light_prim_;

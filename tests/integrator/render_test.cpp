@@ -57,6 +57,11 @@ TEST_P(SameImageAcrossModes, AgreesPerPixel) {
     s.regenerate = true;
     if (t == StreamTraversal::single) variants.push_back(s);
   }
+  {
+    RenderSettings s = small(RenderMode::stream, 48, 32, 4);
+    s.merge_tails = false;
+    variants.push_back(s);
+  }
   if (cpu_supports(Isa::avx512)) {
     RenderSettings s = small(RenderMode::packet, 48, 32, 4);
     s.simd_width = 8;
@@ -68,7 +73,7 @@ TEST_P(SameImageAcrossModes, AgreesPerPixel) {
     // rarely flip a Russian-roulette or lobe choice and change one sample of a pixel.
     EXPECT_LT(mismatch_fraction(ref.film, out.film, 2e-3), 0.01)
         << GetParam() << " mode " << mode_name(s.mode) << " traversal " << traversal_name(s.traversal)
-        << " regenerate " << s.regenerate;
+        << " regenerate " << s.regenerate << " merge tails " << s.merge_tails;
     // (No check of the image means: one diverged path through glass can be a firefly that
     // moves the mean of a 4-spp image by a percent; the per-pixel count above is the test.)
     EXPECT_EQ(out.stats.camera_rays, ref.stats.camera_rays);
@@ -223,6 +228,24 @@ TEST(Render, StreamShadingUtilizationBeatsPacketAndSingleIsOneOverWidth) {
   EXPECT_GT(util(st), 1.5 * util(packet));
   const RenderStats single = render(l.scene, l.bvh, small(RenderMode::single, 16, 16, 2)).stats;
   EXPECT_DOUBLE_EQ(double(single.lanes_active) / double(single.lanes_executed), 1.0 / single.simd_width);
+}
+
+TEST(Render, MergingRemaindersPerShaderKindRaisesUtilizationOnly) {
+  if (!cpu_supports(Isa::avx2)) GTEST_SKIP() << "needs AVX2";
+  Loaded l("builtin:materials-16");
+  RenderSettings s = small(RenderMode::stream, 48, 48, 8);
+  const RenderOutput merged = render(l.scene, l.bvh, s);
+  s.merge_tails = false;
+  const RenderOutput plain = render(l.scene, l.bvh, s);
+  const auto util = [](const RenderStats& st) { return double(st.lanes_active) / double(st.lanes_executed); };
+  EXPECT_GT(merged.stats.merged_batches, 0u);
+  EXPECT_EQ(plain.stats.merged_batches, 0u);
+  EXPECT_LT(merged.stats.shading_batches, plain.stats.shading_batches);
+  EXPECT_GT(util(merged.stats), util(plain.stats) + 0.02);
+  // The same paths, each shaded with the same per-lane arithmetic, summed in sample order.
+  EXPECT_EQ(merged.stats.lanes_active, plain.stats.lanes_active);
+  EXPECT_EQ(merged.stats.total_rays(), plain.stats.total_rays());
+  EXPECT_EQ(merged.film.rgb, plain.film.rgb);
 }
 
 TEST(Render, StreamBytesPerThreadUnder400KBAt2K) {

@@ -28,7 +28,7 @@ Bsdf<W> make_test_bsdf(const BsdfConfig& c) {
   b.type = c.type;
   b.smooth = c.smooth;
   b.complex_ior = c.complex_ior;
-  b.ior = c.ior;
+  b.ior = F(c.ior);
   b.frame = Frame<W>(Vec3v<W>(F(0.0f), F(0.0f), F(1.0f)));
   b.ng = b.frame.n;
   b.albedo = Vec3v<W>(c.albedo);

@@ -28,8 +28,8 @@ struct ShadeRun {
   ShadeStats stats;
 };
 
-/// Sorts by material and shades each range.
-void shade_sorted(Isa isa, const ShadingData& sd, const ShadeConfig& cfg, const RayHitBuffers& rays, size_t n,
+/// Sorts by material and shades each range on its own (no merged remainders).
+void shade_each_material(Isa isa, const ShadingData& sd, const ShadeConfig& cfg, const RayHitBuffers& rays, size_t n,
                   ShadeRun& r) {
   MaterialSorter sorter;
   sorter.sort(rays.prim.data(), n, sd.context().geom.material, sd.context().material_count);
@@ -59,7 +59,7 @@ TEST(Shade, EveryIsaProducesTheSameStreams) {
   for (size_t k = 0; k < runs.size(); ++k) {
     runs[k].paths = init;
     runs[k].out.resize(n);
-    shade_sorted(isas()[k], sd, cfg, rays, n, runs[k]);
+    shade_each_material(isas()[k], sd, cfg, rays, n, runs[k]);
     EXPECT_EQ(runs[k].stats.lanes_active, n);
     const ShadeOutputs& o = runs[k].out.out;
     EXPECT_EQ(o.ext.count + o.finished.count, n) << "every ray continues or finishes";
@@ -104,7 +104,7 @@ TEST(Shade, UnreferencedPathsAndTailLanesUntouched) {
     ShadeRun r;
     r.paths = init;
     r.out.resize(n);
-    shade_sorted(isa, sd, ShadeConfig{}, rays, n, r);
+    shade_each_material(isa, sd, ShadeConfig{}, rays, n, r);
     for (size_t i = n; i < slots; ++i) {
       ASSERT_EQ(r.paths.throughput[0][i], -7.0f) << isa_name(isa);
       ASSERT_EQ(r.paths.radiance[2][i], -7.0f) << isa_name(isa);
@@ -137,7 +137,7 @@ TEST(Shade, MixedModeEqualsSortedModePerPath) {
     a.paths = b.paths = init;
     a.out.resize(n);
     b.out.resize(n);
-    shade_sorted(isa, sd, ShadeConfig{}, rays, n, a);
+    shade_each_material(isa, sd, ShadeConfig{}, rays, n, a);
     shade_mixed(isa, sd.context(), ShadeConfig{}, ids.data(), n, rays.view(), b.paths.view(), b.out.out, b.stats);
     std::map<uint32_t, size_t> ea, eb;
     for (size_t i = 0; i < a.out.out.ext.count; ++i) ea[a.out.out.ext.path[i]] = i;
@@ -204,7 +204,7 @@ TEST(Shade, ShadowRaysPointAtTheLight) {
   ShadeRun r;
   r.paths = paths;
   r.out.resize(n);
-  shade_sorted(Isa::scalar, sd, ShadeConfig{}, rays, n, r);
+  shade_each_material(Isa::scalar, sd, ShadeConfig{}, rays, n, r);
   const ShadowStreamOut& sh = r.out.out.shadow;
   ASSERT_GT(sh.count, n / 2);
   for (size_t i = 0; i < sh.count; ++i) {

@@ -1,0 +1,249 @@
+// Shader kinds: which materials ShadingData groups, and that shading a batch that mixes the
+// materials of one kind (per-lane parameters, shade_kind) or merging the remainders of sorted
+// material ranges (shade_sorted) changes nothing per path, only the SIMD calls it takes.
+#include <gtest/gtest.h>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include "shade/counting_sort.h"
+#include "shade/shade.h"
+#include "shade_scene_util.h"
+
+using namespace rs;
+using namespace rs::test;
+
+namespace {
+
+std::vector<Isa> isas() {
+  std::vector<Isa> v{Isa::scalar};
+  if (cpu_supports(Isa::avx2)) v.push_back(Isa::avx2);
+  if (cpu_supports(Isa::avx512)) v.push_back(Isa::avx512);
+  return v;
+}
+
+/// Materials in pairs (and one single) that share a shader kind, differing in every per-lane
+/// parameter: colours, texture, roughness, ior, pattern scale, and octaves where the pattern
+/// ignores them. Index 13 is the light make_material_scene appends.
+std::vector<Material> kind_materials() {
+  std::vector<Material> m(13);
+  m[0].base_color = Vec3(0.8f, 0.2f, 0.1f);
+  m[1].base_color = Vec3(0.1f, 0.7f, 0.3f);
+  m[2].base_color_texture = 0;
+  m[3].base_color_texture = 1, m[3].base_color = Vec3(0.5f);
+  m[4].type = MaterialType::dielectric, m[4].roughness = 0.3f, m[4].ior = 1.3f;
+  m[5].type = MaterialType::dielectric, m[5].roughness = 0.6f, m[5].ior = 1.7f, m[5].base_color = Vec3(0.9f, 0.8f, 1.0f);
+  m[6].pattern = Pattern::fbm, m[6].octaves = 5;
+  m[7].pattern = Pattern::fbm, m[7].octaves = 5, m[7].pattern_scale = 3.0f, m[7].color2 = Vec3(0.9f, 0.1f, 0.1f);
+  m[8].pattern = Pattern::fbm, m[8].octaves = 7;  // other octaves: another kind
+  m[9].type = MaterialType::conductor, m[9].roughness = 0.3f, m[9].base_color = Vec3(1.0f, 0.78f, 0.34f);
+  m[10].type = MaterialType::conductor, m[10].roughness = 0.5f, m[10].base_color = Vec3(0.96f, 0.64f, 0.54f);
+  m[11].type = MaterialType::plastic, m[11].pattern = Pattern::checker, m[11].octaves = 3, m[11].roughness = 0.4f;
+  m[12].type = MaterialType::plastic, m[12].pattern = Pattern::checker, m[12].octaves = 9, m[12].roughness = 0.2f,
+  m[12].specular = Vec3(0.08f);
+  return m;
+}
+
+Scene kind_scene() {
+  Scene s = make_material_scene(kind_materials(), 12);
+  for (int t = 0; t < 2; ++t) {
+    Texture tex;
+    tex.name = "t" + std::to_string(t);
+    tex.width = 3 + t;
+    tex.height = 2;
+    for (int i = 0; i < tex.width * tex.height * 3; ++i) tex.rgb.push_back(float((i * (t + 2)) % 7) / 7.0f + 0.1f);
+    s.textures.push_back(tex);
+  }
+  return s;
+}
+
+struct ShadeRun {
+  PathBuffers paths;
+  ShadeOutBuffers out;
+  ShadeStats stats;
+};
+
+void expect_close(float a, float b, const char* what, uint32_t path) {
+  ASSERT_NEAR(a, b, 1e-5f * std::max(1.0f, std::fabs(a))) << what << " of path " << path;
+}
+
+/// a and b hold the same result for every path, whatever order their streams are in.
+void expect_same_per_path(const ShadeRun& a, const ShadeRun& b, size_t slots) {
+  for (uint32_t p = 0; p < slots; ++p) {
+    for (int c = 0; c < 3; ++c) {
+      expect_close(a.paths.throughput[c][p], b.paths.throughput[c][p], "throughput", p);
+      expect_close(a.paths.radiance[c][p], b.paths.radiance[c][p], "radiance", p);
+    }
+    ASSERT_EQ(a.paths.bounce[p], b.paths.bounce[p]) << p;
+    expect_close(a.paths.prev_pdf[p], b.paths.prev_pdf[p], "prev_pdf", p);
+  }
+  const ShadeOutputs &x = a.out.out, &y = b.out.out;
+  auto index = [](const uint32_t* path, size_t n) {
+    std::map<uint32_t, size_t> m;
+    for (size_t i = 0; i < n; ++i) EXPECT_TRUE(m.emplace(path[i], i).second) << "path " << path[i] << " twice";
+    return m;
+  };
+  const auto ex = index(x.ext.path, x.ext.count), ey = index(y.ext.path, y.ext.count);
+  const auto sx = index(x.shadow.path, x.shadow.count), sy = index(y.shadow.path, y.shadow.count);
+  const auto fx = index(x.finished.path, x.finished.count), fy = index(y.finished.path, y.finished.count);
+  ASSERT_EQ(ex.size(), ey.size());
+  ASSERT_EQ(sx.size(), sy.size());
+  ASSERT_EQ(fx.size(), fy.size());
+  for (auto [p, i] : ex) {
+    ASSERT_TRUE(ey.count(p)) << "extension ray of path " << p;
+    const size_t j = ey.at(p);
+    for (int c = 0; c < 3; ++c) {
+      expect_close(x.ext.org[c][i], y.ext.org[c][j], "extension origin", p);
+      expect_close(x.ext.dir[c][i], y.ext.dir[c][j], "extension direction", p);
+    }
+  }
+  for (auto [p, i] : sx) {
+    ASSERT_TRUE(sy.count(p)) << "shadow ray of path " << p;
+    const size_t j = sy.at(p);
+    for (int c = 0; c < 3; ++c) {
+      expect_close(x.shadow.dir[c][i], y.shadow.dir[c][j], "shadow direction", p);
+      expect_close(x.shadow.contrib[c][i], y.shadow.contrib[c][j], "shadow contribution", p);
+    }
+    expect_close(x.shadow.tfar[i], y.shadow.tfar[j], "shadow tfar", p);
+  }
+  for (auto [p, i] : fx) ASSERT_TRUE(fy.count(p)) << "finished path " << p;
+}
+
+uint64_t round_up(uint64_t n, uint64_t w) { return (n + w - 1) / w * w; }
+
+}  // namespace
+
+TEST(ShaderKind, MaterialsThatRunTheSameCodeShareAKind) {
+  const Scene scene = kind_scene();
+  const ShadingData sd(scene);
+  const ShadingContext& ctx = sd.context();
+  ASSERT_EQ(ctx.material_count, 14u);
+  const uint32_t* k = ctx.material_kind;
+  for (auto [a, b] : {std::pair{0, 1}, {2, 3}, {4, 5}, {6, 7}, {9, 10}, {11, 12}})
+    EXPECT_EQ(k[a], k[b]) << "materials " << a << " and " << b;
+  EXPECT_NE(k[6], k[8]) << "fbm octaves set the loop count";
+  EXPECT_NE(k[0], k[2]) << "textured and untextured";
+  EXPECT_NE(k[0], k[13]) << "the light emits";
+  EXPECT_EQ(ctx.kind_count, 8u);
+  // by_rank and sort_rank are inverse permutations, and every kind is one run of ranks
+  std::set<uint32_t> done;
+  for (uint32_t r = 0; r < ctx.material_count; ++r) {
+    const uint32_t m = ctx.by_rank[r];
+    ASSERT_LT(m, ctx.material_count);
+    EXPECT_EQ(ctx.sort_rank[m], r);
+    if (r > 0 && k[ctx.by_rank[r - 1]] != k[m]) {
+      EXPECT_TRUE(done.insert(k[ctx.by_rank[r - 1]]).second);
+    }
+    EXPECT_FALSE(done.count(k[m])) << "kind " << k[m] << " split in the rank order";
+  }
+}
+
+TEST(ShaderKind, KindBatchEqualsShadingEachMaterialOnItsOwn) {
+  const Scene scene = kind_scene();
+  const ShadingData sd(scene);
+  const ShadingContext& ctx = sd.context();
+  const size_t n = 3000;
+  RayHitBuffers rays;
+  PathBuffers init;
+  make_hits(scene, n, 11, rays, init);
+  ShadeConfig cfg;
+  cfg.rr_start_bounce = 2;
+  for (Isa isa : isas()) {
+    SCOPED_TRACE(isa_name(isa));
+    for (uint32_t kind = 0; kind < ctx.kind_count; ++kind) {
+      // the kind's rays in stream order (materials interleaved), and per material
+      std::vector<uint32_t> ids;
+      std::map<uint32_t, std::vector<uint32_t>> per_material;
+      for (uint32_t i = 0; i < n; ++i) {
+        const uint32_t m = ctx.geom.material[rays.prim[i]];
+        if (ctx.material_kind[m] != kind) continue;
+        ids.push_back(i);
+        per_material[m].push_back(i);
+      }
+      if (per_material.size() < 2) continue;
+      ShadeRun merged, each;
+      merged.paths = each.paths = init;
+      merged.out.resize(n);
+      each.out.resize(n);
+      PathStateSoA pm = merged.paths.view(), pe = each.paths.view();
+      shade_kind(isa, ctx, cfg, ids.data(), ids.size(), rays.view(), pm, merged.out.out, merged.stats);
+      for (const auto& [m, v] : per_material)
+        shade(isa, ctx, cfg, m, v.data(), v.size(), rays.view(), pe, each.out.out, each.stats);
+      SCOPED_TRACE("kind " + std::to_string(kind));
+      expect_same_per_path(merged, each, n);
+      const uint64_t w = uint64_t(isa_width(isa));
+      EXPECT_EQ(merged.stats.lanes_active, ids.size());
+      EXPECT_EQ(merged.stats.lanes_executed, round_up(ids.size(), w));
+      EXPECT_EQ(merged.stats.merged_batches, merged.stats.batches);
+      EXPECT_EQ(each.stats.merged_batches, 0u);
+    }
+  }
+}
+
+TEST(ShaderKind, KindBatchRejectsMaterialsOfDifferentKinds) {
+  const Scene scene = kind_scene();
+  const ShadingData sd(scene);
+  const ShadingContext& ctx = sd.context();
+  RayHitBuffers rays;
+  PathBuffers paths;
+  make_hits(scene, 200, 12, rays, paths);
+  std::vector<uint32_t> ids;
+  for (uint32_t i = 0; i < 200 && ids.size() < 2; ++i) {
+    const uint32_t m = ctx.geom.material[rays.prim[i]];
+    if (ids.empty() || ctx.material_kind[m] != ctx.material_kind[ctx.geom.material[rays.prim[ids[0]]]])
+      ids.push_back(i);
+  }
+  ASSERT_EQ(ids.size(), 2u);
+  ShadeOutBuffers out;
+  out.resize(200);
+  ShadeStats st;
+  PathStateSoA pv = paths.view();
+  EXPECT_THROW(shade_kind(Isa::scalar, ctx, ShadeConfig{}, ids.data(), 2, rays.view(), pv, out.out, st),
+               std::logic_error);
+}
+
+TEST(ShaderKind, SortedShadingMergesRemaindersPerKind) {
+  const Scene scene = kind_scene();
+  const ShadingData sd(scene);
+  const ShadingContext& ctx = sd.context();
+  for (size_t n : {size_t(37), size_t(700), size_t(2048)}) {
+    RayHitBuffers rays;
+    PathBuffers init;
+    make_hits(scene, n, uint32_t(20 + n), rays, init);
+    MaterialSorter sorter;
+    sorter.sort(rays.prim.data(), n, ctx.geom.material, ctx.material_count, ctx.sort_rank);
+    std::vector<uint32_t> scratch(n);
+    for (Isa isa : isas()) {
+      SCOPED_TRACE(std::string(isa_name(isa)) + ", " + std::to_string(n) + " rays");
+      ShadeRun merged, plain;
+      merged.paths = plain.paths = init;
+      merged.out.resize(n);
+      plain.out.resize(n);
+      PathStateSoA pm = merged.paths.view(), pp = plain.paths.view();
+      shade_sorted(isa, ctx, ShadeConfig{}, sorter, true, scratch.data(), rays.view(), pm, merged.out.out, merged.stats);
+      shade_sorted(isa, ctx, ShadeConfig{}, sorter, false, scratch.data(), rays.view(), pp, plain.out.out, plain.stats);
+      expect_same_per_path(merged, plain, n);
+      // Lanes executed, from the sorted ranges: without merging every material rounds up to
+      // whole SIMD calls; with it, only each kind's collected remainders do.
+      const uint64_t w = uint64_t(isa_width(isa));
+      uint64_t expect_plain = 0, expect_merged = 0;
+      std::map<uint32_t, uint64_t> kind_tail;
+      for (uint32_t r = 0; r < ctx.material_count; ++r) {
+        const uint64_t c = sorter.end(r) - sorter.begin(r);
+        expect_plain += round_up(c, w);
+        expect_merged += c / w * w;
+        kind_tail[ctx.material_kind[ctx.by_rank[r]]] += c % w;
+      }
+      for (auto [kind, t] : kind_tail) expect_merged += round_up(t, w);
+      EXPECT_EQ(plain.stats.lanes_active, n);
+      EXPECT_EQ(merged.stats.lanes_active, n);
+      EXPECT_EQ(plain.stats.lanes_executed, expect_plain);
+      EXPECT_EQ(merged.stats.lanes_executed, expect_merged);
+      EXPECT_EQ(plain.stats.merged_batches, 0u);
+      if (w > 1) {
+        EXPECT_LT(merged.stats.lanes_executed, plain.stats.lanes_executed);
+        EXPECT_GT(merged.stats.merged_batches, 0u);
+      }
+    }
+  }
+}
