@@ -39,7 +39,7 @@ def check(main, scenes, mat, mat_counts, sweep, thr, thr_counts, paper_scenes, w
                            name_count=True)
     if row:
         rows.append(row)
-        for label, _, _ in width_cfgs:
+        for label, *_ in width_cfgs:
             row = _utilization_row(f"… stream mode {label}", lambda s: widths.get((s, label), []), judged)
             if row:
                 rows.append(row)

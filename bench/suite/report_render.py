@@ -68,20 +68,21 @@ def utilization_widths(main, wdata, scenes, widths, res_dir, cfg):
         n = scene_name(s)
         md = summary([None if x is None else 100 * x for x in series(main[(s, "stream")], "shading", "simd_utilization")])[0]
         row = [n, fmt(md, 1)]
-        for label, w, size in widths:
+        for label, w, size, merge in widths:
             u = summary([None if x is None else 100 * x for x in series(wdata[(s, label)], "shading", "simd_utilization")])[0]
             row.append(fmt(u, 1))
-            csv_rows.append([n, w, size, u])
+            csv_rows.append([n, w, size, int(merge), u])
         rows.append(row)
     write_csv(os.path.join(res_dir, "2_stream_utilization_by_width.csv"),
-              ["scene", "simd_width", "stream_size", "util_pct"], csv_rows)
+              ["scene", "simd_width", "stream_size", "tail_merge", "util_pct"], csv_rows)
     head = ("\n\nStream mode at other SIMD widths and stream sizes (" + cfg + ": twice the spp above, so that at "
             "the full preset's 16 spp a 4K stream starts full; one render each, as utilization does not depend on "
             "timing). The paper's 90 % is "
             "at 8 lanes; Intel's code for it (embree-benchmark-protoray) uses 2K streams for AVX2 and 4K for "
-            "AVX-512. A material batch is cut into ceil(k / W) SIMD calls, so the last call of each material "
-            "idles on average W / 2 lanes: wider SIMD needs more hits per material and stream.\n\n")
-    return head + md_table(["scene", "16-wide, 2K (above) %"] + [f"{label} %" for label, _, _ in widths], rows)
+            "AVX-512. A material batch is cut into ceil(k / W) SIMD calls, so without tail merging the last call of "
+            "each material idles on average W / 2 lanes; with it (the default) the remainders of all materials of "
+            "one shader kind share calls, so only each kind's last call idles.\n\n")
+    return head + md_table(["scene", "16-wide, 2K (above) %"] + [f"{label} %" for label, *_ in widths], rows)
 
 
 def breakdown(data, scenes, modes, res_dir):

@@ -196,17 +196,20 @@ void TileTracer::resolve_shadows() {
 
 void TileTracer::accumulate(const TileJob& job, float* accum) {
   StageScope scope(counters_.timers, Stage::accumulation);
-  FinishedOut& fin = out_.out.finished;
+  const FinishedOut& fin = out_.out.finished;
   // Which paths of a pixel finish in one bounce depends only on the paths, but the order they
   // are listed in depends on the rest of the stream (merged shading remainders). Summing a
-  // pixel's samples in sample order keeps an image independent of the tiling (--region, merge).
-  std::sort(fin.path, fin.path + fin.count, [&](uint32_t a, uint32_t b) {
-    return paths_.sample[a] != paths_.sample[b] ? paths_.sample[a] < paths_.sample[b]
-                                                : paths_.pixel[a] < paths_.pixel[b];
-  });
+  // pixel's samples in sample order keeps an image independent of the tiling (--region) and of
+  // tail merging: a stable counting sort by sample index (miss_ids_ is free by now).
+  const uint32_t s0 = uint32_t(job.s0);
+  sample_offsets_.assign(size_t(job.s1 - job.s0) + 1, 0);
+  for (size_t k = 0; k < fin.count; ++k) ++sample_offsets_[paths_.sample[fin.path[k]] - s0 + 1];
+  for (size_t i = 1; i < sample_offsets_.size(); ++i) sample_offsets_[i] += sample_offsets_[i - 1];
+  uint32_t* order = miss_ids_.data();
+  for (size_t k = 0; k < fin.count; ++k) order[sample_offsets_[paths_.sample[fin.path[k]] - s0]++] = fin.path[k];
   const uint32_t tw = uint32_t(job.x1 - job.x0), fw = uint32_t(cfg_.frame_width);
   for (size_t k = 0; k < fin.count; ++k) {
-    const uint32_t p = fin.path[k];
+    const uint32_t p = order[k];
     const float r = paths_.radiance[0][p], g = paths_.radiance[1][p], b = paths_.radiance[2][p];
     free_slots_.push_back(p);
     // A NaN/Inf sample (a numerical failure in a BSDF) must not poison the pixel: drop and count it.

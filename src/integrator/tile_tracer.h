@@ -94,6 +94,7 @@ class TileTracer {
   ShadeOutBuffers out_;
   MaterialSorter sorter_;
   std::vector<uint32_t> hit_ids_, miss_ids_;
+  std::vector<uint32_t> sample_offsets_;  ///< accumulate(): counting sort of finished paths by sample
   aligned_vector<float> zeros_, infs_;
   std::vector<uint8_t> occluded_;
   TracerCounters counters_;

@@ -28,7 +28,8 @@
 // Stream integrator loop (per thread, per local stream; two ShadeOutBuffers, double-buffered):
 //   camera rays -> paths {throughput 1, radiance 0, pixel, sample, bounce 0, prev_pdf 0}
 //   repeat: trace the ray stream into RayHitBuffers (hits), MaterialSorter::sort(prim, ...),
-//           shade_sorted() over the material ranges, the miss range (key material_count) ends,
+//           shade_sorted() over the material ranges; misses (key material_count) see the
+//           environment and end (shade_misses() or the integrator's own loop);
 //           trace out.shadow for occlusion and add contrib to radiance[path] if unoccluded,
 //           splat radiance of out.finished paths, then out.ext is the next ray stream.
 // Packet mode: shade_mixed() on the packet's W ray ids. Scalar reference / single ray: call
