@@ -29,6 +29,7 @@ void shade_kind(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, cons
                 const RayHitSoA& rays, const PathStateSoA& paths, ShadeOutputs& out, ShadeStats& stats) {
   if (count == 0) return;
   check_outputs(out, count);
+  RS_CHECK(ctx.material_kind, "shading context without shader kinds (build it with ShadingData)");
   uint32_t kind = 0;
   for (size_t i = 0; i < count; ++i) {
     const uint32_t prim = rays.prim[ray_ids[i]];
@@ -50,6 +51,7 @@ void shade_sorted(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, co
                   bool merge_tails, uint32_t* scratch, const RayHitSoA& rays, const PathStateSoA& paths,
                   ShadeOutputs& out, ShadeStats& stats) {
   RS_CHECK(sorted.key_count() == ctx.material_count + 1, "sorter keys do not match the materials");
+  RS_CHECK(ctx.by_rank && ctx.material_kind, "shading context without shader kinds (build it with ShadingData)");
   const size_t width = size_t(isa_width(isa));
   const uint32_t* ids = sorted.ids();
   // Remainders of the current kind: ids in scratch[0, tail), first from material tail_material.

@@ -1,0 +1,77 @@
+#!/usr/bin/env python3
+"""A/B of render variants: each repeat renders every variant back to back (in alternating order),
+and the report gives per-variant medians and the median of the per-repeat ratios to the first
+variant (the reference), for Mray/s and for the shading and accumulation stage times.
+
+    python3 bench/suite/ab_render.py --scenes builtin:materials-100,sponza-dabrovic \\
+        --variant merge= --variant "no-merge=--no-tail-merge" [--raystream build/raystream]
+
+A variant is NAME=EXTRA ARGS (split on spaces; the first is the reference). Shared scenes are
+named by folder (../shared/scenes/NAME/NAME.glb) and rendered from their meta.json camera.
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from render_suite import meta_camera  # noqa: E402
+
+
+def scene_file(name, scenes_dir):
+    if name.startswith("builtin:") or os.path.exists(name):
+        return name
+    return os.path.join(scenes_dir, name, name + ".glb")
+
+
+def main():
+    here = os.path.dirname(os.path.abspath(__file__))
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--scenes", required=True, help="comma-separated scene names or files")
+    ap.add_argument("--variant", action="append", required=True, help="NAME=EXTRA ARGS; the first is the reference")
+    ap.add_argument("--raystream", default=os.path.join(here, "..", "..", "build", "raystream"))
+    ap.add_argument("--scenes-dir", default=os.path.join(here, "..", "..", "..", "shared", "scenes"))
+    ap.add_argument("--res", default="480x270")
+    ap.add_argument("--spp", type=int, default=8)
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--repeats", type=int, default=5)
+    a = ap.parse_args()
+    variants = []
+    for v in a.variant:
+        name, _, extra = v.partition("=")
+        variants.append((name, extra.split()))
+    tmp = tempfile.mkdtemp(prefix="rs-ab-")
+    stats_path, exr = os.path.join(tmp, "s.json"), os.path.join(tmp, "o.exr")
+    keys = ("mrays", "shading", "accumulation")
+    print(f"{a.res}, {a.spp} spp, {a.threads} threads, {a.repeats} repeats; ratios to '{variants[0][0]}'")
+    print("| scene | variant | Mray/s | × ref | shading s | × ref | accumulation s | SIMD util % |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|")
+    for sc in a.scenes.split(","):
+        f = scene_file(sc, a.scenes_dir)
+        cam = meta_camera(f)
+        runs = {n: [] for n, _ in variants}
+        for r in range(a.repeats):
+            order = variants if r % 2 == 0 else variants[::-1]
+            for name, extra in order:
+                cmd = [a.raystream, "render", f, "--res", a.res, "--spp", str(a.spp), "--threads", str(a.threads),
+                       "-q", "--stats", stats_path, "-o", exr] + (["--camera", cam] if cam else []) + extra
+                subprocess.run(cmd, check=True)
+                with open(stats_path) as fh:
+                    j = json.load(fh)
+                t = j["time_breakdown_seconds"]
+                runs[name].append({"mrays": j["mrays_per_second"], "shading": t["shading"],
+                                   "accumulation": t["accumulation"], "util": j["shading"]["simd_utilization"]})
+        ref = runs[variants[0][0]]
+        for name, _ in variants:
+            v = runs[name]
+            med = {k: statistics.median(x[k] for x in v) for k in keys}
+            ratio = {k: statistics.median(x[k] / y[k] for x, y in zip(v, ref)) for k in ("mrays", "shading")}
+            print(f"| {sc} | {name} | {med['mrays']:.2f} | {ratio['mrays']:.3f} | {med['shading']:.4f} | "
+                  f"{ratio['shading']:.3f} | {med['accumulation']:.4f} | {100 * v[0]['util']:.1f} |")
+
+
+if __name__ == "__main__":
+    main()
