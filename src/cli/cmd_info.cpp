@@ -8,6 +8,7 @@
 #include "cli/commands.h"
 #include "core/timer.h"
 #include "scene/load_scene.h"
+#include "shade/shading_data.h"
 #include "simd/isa.h"
 
 namespace rs::cli {
@@ -37,6 +38,8 @@ int run_info(const InfoArgs& a) {
   const double build_seconds = sw.seconds();
   const Bvh8Stats st = compute_stats(bvh);
 
+  // Materials whose shaders run the same code: stream mode merges their partial SIMD calls.
+  const uint32_t shader_kinds = ShadingData(scene).context().kind_count;
   const Bbox3 b = scene.bounds();
   const Camera& cam = scene.camera;
   if (a.json) {
@@ -46,6 +49,7 @@ int run_info(const InfoArgs& a) {
     j["valid_triangles"] = valid;
     j["materials"] = scene.used_material_count();
     j["material_table"] = scene.materials.size();
+    j["shader_kinds"] = shader_kinds;
     j["lights"] = scene.lights.size();
     j["bounds"] = {{b.lo.x, b.lo.y, b.lo.z}, {b.hi.x, b.hi.y, b.hi.z}};
     j["camera"] = {{"eye", {cam.eye.x, cam.eye.y, cam.eye.z}},
@@ -64,7 +68,8 @@ int run_info(const InfoArgs& a) {
   }
   std::printf("scene       %s\n", a.scene.c_str());
   std::printf("triangles   %zu (%zu valid)\n", scene.mesh.triangle_count(), valid);
-  std::printf("materials   %zu used (%zu in the table)\n", scene.used_material_count(), scene.materials.size());
+  std::printf("materials   %zu used (%zu in the table), %u shader kinds\n", scene.used_material_count(),
+              scene.materials.size(), shader_kinds);
   std::printf("lights      %zu emissive triangles\n", scene.lights.size());
   std::printf("bounds      (%g, %g, %g) - (%g, %g, %g)\n", b.lo.x, b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z);
   std::printf("camera      eye (%g, %g, %g) target (%g, %g, %g) vfov %g%s\n", cam.eye.x, cam.eye.y, cam.eye.z,
