@@ -38,7 +38,8 @@ int run_info(const InfoArgs& a) {
   const double build_seconds = sw.seconds();
   const Bvh8Stats st = compute_stats(bvh);
 
-  // Materials whose shaders run the same code: stream mode merges their partial SIMD calls.
+  // Kinds of the material table (materials whose shaders run the same code: stream mode merges
+  // their partial SIMD calls).
   const uint32_t shader_kinds = ShadingData(scene).context().kind_count;
   const Bbox3 b = scene.bounds();
   const Camera& cam = scene.camera;
@@ -68,7 +69,7 @@ int run_info(const InfoArgs& a) {
   }
   std::printf("scene       %s\n", a.scene.c_str());
   std::printf("triangles   %zu (%zu valid)\n", scene.mesh.triangle_count(), valid);
-  std::printf("materials   %zu used (%zu in the table), %u shader kinds\n", scene.used_material_count(),
+  std::printf("materials   %zu used (%zu in the table, of %u shader kinds)\n", scene.used_material_count(),
               scene.materials.size(), shader_kinds);
   std::printf("lights      %zu emissive triangles\n", scene.lights.size());
   std::printf("bounds      (%g, %g, %g) - (%g, %g, %g)\n", b.lo.x, b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z);

@@ -46,6 +46,7 @@ int resolve_width(int requested) {
 TracerConfig make_config(const RenderSettings& s, int frame_width) {
   TracerConfig c;
   c.frame_width = frame_width;
+  c.tile_pixels = tile_size * tile_size;
   c.shade.seed = s.seed;
   c.shade.max_depth = uint32_t(s.max_depth);
   c.check_invariants = s.check_invariants;

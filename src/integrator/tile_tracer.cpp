@@ -27,6 +27,8 @@ struct TileTracer::SampleCursor {
   int chunk_begin, pixel = 0, s = 0;
   SampleCursor(const TileJob& j, int c) : job(j), chunk(c), chunk_begin(j.s0) {}
   bool done() const { return chunk_begin >= job.s1; }
+  /// At the first pair of a chunk (a new wave of samples).
+  bool at_chunk_start() const { return pixel == 0 && s == 0; }
   /// Current pair, then advance.
   void next(int& x, int& y, int& sample) {
     const int tw = job.x1 - job.x0, tp = tw * (job.y1 - job.y0);
@@ -78,7 +80,10 @@ size_t TileTracer::stream_bytes() const {
 size_t TileTracer::generate(SampleCursor& cursor, size_t max_new) {
   StageScope scope(counters_.timers, Stage::ray_generation);
   size_t made = 0;
-  while (made < max_new && !cursor.done() && !free_slots_.empty()) {
+  // Without regeneration a call starts one wave and stops at its chunk's end, also where the
+  // stream could hold more (a tile cut by the frame or a crop).
+  while (made < max_new && !cursor.done() && !free_slots_.empty() &&
+         !(made > 0 && !cfg_.regenerate && cursor.at_chunk_start())) {
     int x, y, s;
     cursor.next(x, y, s);
     const uint32_t slot = free_slots_.back();
@@ -128,8 +133,8 @@ void TileTracer::trace_and_shade() {
     }
     StageScope scope(counters_.timers, Stage::shading);
     // hit_ids_ is free in sorted mode: it collects the tails merged by shader kind
-    shade_sorted(cfg_.shade_isa, ctx, cfg_.shade, sorter_, cfg_.merge_tails, hit_ids_.data(), rh, paths_, out_.out,
-                 stats);
+    shade_sorted(cfg_.shade_isa, ctx, cfg_.shade, sorter_, cfg_.merge_tails, hit_ids_.data(), hit_ids_.size(), rh,
+                 paths_, out_.out, stats);
     misses = sorter_.end(ctx.material_count) - sorter_.begin(ctx.material_count);
     std::copy_n(sorter_.ids() + sorter_.begin(ctx.material_count), misses, miss_ids_.data());
   } else {
@@ -260,8 +265,9 @@ void TileTracer::check_stream() const {
 
 void TileTracer::run(const TileJob& job, float* accum) {
   if (job.x1 <= job.x0 || job.y1 <= job.y0 || job.s1 <= job.s0) return;
-  const int tile_pixels = (job.x1 - job.x0) * (job.y1 - job.y0);
-  SampleCursor cursor(job, std::max(1, int(cfg_.capacity) / tile_pixels));
+  // Samples per wave from the full tile size, not this job's: a tile cut by a --region crop then
+  // runs the same waves (sample chunks) as the full frame's tile, which keeps crops bit-identical.
+  SampleCursor cursor(job, std::max(1, int(cfg_.capacity) / std::max(1, cfg_.tile_pixels)));
   free_slots_.clear();
   for (size_t i = cfg_.capacity; i-- > 0;) free_slots_.push_back(uint32_t(i));
   cur_count_ = 0;

@@ -31,6 +31,7 @@ struct TracerConfig {
   bool merge_tails = true;      ///< sorted mode: shade material remainders together per shader kind
   bool regenerate = false;      ///< top the stream up with new camera paths after every bounce
   int frame_width = 0;          ///< full-frame width: pixel index = y * frame_width + x
+  int tile_pixels = 256;        ///< pixels of a full tile: a wave holds capacity / tile_pixels samples per pixel
   ShadeConfig shade;
   /// Single mode counts each shaded hit as this many executed lanes (1 active), as the paper
   /// compares scalar shading against SIMD; 0 = count what the shading kernel reports.

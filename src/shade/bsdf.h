@@ -1,7 +1,7 @@
 // Bsdf<W>: the BSDF a material shader builds at W surface points. The material type and the
 // smooth / complex-IOR flags are uniform over the batch (one shader kind per call, see
-// ShaderKind); everything else is per lane. eval() returns f * |cos(wi)| (cosine included), pdf() is per solid angle, sample()
-// returns wi, the weight f*|cos|/pdf, the pdf and a delta flag. World-space directions point
+// ShaderKind); everything else is per lane. eval() returns f * |cos(wi)| (cosine included),
+// pdf() is per solid angle, sample() returns wi, the weight f*|cos|/pdf, the pdf and a delta flag. World-space directions point
 // away from the surface (wo = -ray.dir). Opaque kinds are two-sided.
 #pragma once
 #include "scene/material.h"

@@ -83,7 +83,8 @@ RS_INLINE Vec3v<W> conductor_fresnel(bool complex_ior, const Vec3v<W>& f0, const
 // ---- dielectric (smooth and rough), pbrt-v4 DielectricBxDF; tint multiplies transmission ----
 
 template <int W>
-RS_INLINE LobeSample<W> dielectric_smooth_sample(const Vec3v<W>& tint, vfloat<W> ior, const Vec3v<W>& wo, vfloat<W> ul) {
+RS_INLINE LobeSample<W> dielectric_smooth_sample(const Vec3v<W>& tint, vfloat<W> ior, const Vec3v<W>& wo,
+                                                 vfloat<W> ul) {
   using F = vfloat<W>;
   F r = fresnel_dielectric<W>(wo.z, ior);
   F t = F(1.0f) - r;

@@ -25,6 +25,7 @@ void MaterialSorter::sort(const uint32_t* prim, size_t n, const uint32_t* materi
                           const uint32_t* rank) {
   RS_CHECK(n <= 0xFFFFFFFFu, "stream too large for 32-bit ray ids");
   const uint32_t num_keys = material_count + 1;
+  rank_ = rank;
   keys_.resize(n);
   ids_.resize(n);
   offsets_.resize(num_keys + 1);

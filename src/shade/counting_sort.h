@@ -1,4 +1,4 @@
-// Stable counting sort of ray ids by material id (histogram, exclusive prefix sum, scatter):
+// Stable counting sort of ray ids by a small key, e.g. a material's rank (histogram, exclusive prefix sum, scatter):
 // O(n + keys), the "very fast (and simple) ray sorting" of local ray streams (Áfra et al. 2016).
 #pragma once
 #include <cstddef>
@@ -29,9 +29,12 @@ class MaterialSorter {
   uint32_t begin(uint32_t k) const { return offsets_[k]; }
   uint32_t end(uint32_t k) const { return offsets_[k + 1]; }
   uint32_t key_count() const { return uint32_t(offsets_.size() - 1); }
+  /// The rank table of the last sort (null: keys were material ids).
+  const uint32_t* rank() const { return rank_; }
 
  private:
   std::vector<uint32_t> keys_, ids_, offsets_, counts_;
+  const uint32_t* rank_ = nullptr;
 };
 
 }  // namespace rs

@@ -30,14 +30,19 @@ void shade_kind(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, cons
   if (count == 0) return;
   check_outputs(out, count);
   RS_CHECK(ctx.material_kind, "shading context without shader kinds (build it with ShadingData)");
-  uint32_t kind = 0;
+  uint32_t first = 0, last = 0;
   for (size_t i = 0; i < count; ++i) {
     const uint32_t prim = rays.prim[ray_ids[i]];
     RS_CHECK(prim != invalid_prim, "shade_kind on a miss");
     const uint32_t m = ctx.geom.material[prim];
     if (m >= ctx.material_count) shade_bad_material(m);
-    if (i == 0) kind = ctx.material_kind[m];
-    RS_CHECK(ctx.material_kind[m] == kind, "shade_kind on materials of different kinds");
+    if (i == 0) first = last = m;
+    if (m == last) continue;
+    // the kernel takes every branch from the first ray's material
+    RS_CHECK(ctx.material_kind[m] == ctx.material_kind[first] &&
+                 shader_kind(ctx.materials[m]) == shader_kind(ctx.materials[first]),
+             "shade_kind on materials of different kinds");
+    last = m;
   }
   switch (isa) {
     case Isa::avx512: return avx512::shade_kind(ctx, cfg, ray_ids, count, rays, paths, out, stats);
@@ -48,10 +53,12 @@ void shade_kind(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, cons
 }
 
 void shade_sorted(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, const MaterialSorter& sorted,
-                  bool merge_tails, uint32_t* scratch, const RayHitSoA& rays, const PathStateSoA& paths,
-                  ShadeOutputs& out, ShadeStats& stats) {
-  RS_CHECK(sorted.key_count() == ctx.material_count + 1, "sorter keys do not match the materials");
+                  bool merge_tails, uint32_t* scratch, size_t scratch_size, const RayHitSoA& rays,
+                  const PathStateSoA& paths, ShadeOutputs& out, ShadeStats& stats) {
   RS_CHECK(ctx.by_rank && ctx.material_kind, "shading context without shader kinds (build it with ShadingData)");
+  RS_CHECK(sorted.key_count() == ctx.material_count + 1 && sorted.rank() == ctx.sort_rank,
+           "the stream was not sorted by this context's material ranks");
+  RS_CHECK(scratch_size >= sorted.end(ctx.material_count), "shade_sorted scratch smaller than the stream");
   const size_t width = size_t(isa_width(isa));
   const uint32_t* ids = sorted.ids();
   // Remainders of the current kind: ids in scratch[0, tail), first from material tail_material.

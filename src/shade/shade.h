@@ -27,7 +27,8 @@
 //
 // Stream integrator loop (per thread, per local stream; two ShadeOutBuffers, double-buffered):
 //   camera rays -> paths {throughput 1, radiance 0, pixel, sample, bounce 0, prev_pdf 0}
-//   repeat: trace the ray stream into RayHitBuffers (hits), MaterialSorter::sort(prim, ...),
+//   repeat: trace the ray stream into RayHitBuffers (hits), MaterialSorter::sort(prim, ...,
+//           ctx.sort_rank) (key: the material's rank, kinds contiguous),
 //           shade_sorted() over the material ranges; misses (key material_count) see the
 //           environment and end (shade_misses() or the integrator's own loop);
 //           trace out.shadow for occlusion and add contrib to radiance[path] if unoccluded,
@@ -62,7 +63,7 @@ struct ShadeConfig {
 /// active = lanes holding a ray. utilization = active / executed.
 struct ShadeStats {
   uint64_t batches = 0, lanes_executed = 0, lanes_active = 0;
-  uint64_t merged_batches = 0;  ///< of batches, those holding several materials of one kind (shade_kind)
+  uint64_t merged_batches = 0;  ///< of batches, those of shade_kind (collected remainders of one kind)
   double utilization() const { return lanes_executed ? double(lanes_active) / double(lanes_executed) : 0.0; }
   ShadeStats& operator+=(const ShadeStats& o) {
     batches += o.batches; lanes_executed += o.lanes_executed; lanes_active += o.lanes_active;
@@ -71,9 +72,9 @@ struct ShadeStats {
   }
 };
 
-/// Shades `count` rays that all hit material `material_id` (the stream mode: ray_ids is one
-/// range of the counting sort). Each ray id indexes `rays`; its path slot rays.path[id]
-/// indexes `paths`. Runs full W-wide batches, the last one masked. Thread-safe for disjoint
+/// Shades `count` rays that all hit material `material_id` (the stream mode: the full SIMD
+/// calls of one material's range of the counting sort, or a remainder of one material). Each
+/// ray id indexes `rays`; its path slot rays.path[id] indexes `paths`. Runs full W-wide batches, the last one masked. Thread-safe for disjoint
 /// paths and distinct outputs. Every ray must hit (prim != invalid_prim).
 void shade(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, uint32_t material_id,
            const uint32_t* ray_ids, size_t count, const RayHitSoA& rays, const PathStateSoA& paths,
@@ -92,10 +93,10 @@ void shade_kind(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, cons
 /// collected with the remainders of the other materials of its kind and shaded by shade_kind(),
 /// so a kind idles lanes in its last batch only, not in one batch per material; without it,
 /// each material's last batch is shaded on its own, masked (the scheme of Áfra et al.).
-/// `scratch` must hold as many ids as the stream has rays.
+/// `scratch` holds scratch_size ids, at least as many as the stream has rays.
 void shade_sorted(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, const MaterialSorter& sorted,
-                  bool merge_tails, uint32_t* scratch, const RayHitSoA& rays, const PathStateSoA& paths,
-                  ShadeOutputs& out, ShadeStats& stats);
+                  bool merge_tails, uint32_t* scratch, size_t scratch_size, const RayHitSoA& rays,
+                  const PathStateSoA& paths, ShadeOutputs& out, ShadeStats& stats);
 
 /// Packet / unsorted mode: rays with mixed materials (all must hit). Each W-wide batch is
 /// shaded once per distinct material in it, masked to that material's lanes, so SIMD

@@ -143,6 +143,10 @@ ShadingData::ShadingData(const Scene& scene, const EnvLight* env) {
   sort_rank_.resize(materials_.size());
   for (size_t r = 0; r < by_rank_.size(); ++r) sort_rank_[by_rank_[r]] = uint32_t(r);
 
+  // Kernels gather material parameters at index id * sizeof(MaterialDesc) / 4 in 32 bits.
+  RS_CHECK(materials_.size() < size_t(INT32_MAX) / (sizeof(MaterialDesc) / sizeof(float)), "too many materials");
+  for (uint32_t id : scene.mesh.material) RS_CHECK(id < materials_.size(), "triangle material id out of range");
+
   ctx_.materials = materials_.data();
   ctx_.material_count = uint32_t(materials_.size());
   ctx_.material_kind = material_kind_.data();

@@ -50,7 +50,8 @@ TEST(CliStats, RenderStatsHoldEveryFieldAndAddUp) {
     EXPECT_GE(uint64_t(sh.at("batches")), uint64_t(sh.at("merged_batches")));
     EXPECT_EQ(executed % uint64_t(j.at("simd_width")), 0u);
     double stage_sum = 0;
-    for (const char* k : {"ray_generation", "intersection", "sorting", "shading", "shadow_intersection", "accumulation"}) {
+    for (const char* k :
+         {"ray_generation", "intersection", "sorting", "shading", "shadow_intersection", "accumulation"}) {
       const double t = j.at("time_breakdown_seconds").at(k);
       EXPECT_GE(t, 0.0) << k;
       stage_sum += t;

@@ -242,10 +242,12 @@ TEST(Render, MergingRemaindersPerShaderKindRaisesUtilizationOnly) {
   EXPECT_EQ(plain.stats.merged_batches, 0u);
   EXPECT_LT(merged.stats.shading_batches, plain.stats.shading_batches);
   EXPECT_GT(util(merged.stats), util(plain.stats) + 0.02);
-  // The same paths, each shaded with the same per-lane arithmetic, summed in sample order.
+  // The same paths, each shaded with the same per-lane arithmetic and summed in sample order.
+  // (Bit-identical with GCC 12 here; two inlined copies of the shader may contract to FMA
+  // differently elsewhere, so only rounding-level differences are allowed.)
   EXPECT_EQ(merged.stats.lanes_active, plain.stats.lanes_active);
   EXPECT_EQ(merged.stats.total_rays(), plain.stats.total_rays());
-  EXPECT_EQ(merged.film.rgb, plain.film.rgb);
+  EXPECT_EQ(mismatch_fraction(merged.film, plain.film, 1e-5), 0.0);
 }
 
 TEST(Render, StreamBytesPerThreadUnder400KBAt2K) {
@@ -256,17 +258,24 @@ TEST(Render, StreamBytesPerThreadUnder400KBAt2K) {
 }
 
 TEST(Render, RegionMatchesTheFullFrameBitForBit) {
-  Loaded l("builtin:cornell");
-  RenderSettings s = small(RenderMode::stream, 40, 30, 4);
-  const Film full = render(l.scene, l.bvh, s).film;
-  s.region = Region{5, 7, 29, 30};
-  const Film crop = render(l.scene, l.bvh, s).film;
-  ASSERT_EQ(crop.width, 24);
-  ASSERT_EQ(crop.height, 23);
-  for (int y = 0; y < crop.height; ++y)
-    for (int x = 0; x < crop.width; ++x)
-      for (int c = 0; c < 3; ++c)
-        ASSERT_EQ(crop.get(x, y)[c], full.get(x + 5, y + 7)[c]) << x << "," << y;
+  // The crop's tiles are cut differently from the full frame's. 16 spp takes two sample waves
+  // in a full tile; materials-16 merges shading remainders, which reorders finished paths.
+  for (const char* name : {"builtin:cornell", "builtin:materials-16"}) {
+    Loaded l(name);
+    for (int spp : {4, 16}) {
+      RenderSettings s = small(RenderMode::stream, 40, 30, spp);
+      const Film full = render(l.scene, l.bvh, s).film;
+      s.region = Region{5, 7, 29, 30};
+      const Film crop = render(l.scene, l.bvh, s).film;
+      ASSERT_EQ(crop.width, 24);
+      ASSERT_EQ(crop.height, 23);
+      for (int y = 0; y < crop.height; ++y)
+        for (int x = 0; x < crop.width; ++x)
+          for (int c = 0; c < 3; ++c)
+            ASSERT_EQ(crop.get(x, y)[c], full.get(x + 5, y + 7)[c])
+                << name << " spp " << spp << " at " << x << "," << y;
+    }
+  }
 }
 
 TEST(Render, BadSettingsAreInputErrors) {

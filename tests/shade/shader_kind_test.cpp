@@ -23,24 +23,31 @@ std::vector<Isa> isas() {
 }
 
 /// Materials in pairs (and one single) that share a shader kind, differing in every per-lane
-/// parameter: colours, texture, roughness, ior, pattern scale, and octaves where the pattern
-/// ignores them. Index 13 is the light make_material_scene appends.
+/// parameter: colours, texture, roughness, ior, eta / k, emission, pattern scale, and octaves
+/// where the pattern ignores them. The kinds are interleaved in id order, so the rank order is
+/// not the identity. Index 17 is the light make_material_scene appends (same kind as 15, 16).
 std::vector<Material> kind_materials() {
-  std::vector<Material> m(13);
+  std::vector<Material> m(17);
   m[0].base_color = Vec3(0.8f, 0.2f, 0.1f);
-  m[1].base_color = Vec3(0.1f, 0.7f, 0.3f);
+  m[4].base_color = Vec3(0.1f, 0.7f, 0.3f);
   m[2].base_color_texture = 0;
-  m[3].base_color_texture = 1, m[3].base_color = Vec3(0.5f);
-  m[4].type = MaterialType::dielectric, m[4].roughness = 0.3f, m[4].ior = 1.3f;
-  m[5].type = MaterialType::dielectric, m[5].roughness = 0.6f, m[5].ior = 1.7f, m[5].base_color = Vec3(0.9f, 0.8f, 1.0f);
-  m[6].pattern = Pattern::fbm, m[6].octaves = 5;
-  m[7].pattern = Pattern::fbm, m[7].octaves = 5, m[7].pattern_scale = 3.0f, m[7].color2 = Vec3(0.9f, 0.1f, 0.1f);
-  m[8].pattern = Pattern::fbm, m[8].octaves = 7;  // other octaves: another kind
-  m[9].type = MaterialType::conductor, m[9].roughness = 0.3f, m[9].base_color = Vec3(1.0f, 0.78f, 0.34f);
-  m[10].type = MaterialType::conductor, m[10].roughness = 0.5f, m[10].base_color = Vec3(0.96f, 0.64f, 0.54f);
-  m[11].type = MaterialType::plastic, m[11].pattern = Pattern::checker, m[11].octaves = 3, m[11].roughness = 0.4f;
+  m[7].base_color_texture = 1, m[7].base_color = Vec3(0.5f);
+  m[1].type = MaterialType::dielectric, m[1].roughness = 0.3f, m[1].ior = 1.3f;
+  m[6].type = MaterialType::dielectric, m[6].roughness = 0.6f, m[6].ior = 1.7f;
+  m[6].base_color = Vec3(0.9f, 0.8f, 1.0f);
+  m[3].pattern = Pattern::fbm, m[3].octaves = 5;
+  m[8].pattern = Pattern::fbm, m[8].octaves = 5, m[8].pattern_scale = 3.0f, m[8].color2 = Vec3(0.9f, 0.1f, 0.1f);
+  m[9].pattern = Pattern::fbm, m[9].octaves = 7;  // other octaves: another kind
+  m[5].type = MaterialType::conductor, m[5].roughness = 0.3f, m[5].base_color = Vec3(1.0f, 0.78f, 0.34f);
+  m[11].type = MaterialType::conductor, m[11].roughness = 0.5f, m[11].base_color = Vec3(0.96f, 0.64f, 0.54f);
+  m[10].type = MaterialType::plastic, m[10].pattern = Pattern::checker, m[10].octaves = 3, m[10].roughness = 0.4f;
   m[12].type = MaterialType::plastic, m[12].pattern = Pattern::checker, m[12].octaves = 9, m[12].roughness = 0.2f,
   m[12].specular = Vec3(0.08f);
+  for (int i : {13, 14}) m[i].type = MaterialType::conductor, m[i].has_complex_ior = true;
+  m[13].roughness = 0.3f, m[13].eta = Vec3(0.2f, 0.4f, 1.4f), m[13].k = Vec3(3.9f, 2.4f, 1.8f);
+  m[14].roughness = 0.5f, m[14].eta = Vec3(1.7f, 0.9f, 0.6f), m[14].k = Vec3(3.0f, 2.9f, 2.6f);
+  m[15].emission = Vec3(2.0f, 1.0f, 0.5f), m[15].base_color = Vec3(0.3f);
+  m[16].emission = Vec3(0.5f, 1.5f, 3.0f), m[16].base_color = Vec3(0.6f);
   return m;
 }
 
@@ -117,14 +124,18 @@ TEST(ShaderKind, MaterialsThatRunTheSameCodeShareAKind) {
   const Scene scene = kind_scene();
   const ShadingData sd(scene);
   const ShadingContext& ctx = sd.context();
-  ASSERT_EQ(ctx.material_count, 14u);
+  ASSERT_EQ(ctx.material_count, 18u);
   const uint32_t* k = ctx.material_kind;
-  for (auto [a, b] : {std::pair{0, 1}, {2, 3}, {4, 5}, {6, 7}, {9, 10}, {11, 12}})
+  for (auto [a, b] : {std::pair{0, 4}, {2, 7}, {1, 6}, {3, 8}, {5, 11}, {10, 12}, {13, 14}, {15, 16}, {15, 17}})
     EXPECT_EQ(k[a], k[b]) << "materials " << a << " and " << b;
-  EXPECT_NE(k[6], k[8]) << "fbm octaves set the loop count";
+  EXPECT_NE(k[3], k[9]) << "fbm octaves set the loop count";
   EXPECT_NE(k[0], k[2]) << "textured and untextured";
-  EXPECT_NE(k[0], k[13]) << "the light emits";
-  EXPECT_EQ(ctx.kind_count, 8u);
+  EXPECT_NE(k[0], k[15]) << "emitters";
+  EXPECT_NE(k[5], k[13]) << "Schlick and complex-IOR conductors";
+  EXPECT_EQ(ctx.kind_count, 9u);
+  bool identity = true;
+  for (uint32_t r = 0; r < ctx.material_count; ++r) identity &= ctx.by_rank[r] == r;
+  EXPECT_FALSE(identity) << "the test needs interleaved kinds";
   // by_rank and sort_rank are inverse permutations, and every kind is one run of ranks
   std::set<uint32_t> done;
   for (uint32_t r = 0; r < ctx.material_count; ++r) {
@@ -220,8 +231,10 @@ TEST(ShaderKind, SortedShadingMergesRemaindersPerKind) {
       merged.out.resize(n);
       plain.out.resize(n);
       PathStateSoA pm = merged.paths.view(), pp = plain.paths.view();
-      shade_sorted(isa, ctx, ShadeConfig{}, sorter, true, scratch.data(), rays.view(), pm, merged.out.out, merged.stats);
-      shade_sorted(isa, ctx, ShadeConfig{}, sorter, false, scratch.data(), rays.view(), pp, plain.out.out, plain.stats);
+      shade_sorted(isa, ctx, ShadeConfig{}, sorter, true, scratch.data(), n, rays.view(), pm, merged.out.out,
+                   merged.stats);
+      shade_sorted(isa, ctx, ShadeConfig{}, sorter, false, scratch.data(), n, rays.view(), pp, plain.out.out,
+                   plain.stats);
       expect_same_per_path(merged, plain, n);
       // Lanes executed, from the sorted ranges: without merging every material rounds up to
       // whole SIMD calls; with it, only each kind's collected remainders do.
