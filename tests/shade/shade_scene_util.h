@@ -6,8 +6,25 @@
 #include "core/ray.h"
 #include "scene/scene.h"
 #include "shade/path_state.h"
+#include "shade/shade.h"
+#include "simd/isa.h"
 
 namespace rs::test {
+
+/// The shading ISAs this CPU runs: scalar, then AVX2 and AVX-512 where available.
+inline std::vector<Isa> isas() {
+  std::vector<Isa> v{Isa::scalar};
+  if (cpu_supports(Isa::avx2)) v.push_back(Isa::avx2);
+  if (cpu_supports(Isa::avx512)) v.push_back(Isa::avx512);
+  return v;
+}
+
+/// One shading run's path state, output streams and counters.
+struct ShadeRun {
+  PathBuffers paths;
+  ShadeOutBuffers out;
+  ShadeStats stats;
+};
 
 /// Adds the quad a, a + e1, a + e1 + e2, a + e2 (two triangles, normal e1 x e2) with material m.
 inline void add_quad(Scene& s, Vec3 a, Vec3 e1, Vec3 e2, uint32_t m) {

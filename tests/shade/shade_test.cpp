@@ -15,19 +15,6 @@ using namespace rs::test;
 
 namespace {
 
-std::vector<Isa> isas() {
-  std::vector<Isa> v{Isa::scalar};
-  if (cpu_supports(Isa::avx2)) v.push_back(Isa::avx2);
-  if (cpu_supports(Isa::avx512)) v.push_back(Isa::avx512);
-  return v;
-}
-
-struct ShadeRun {
-  PathBuffers paths;
-  ShadeOutBuffers out;
-  ShadeStats stats;
-};
-
 /// Sorts by material and shades each range on its own (no merged remainders).
 void shade_each_material(Isa isa, const ShadingData& sd, const ShadeConfig& cfg, const RayHitBuffers& rays, size_t n,
                   ShadeRun& r) {

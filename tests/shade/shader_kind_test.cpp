@@ -15,13 +15,6 @@ using namespace rs::test;
 
 namespace {
 
-std::vector<Isa> isas() {
-  std::vector<Isa> v{Isa::scalar};
-  if (cpu_supports(Isa::avx2)) v.push_back(Isa::avx2);
-  if (cpu_supports(Isa::avx512)) v.push_back(Isa::avx512);
-  return v;
-}
-
 /// Materials in pairs (and one single) that share a shader kind, differing in every per-lane
 /// parameter: colours, texture, roughness, ior, eta / k, emission, pattern scale, and octaves
 /// where the pattern ignores them. The kinds are interleaved in id order, so the rank order is
@@ -63,12 +56,6 @@ Scene kind_scene() {
   }
   return s;
 }
-
-struct ShadeRun {
-  PathBuffers paths;
-  ShadeOutBuffers out;
-  ShadeStats stats;
-};
 
 void expect_close(float a, float b, const char* what, uint32_t path) {
   ASSERT_NEAR(a, b, 1e-5f * std::max(1.0f, std::fabs(a))) << what << " of path " << path;
