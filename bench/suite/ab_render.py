@@ -6,25 +6,19 @@ variant (the reference), for Mray/s and for the shading and accumulation stage t
     python3 bench/suite/ab_render.py --scenes builtin:materials-100,sponza-dabrovic \\
         --variant merge= --variant "no-merge=--no-tail-merge" [--raystream build/raystream]
 
-A variant is NAME=EXTRA ARGS (split on spaces; the first is the reference). Shared scenes are
-named by folder (../shared/scenes/NAME/NAME.glb) and rendered from their meta.json camera.
+A variant is NAME=EXTRA ARGS for `render --mode stream` (split on spaces; the first is the
+reference). Shared scenes are named by folder, found as the suite finds them, and rendered from
+their meta.json camera.
 """
 import argparse
-import json
 import os
 import statistics
-import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from render_suite import meta_camera  # noqa: E402
-
-
-def scene_file(name, scenes_dir):
-    if name.startswith("builtin:") or os.path.exists(name):
-        return name
-    return os.path.join(scenes_dir, name, name + ".glb")
+from render_suite import Renderer  # noqa: E402
+from suite import find_scenes  # noqa: E402
 
 
 def main():
@@ -43,31 +37,32 @@ def main():
     for v in a.variant:
         name, _, extra = v.partition("=")
         variants.append((name, extra.split()))
-    tmp = tempfile.mkdtemp(prefix="rs-ab-")
-    stats_path, exr = os.path.join(tmp, "s.json"), os.path.join(tmp, "o.exr")
-    keys = ("mrays", "shading", "accumulation")
+    names = a.scenes.split(",")
+    shared = [n for n in names if not n.startswith("builtin:") and not os.path.exists(n)]
+    specs, notes = find_scenes(a.scenes_dir, shared)
+    for n in notes:
+        print(f"note: {n}")
+    files = {os.path.basename(os.path.dirname(f)): f for f in specs}
+    rd = Renderer(a.raystream, tempfile.mkdtemp(prefix="rs-ab-"))
     print(f"{a.res}, {a.spp} spp, {a.threads} threads, {a.repeats} repeats; ratios to '{variants[0][0]}'")
     print("| scene | variant | Mray/s | × ref | shading s | × ref | accumulation s | SIMD util % |")
     print("|---|---|---:|---:|---:|---:|---:|---:|")
-    for sc in a.scenes.split(","):
-        f = scene_file(sc, a.scenes_dir)
-        cam = meta_camera(f)
+    for sc in names:
+        f = files.get(sc, sc)
         runs = {n: [] for n, _ in variants}
         for r in range(a.repeats):
             order = variants if r % 2 == 0 else variants[::-1]
             for name, extra in order:
-                cmd = [a.raystream, "render", f, "--res", a.res, "--spp", str(a.spp), "--threads", str(a.threads),
-                       "-q", "--stats", stats_path, "-o", exr] + (["--camera", cam] if cam else []) + extra
-                subprocess.run(cmd, check=True)
-                with open(stats_path) as fh:
-                    j = json.load(fh)
+                j = rd.render(f, "stream", a.res, a.spp, a.threads, extra=extra)
+                if j is None:
+                    sys.exit(f"ab_render: {rd.errors[-1]}")
                 t = j["time_breakdown_seconds"]
                 runs[name].append({"mrays": j["mrays_per_second"], "shading": t["shading"],
                                    "accumulation": t["accumulation"], "util": j["shading"]["simd_utilization"]})
         ref = runs[variants[0][0]]
         for name, _ in variants:
             v = runs[name]
-            med = {k: statistics.median(x[k] for x in v) for k in keys}
+            med = {k: statistics.median(x[k] for x in v) for k in ("mrays", "shading", "accumulation")}
             ratio = {k: statistics.median(x[k] / y[k] for x, y in zip(v, ref)) for k in ("mrays", "shading")}
             print(f"| {sc} | {name} | {med['mrays']:.2f} | {ratio['mrays']:.3f} | {med['shading']:.4f} | "
                   f"{ratio['shading']:.3f} | {med['accumulation']:.4f} | {100 * v[0]['util']:.1f} |")

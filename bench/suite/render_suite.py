@@ -44,7 +44,7 @@ class Renderer:
         self.count = 0
 
     def render(self, scene, mode, res, spp, threads, traversal=None, stream_size=None, regenerate=False,
-               simd=None, max_depth=None, tail_merge=True):
+               simd=None, max_depth=None, tail_merge=True, extra=()):
         self.count += 1
         stats = os.path.join(self.tmp, f"r{self.count}.json")
         cmd = [self.raystream, "render", scene, "--mode", mode, "--res", res, "--spp", str(spp),
@@ -64,6 +64,7 @@ class Renderer:
             cmd += ["--simd", str(simd)]
         if max_depth:
             cmd += ["--max-depth", str(max_depth)]
+        cmd += list(extra)
         t0 = time.time()
         try:
             run(cmd, timeout=900)

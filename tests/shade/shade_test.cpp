@@ -16,8 +16,8 @@ using namespace rs::test;
 namespace {
 
 /// Sorts by material and shades each range on its own (no merged remainders).
-void shade_each_material(Isa isa, const ShadingData& sd, const ShadeConfig& cfg, const RayHitBuffers& rays, size_t n,
-                  ShadeRun& r) {
+void shade_each_material(Isa isa, const ShadingData& sd, const ShadeConfig& cfg, const RayHitBuffers& rays,
+                         size_t n, ShadeRun& r) {
   MaterialSorter sorter;
   sorter.sort(rays.prim.data(), n, sd.context().geom.material, sd.context().material_count);
   PathStateSoA pv = r.paths.view();
