@@ -59,6 +59,9 @@ CLI::App* add_render(CLI::App& app, RenderArgs& a) {
   c->add_flag("--no-tail-merge", a.no_tail_merge,
               "Stream mode: shade each material's last partial SIMD batch on its own instead of merging the "
               "remainders of materials that share a shader kind (the paper's scheme; lowers SIMD utilization)");
+  c->add_flag("--no-tail-defer", a.no_tail_defer,
+              "Stream mode: shade each partial SIMD batch in the stage it occurs instead of keeping it in the "
+              "stream for the next stage's hits (with --no-tail-merge: the paper's scheme)");
   c->add_option("--env", a.env, "Equirectangular EXR environment light (+y up; importance-sampled)");
   c->add_option("--env-scale", a.env_scale, "Environment radiance scale (also of the white default without lights)")
       ->capture_default_str();
@@ -138,6 +141,7 @@ static RenderSettings make_settings(const RenderArgs& a) {
   s.stream_size = a.stream_size;
   s.regenerate = a.regenerate;
   s.merge_tails = !a.no_tail_merge;
+  s.defer_tails = !a.no_tail_defer;
   s.env_map = a.env;
   s.env_scale = a.env_scale;
   s.time_limit = a.time_limit;
@@ -162,12 +166,14 @@ static void write_stats(const std::string& path, const RenderArgs& a, const Rend
   j["mrays_per_second"] = st.render_seconds > 0 ? double(st.total_rays()) / st.render_seconds * 1e-6 : 0.0;
   j["shading"] = {{"lanes_active", st.lanes_active}, {"lanes_executed", st.lanes_executed},
                   {"simd_utilization", st.lanes_executed ? double(st.lanes_active) / double(st.lanes_executed) : 0.0},
-                  {"batches", st.shading_batches}, {"merged_batches", st.merged_batches}};
+                  {"batches", st.shading_batches}, {"merged_batches", st.merged_batches},
+                  {"deferred_hits", st.deferred_hits}};
   j["time_breakdown_seconds"] = {{"ray_generation", st.t_ray_generation}, {"intersection", st.t_intersection},
                                  {"sorting", st.t_sorting},               {"shading", st.t_shading},
                                  {"shadow_intersection", st.t_shadow},    {"accumulation", st.t_accumulation}};
   j["stream_bytes_per_thread"] =
       s.mode == RenderMode::stream ? nlohmann::json(st.stream_bytes_per_thread) : nlohmann::json(nullptr);
+  j["sample_buffer_bytes_per_thread"] = st.sample_buffer_bytes_per_thread;
   j["samples_accumulated"] = st.samples_accumulated;
   j["dropped_samples"] = st.dropped_samples;
   j["extension_batches"] = st.trace_batches;

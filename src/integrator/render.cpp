@@ -33,6 +33,11 @@ const char* traversal_name(StreamTraversal t) {
 namespace {
 
 constexpr int tile_size = 16;
+/// A job (one task) holds about this many streams' worth of samples: several tiles at low spp.
+/// A stream defers partial shading batches until the job's last stages, so its lanes idle
+/// once per job instead of once per tile.
+constexpr int job_streams = 4;
+constexpr int max_job_tiles = 8;
 
 /// SIMD width for packet / stream shading: the request, else the widest the CPU runs.
 int resolve_width(int requested) {
@@ -46,7 +51,7 @@ int resolve_width(int requested) {
 TracerConfig make_config(const RenderSettings& s, int frame_width) {
   TracerConfig c;
   c.frame_width = frame_width;
-  c.tile_pixels = tile_size * tile_size;
+  c.tile_size = tile_size;
   c.shade.seed = s.seed;
   c.shade.max_depth = uint32_t(s.max_depth);
   c.check_invariants = s.check_invariants;
@@ -75,6 +80,7 @@ TracerConfig make_config(const RenderSettings& s, int frame_width) {
       c.sort_by_material = true;
       c.regenerate = s.regenerate;
       c.merge_tails = s.merge_tails;
+      c.defer_tails = s.defer_tails;
       break;
     }
   }
@@ -112,15 +118,23 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
   const CameraFrame camera(scene.camera, s.width, s.height);
 
   // Tiles over the region, rendered in passes of `pass_spp(k)` samples per tile. Passes keep
-  // tiles independent (each tile renders a pass's samples on its own), and the image is always
-  // that of whole passes: cancellation and the time limit abandon the pass in flight (within
-  // one tile's work) and keep the passes before it. A pass must hold several streams' worth of
+  // jobs independent (each job renders a pass's samples of its tiles on its own), and the image
+  // is always that of whole passes: cancellation and the time limit abandon the pass in flight
+  // (within one job's work) and keep the passes before it. A pass must hold several streams' worth of
   // samples per tile for path regeneration to draw new samples from; the first pass is kept
   // short (two streams' worth) so that a first image exists early, then passes double.
-  std::vector<TileJob> tiles;
-  for (int y = region.y0; y < region.y1; y += tile_size)
-    for (int x = region.x0; x < region.x1; x += tile_size)
-      tiles.push_back({x, y, std::min(x + tile_size, region.x1), std::min(y + tile_size, region.y1), 0, 0});
+  const int tiles_x = (region.width() + tile_size - 1) / tile_size;
+  const int tiles_y = (region.height() + tile_size - 1) / tile_size;
+  const size_t tile_count = size_t(tiles_x) * size_t(tiles_y);
+  // A pass's jobs: runs of tiles along a tile row, each about job_streams streams of samples.
+  const auto make_jobs = [&](int spp) {
+    const int per_job = std::clamp(job_streams * int(cfg.capacity) / (tile_size * tile_size * spp), 1, max_job_tiles);
+    std::vector<TileJob> jobs;
+    for (int y = region.y0; y < region.y1; y += tile_size)
+      for (int x = region.x0; x < region.x1; x += per_job * tile_size)
+        jobs.push_back({x, y, std::min(x + per_job * tile_size, region.x1), std::min(y + tile_size, region.y1), 0, 0});
+    return jobs;
+  };
   const int stream_spp = std::max(1, int(cfg.capacity) / (tile_size * tile_size));
   const int max_pass_spp = std::max(4 * stream_spp, 16);
   const auto pass_spp = [&](int k) { return std::min(max_pass_spp, (2 * stream_spp) << std::min(k, 16)); };
@@ -134,7 +148,7 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
 
   Stopwatch clock;
   int done_spp = 0;
-  std::atomic<size_t> tiles_done{0};
+  std::atomic<size_t> tiles_done{0};  // for progress
   std::atomic<uint64_t> rays_done{0};
   std::mutex progress_mutex;
   uint64_t discarded_samples = 0;  // traced in the abandoned pass, not in the image
@@ -151,14 +165,15 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
     const int s0 = s.sample_begin + done_spp, s1 = s0 + std::min(pass_spp(k), s.spp - done_spp);
     std::atomic<bool> abandoned{false};
     const uint64_t samples_before = accumulated_samples();
-    tbb::parallel_for(size_t(0), tiles.size(), [&](size_t t) {
+    const std::vector<TileJob> jobs = make_jobs(s1 - s0);
+    tbb::parallel_for(size_t(0), jobs.size(), [&](size_t t) {
       if (abandoned.load(std::memory_order_relaxed) || stop()) {
         abandoned = true;
         return;
       }
       std::unique_ptr<TileTracer>& tracer = tracers.local();
       if (!tracer) tracer = std::make_unique<TileTracer>(bvh, shading, env, camera, cfg);
-      TileJob job = tiles[t];
+      TileJob job = jobs[t];
       job.s0 = s0;
       job.s1 = s1;
       std::vector<float>& acc = scratch.local();
@@ -171,11 +186,12 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
         // Only this thread reads its tracer's counters; the totals go through atomics.
         const uint64_t rays = rays_done.fetch_add(rays_of(tracer->counters()) - rays_before) +
                               rays_of(tracer->counters()) - rays_before;
-        const size_t done = tiles_done.fetch_add(1) + 1;
+        const size_t job_tiles = size_t((tw + tile_size - 1) / tile_size);
+        const size_t done = tiles_done.fetch_add(job_tiles) + job_tiles;
         std::unique_lock<std::mutex> lock(progress_mutex, std::try_to_lock);
-        if (lock.owns_lock()) progress(double(done) / double(tiles.size() * passes), rays);
+        if (lock.owns_lock()) progress(double(done) / double(tile_count * passes), rays);
       }
-      // Each pixel belongs to one tile: no two tasks write the same entries.
+      // Each pixel belongs to one job: no two tasks write the same entries.
       for (int y = 0; y < th; ++y)
         std::copy_n(acc.data() + size_t(y) * tw * 3, size_t(tw) * 3,
                     pass.data() + (size_t(job.y0 - region.y0 + y) * rw + (job.x0 - region.x0)) * 3);
@@ -195,6 +211,7 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
   for (const auto& t : tracers) {
     total += t->counters();
     st.stream_bytes_per_thread = std::max(st.stream_bytes_per_thread, t->stream_bytes());
+    st.sample_buffer_bytes_per_thread = std::max(st.sample_buffer_bytes_per_thread, t->sample_buffer_bytes());
   }
   st.camera_rays = total.camera_rays;
   st.extension_rays = total.extension_rays;
@@ -202,6 +219,7 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
   st.lanes_active = total.shading.lanes_active;
   st.lanes_executed = total.shading.lanes_executed;
   st.merged_batches = total.shading.merged_batches;
+  st.deferred_hits = total.shading.deferred;
   st.shading_batches = total.shading.batches;
   st.samples_accumulated = total.samples + total.dropped_samples - discarded_samples;
   st.dropped_samples = total.dropped_samples;

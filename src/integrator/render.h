@@ -37,6 +37,7 @@ struct RenderSettings {
   int stream_size = 2048;
   bool regenerate = false;
   bool merge_tails = true;       ///< stream mode: shade material remainders together per shader kind
+  bool defer_tails = true;       ///< stream mode: partial shading batches wait for the next stage's hits
   std::optional<Region> region;  ///< crop of the full width x height frame
   std::string env_map;           ///< equirectangular EXR environment, empty = none
   float env_scale = 1.0f;
@@ -49,12 +50,14 @@ struct RenderStats {
   uint64_t camera_rays = 0, extension_rays = 0, shadow_rays = 0;
   uint64_t lanes_active = 0, lanes_executed = 0;
   uint64_t shading_batches = 0, merged_batches = 0;  ///< SIMD shading calls; of them, merged kind tails
+  uint64_t deferred_hits = 0;        ///< hits left for a later stage (shaded then, counted once in lanes_active)
   double render_seconds = 0;
   double t_ray_generation = 0, t_intersection = 0, t_sorting = 0, t_shading = 0, t_shadow = 0, t_accumulation = 0;
   uint64_t samples_accumulated = 0;  ///< path samples that reached the image (width x height x spp)
   uint64_t dropped_samples = 0;      ///< of those, samples dropped as NaN/Inf
   int spp_done = 0;                  ///< samples per pixel actually reached (time limit / interrupt)
   size_t stream_bytes_per_thread = 0;
+  size_t sample_buffer_bytes_per_thread = 0;  ///< per-sample radiance of a job (summed in sample order)
   uint64_t trace_batches = 0;        ///< extension-ray intersection calls
   int simd_width = 1;                ///< shading width used (1 in single mode)
   bool env_default_white = false;    ///< the scene had no light; lit by a uniform white environment

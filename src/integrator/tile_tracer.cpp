@@ -18,31 +18,38 @@ TracerCounters& TracerCounters::operator+=(const TracerCounters& o) {
   return *this;
 }
 
-/// Walks the (pixel, sample) pairs of a job: samples in chunks of `chunk` per pixel, pixels of
-/// the tile in row order inside a chunk, so one stream holds a whole tile at a few spp
+/// Walks the (pixel, sample) pairs of a job: tile by tile (tile_size^2 pixels, row-major
+/// over the job), and inside a tile samples in chunks of `chunk` per pixel, the tile's pixels
+/// in row order inside a chunk, so that one stream holds a whole tile at a few spp
 /// (16 x 16 pixels x 8 spp = 2048 rays, the paper's default).
 struct TileTracer::SampleCursor {
   const TileJob& job;
-  int chunk;
+  int tile, chunk;
+  int tx = 0, ty = 0;  ///< current tile's origin
   int chunk_begin, pixel = 0, s = 0;
-  SampleCursor(const TileJob& j, int c) : job(j), chunk(c), chunk_begin(j.s0) {}
-  bool done() const { return chunk_begin >= job.s1; }
+  SampleCursor(const TileJob& j, int tile_size, int c)
+      : job(j), tile(tile_size), chunk(c), tx(j.x0), ty(j.y0), chunk_begin(j.s0) {}
+  bool done() const { return ty >= job.y1; }
   /// At the first pair of a chunk (a new wave of samples).
   bool at_chunk_start() const { return pixel == 0 && s == 0; }
   /// Current pair, then advance.
   void next(int& x, int& y, int& sample) {
-    const int tw = job.x1 - job.x0, tp = tw * (job.y1 - job.y0);
-    x = job.x0 + pixel % tw;
-    y = job.y0 + pixel / tw;
+    const int tw = std::min(tile, job.x1 - tx), tp = tw * std::min(tile, job.y1 - ty);
+    x = tx + pixel % tw;
+    y = ty + pixel / tw;
     sample = chunk_begin + s;
     const int chunk_len = std::min(chunk, job.s1 - chunk_begin);
-    if (++s == chunk_len) {
-      s = 0;
-      if (++pixel == tp) {
-        pixel = 0;
-        chunk_begin += chunk_len;
-      }
-    }
+    if (++s < chunk_len) return;
+    s = 0;
+    if (++pixel < tp) return;
+    pixel = 0;
+    chunk_begin += chunk_len;
+    if (chunk_begin < job.s1) return;
+    chunk_begin = job.s0;
+    tx += tile;
+    if (tx < job.x1) return;
+    tx = job.x0;
+    ty += tile;
   }
 };
 
@@ -59,6 +66,7 @@ TileTracer::TileTracer(const Bvh8& bvh, const ShadingData& shading, const Enviro
   out_.resize(n);
   hit_ids_.resize(n);
   miss_ids_.resize(n);
+  deferred_ids_.resize(n);
   zeros_.assign(n + compress_slack, 0.0f);
   infs_.assign(n + compress_slack, inf);
   occluded_.resize(n + compress_slack);
@@ -72,7 +80,7 @@ size_t TileTracer::stream_bytes() const {
   b += cap * (6 * sizeof(float) + sizeof(uint32_t));                   // extension out
   b += cap * (10 * sizeof(float) + sizeof(uint32_t));                  // shadow out
   b += cap * sizeof(uint32_t);                                         // finished
-  b += 2 * n * sizeof(uint32_t) + 2 * cap * sizeof(float);             // hit/miss ids, tnear/tfar
+  b += 3 * n * sizeof(uint32_t) + 2 * cap * sizeof(float);             // hit/miss/deferred ids, tnear/tfar
   b += 2 * n * sizeof(uint32_t) + cap;                                 // sort keys + ids, occlusion flags
   return b;
 }
@@ -108,17 +116,36 @@ size_t TileTracer::generate(SampleCursor& cursor, size_t max_new) {
     ++made;
   }
   counters_.camera_rays += made;
+  move_deferred_to_the_end(cur_count_ - made);
   return made;
 }
 
+void TileTracer::move_deferred_to_the_end(size_t from) {
+  // Rays appended at [from, cur_count_) follow the deferred block [traced_count_, from): rotate
+  // them in front of it, so that the rays to intersect stay one contiguous range.
+  if (from > traced_count_ && cur_count_ > from) {
+    const auto rot = [&](auto& a) { std::rotate(a.begin() + traced_count_, a.begin() + from, a.begin() + cur_count_); };
+    for (int c = 0; c < 3; ++c) {
+      rot(cur_.org[c]);
+      rot(cur_.dir[c]);
+    }
+    rot(cur_.path);
+    rot(cur_.t);
+    rot(cur_.u);
+    rot(cur_.v);
+    rot(cur_.prim);
+  }
+  traced_count_ += cur_count_ - from;
+}
+
 void TileTracer::trace_and_shade() {
-  const size_t n = cur_count_;
+  const size_t n = cur_count_, traced = traced_count_;
   const RaySoA rays{cur_.org[0].data(), cur_.org[1].data(), cur_.org[2].data(), cur_.dir[0].data(),
                     cur_.dir[1].data(), cur_.dir[2].data(), zeros_.data(),      infs_.data()};
   const HitSoA hits{cur_.t.data(), cur_.u.data(), cur_.v.data(), cur_.prim.data()};
   {
     StageScope scope(counters_.timers, Stage::intersection);
-    intersect_stream(cfg_.kernel, bvh_, rays, nullptr, n, hits);
+    if (traced > 0) intersect_stream(cfg_.kernel, bvh_, rays, nullptr, traced, hits);  // the rest are deferred hits
   }
   ++counters_.trace_batches;
   const RayHitSoA rh = cur_.view();
@@ -126,17 +153,22 @@ void TileTracer::trace_and_shade() {
   out_.clear();
   ShadeStats stats;
   size_t misses = 0;
+  const uint32_t* miss_ids = miss_ids_.data();
+  deferred_count_ = 0;
   if (cfg_.sort_by_material) {
     {
       StageScope scope(counters_.timers, Stage::sorting);
       sorter_.sort(cur_.prim.data(), n, ctx.geom.material, ctx.material_count, ctx.sort_rank);
     }
     StageScope scope(counters_.timers, Stage::shading);
-    // hit_ids_ is free in sorted mode: it collects the tails merged by shader kind
-    shade_sorted(cfg_.shade_isa, ctx, cfg_.shade, sorter_, cfg_.merge_tails, hit_ids_.data(), hit_ids_.size(), rh,
-                 paths_, out_.out, stats);
+    // hit_ids_ is free in sorted mode: it collects the tails merged by shader kind. Partial
+    // batches wait for the next stage's hits, unless this stage has no new rays (nothing
+    // else is left to shade with them).
+    uint32_t* defer = cfg_.defer_tails && traced > 0 ? deferred_ids_.data() : nullptr;
+    deferred_count_ = shade_sorted(cfg_.shade_isa, ctx, cfg_.shade, sorter_, cfg_.merge_tails, hit_ids_.data(),
+                                   hit_ids_.size(), rh, paths_, out_.out, stats, defer);
     misses = sorter_.end(ctx.material_count) - sorter_.begin(ctx.material_count);
-    std::copy_n(sorter_.ids() + sorter_.begin(ctx.material_count), misses, miss_ids_.data());
+    miss_ids = sorter_.ids() + sorter_.begin(ctx.material_count);
   } else {
     StageScope scope(counters_.timers, Stage::shading);
     size_t hit_count = 0;
@@ -153,7 +185,7 @@ void TileTracer::trace_and_shade() {
       shade_mixed(cfg_.shade_isa, ctx, cfg_.shade, hit_ids_.data(), hit_count, rh, paths_, out_.out, stats);
   }
   if (cfg_.scalar_lane_accounting) {
-    const uint64_t shaded = n - misses;
+    const uint64_t shaded = n - misses;  // unsorted modes defer nothing
     stats.lanes_active = shaded;
     stats.lanes_executed = shaded * uint64_t(cfg_.scalar_lane_accounting);
   }
@@ -166,7 +198,7 @@ void TileTracer::trace_and_shade() {
   FinishedOut& fin = out_.out.finished;
   const EnvLightView& ev = ctx.env;
   for (size_t k = 0; k < misses; ++k) {
-    const uint32_t i = miss_ids_[k], p = cur_.path[i];
+    const uint32_t i = miss_ids[k], p = cur_.path[i];
     if (!env_.black()) {
       const Vec3 d{cur_.dir[0][i], cur_.dir[1][i], cur_.dir[2][i]};
       const Vec3 le = env_.radiance(d);
@@ -199,34 +231,30 @@ void TileTracer::resolve_shadows() {
   }
 }
 
-void TileTracer::accumulate(const TileJob& job, float* accum) {
+void TileTracer::accumulate(const TileJob& job) {
   StageScope scope(counters_.timers, Stage::accumulation);
   const FinishedOut& fin = out_.out.finished;
-  // Which paths of a pixel finish in one bounce depends only on the paths, but the order they
-  // are listed in depends on the rest of the stream (merged shading remainders). Summing a
-  // pixel's samples in sample order keeps an image independent of the tiling (--region) and of
-  // tail merging: a stable counting sort by sample index (miss_ids_ is free by now).
-  const uint32_t s0 = uint32_t(job.s0);
-  sample_offsets_.assign(size_t(job.s1 - job.s0) + 1, 0);
-  for (size_t k = 0; k < fin.count; ++k) ++sample_offsets_[paths_.sample[fin.path[k]] - s0 + 1];
-  for (size_t i = 1; i < sample_offsets_.size(); ++i) sample_offsets_[i] += sample_offsets_[i - 1];
-  uint32_t* order = miss_ids_.data();
-  for (size_t k = 0; k < fin.count; ++k) order[sample_offsets_[paths_.sample[fin.path[k]] - s0]++] = fin.path[k];
+  // Each finished path stores its radiance in its (pixel, sample) slot; run() sums a pixel's
+  // slots in sample order at the end of the job. Which stage a path finishes in depends on
+  // the rest of the stream (merged and deferred remainders), so summing in finishing order
+  // would make the image depend on the tiling (--region) and on the shading schedule.
+  const uint32_t spp = uint32_t(job.s1 - job.s0), s0 = uint32_t(job.s0);
   const uint32_t tw = uint32_t(job.x1 - job.x0), fw = uint32_t(cfg_.frame_width);
   for (size_t k = 0; k < fin.count; ++k) {
-    const uint32_t p = order[k];
+    const uint32_t p = fin.path[k];
     const float r = paths_.radiance[0][p], g = paths_.radiance[1][p], b = paths_.radiance[2][p];
     free_slots_.push_back(p);
-    // A NaN/Inf sample (a numerical failure in a BSDF) must not poison the pixel: drop and count it.
+    // A NaN/Inf sample (a numerical failure in a BSDF) must not poison the pixel: drop and count
+    // it (its slot stays 0).
     if (!(std::isfinite(r) && std::isfinite(g) && std::isfinite(b))) {
       ++counters_.dropped_samples;
       continue;
     }
     const uint32_t px = paths_.pixel[p] % fw - uint32_t(job.x0), py = paths_.pixel[p] / fw - uint32_t(job.y0);
-    float* dst = accum + (size_t(py) * tw + px) * 3;
-    dst[0] += r;
-    dst[1] += g;
-    dst[2] += b;
+    float* dst = sample_radiance_.data() + ((size_t(py) * tw + px) * spp + (paths_.sample[p] - s0)) * 3;
+    dst[0] = r;
+    dst[1] = g;
+    dst[2] = b;
     ++counters_.samples;
   }
 }
@@ -235,6 +263,25 @@ void TileTracer::swap_in_extension_rays() {
   // Double buffering: the extension rays just appended become the stream to trace, and the old
   // stream's storage becomes the next output buffer.
   RayStreamOut& ext = out_.out.ext;
+  // Deferred rays follow the new extension rays and keep their hits. The shadow stream's
+  // buffers are free again after resolve_shadows(): they hold those hits meanwhile.
+  const size_t base = ext.count, d = deferred_count_;
+  float* const t = out_.sh_dir[0].data();
+  float* const u = out_.sh_dir[1].data();
+  float* const v = out_.sh_dir[2].data();
+  uint32_t* const prim = out_.sh_path.data();
+  for (size_t j = 0; j < d; ++j) {
+    const uint32_t i = deferred_ids_[j];
+    t[j] = cur_.t[i];
+    u[j] = cur_.u[i];
+    v[j] = cur_.v[i];
+    prim[j] = cur_.prim[i];
+    for (int c = 0; c < 3; ++c) {
+      out_.ext_org[c][base + j] = cur_.org[c][i];
+      out_.ext_dir[c][base + j] = cur_.dir[c][i];
+    }
+    out_.ext_path[base + j] = cur_.path[i];
+  }
   for (int c = 0; c < 3; ++c) {
     std::swap(cur_.org[c], out_.ext_org[c]);
     std::swap(cur_.dir[c], out_.ext_dir[c]);
@@ -243,7 +290,13 @@ void TileTracer::swap_in_extension_rays() {
   }
   std::swap(cur_.path, out_.ext_path);
   ext.path = out_.ext_path.data();
-  cur_count_ = ext.count;
+  traced_count_ = base;
+  cur_count_ = base + d;
+  std::copy_n(t, d, cur_.t.begin() + base);
+  std::copy_n(u, d, cur_.u.begin() + base);
+  std::copy_n(v, d, cur_.v.begin() + base);
+  std::copy_n(prim, d, cur_.prim.begin() + base);
+  deferred_count_ = 0;
   counters_.extension_rays += ext.count;
 }
 
@@ -265,24 +318,35 @@ void TileTracer::check_stream() const {
 
 void TileTracer::run(const TileJob& job, float* accum) {
   if (job.x1 <= job.x0 || job.y1 <= job.y0 || job.s1 <= job.s0) return;
-  // Samples per wave from the full tile size, not this job's: a tile cut by a --region crop then
-  // runs the same waves (sample chunks) as the full frame's tile, which keeps crops bit-identical.
-  SampleCursor cursor(job, std::max(1, int(cfg_.capacity) / std::max(1, cfg_.tile_pixels)));
+  const size_t pixels = size_t(job.x1 - job.x0) * size_t(job.y1 - job.y0), spp = size_t(job.s1 - job.s0);
+  sample_radiance_.assign(pixels * spp * 3, 0.0f);
+  // Samples per wave from the full tile size, not this job's cut: a tile cut by the frame or a
+  // --region crop runs the same waves as the full frame's tile.
+  const int tile_pixels = cfg_.tile_size * cfg_.tile_size;
+  SampleCursor cursor(job, cfg_.tile_size, std::max(1, int(cfg_.capacity) / std::max(1, tile_pixels)));
   free_slots_.clear();
   for (size_t i = cfg_.capacity; i-- > 0;) free_slots_.push_back(uint32_t(i));
-  cur_count_ = 0;
+  cur_count_ = traced_count_ = deferred_count_ = 0;
   generate(cursor, cfg_.capacity);
   while (cur_count_ > 0) {
     trace_and_shade();
     resolve_shadows();
-    accumulate(job, accum);
+    accumulate(job);
     swap_in_extension_rays();
     // Path regeneration tops the stream up every bounce; without it a new wave of camera
-    // paths starts only when the stream has run dry.
-    if (cfg_.regenerate || cur_count_ == 0) generate(cursor, cfg_.capacity - cur_count_);
+    // paths starts only when no new ray is left to trace (deferred rays may still wait: they
+    // are shaded with the new wave's hits).
+    if (cfg_.regenerate || traced_count_ == 0) generate(cursor, cfg_.capacity - cur_count_);
     if (cfg_.check_invariants) check_stream();
   }
-  RS_CHECK(cursor.done() && free_slots_.size() == cfg_.capacity, "tile ended with samples or paths left");
+  RS_CHECK(cursor.done() && free_slots_.size() == cfg_.capacity, "job ended with samples or paths left");
+  StageScope scope(counters_.timers, Stage::accumulation);
+  for (size_t px = 0; px < pixels; ++px) {
+    const float* src = sample_radiance_.data() + px * spp * 3;
+    float* dst = accum + px * 3;
+    for (size_t k = 0; k < spp; ++k)
+      for (int c = 0; c < 3; ++c) dst[c] += src[k * 3 + c];
+  }
 }
 
 }  // namespace rs

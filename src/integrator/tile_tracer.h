@@ -7,7 +7,8 @@
 //   single: capacity 1,        single-ray kernel,       scalar shading
 //   packet: capacity W,        packet8/16 kernel,       SIMD shading once per material in the packet
 //   stream: capacity 256..16K, single/DRST/ORST kernel, counting sort + SIMD shading per material
-//           (remainders merged per shader kind)
+//           (remainders merged per shader kind; each kind's partial last batch deferred to
+//           the next stage, whose hits fill it)
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -29,9 +30,10 @@ struct TracerConfig {
   Isa shade_isa = Isa::scalar;
   bool sort_by_material = false;
   bool merge_tails = true;      ///< sorted mode: shade material remainders together per shader kind
+  bool defer_tails = true;      ///< sorted mode: keep each partial last batch in the stream for the next stage
   bool regenerate = false;      ///< top the stream up with new camera paths after every bounce
   int frame_width = 0;          ///< full-frame width: pixel index = y * frame_width + x
-  int tile_pixels = 256;        ///< pixels of a full tile: a wave holds capacity / tile_pixels samples per pixel
+  int tile_size = 16;           ///< a wave of camera rays covers one tile_size^2 tile at capacity / tile_size^2 spp
   ShadeConfig shade;
   /// Single mode counts each shaded hit as this many executed lanes (1 active), as the paper
   /// compares scalar shading against SIMD; 0 = count what the shading kernel reports.
@@ -41,7 +43,8 @@ struct TracerConfig {
   bool check_invariants = false;
 };
 
-/// Pixels [x0, x1) x [y0, y1) of the full frame, samples [s0, s1) of each.
+/// Pixels [x0, x1) x [y0, y1) of the full frame, samples [s0, s1) of each. A job may span
+/// several tiles: their camera rays enter the stream tile by tile, one wave at a time.
 struct TileJob {
   int x0, y0, x1, y1;
   int s0, s1;
@@ -64,21 +67,26 @@ class TileTracer {
              const TracerConfig& cfg);
 
   /// Traces every sample of the job; adds each pixel's sum of sample radiance into
-  /// accum[((y - y0) * (x1 - x0) + (x - x0)) * 3 + c]. Deterministic: the result depends only on
-  /// the job, never on threads or on earlier jobs.
+  /// accum[((y - y0) * (x1 - x0) + (x - x0)) * 3 + c], summed in sample order. Each sample's
+  /// radiance depends only on (pixel, sample), so the result does not depend on how the frame
+  /// is cut into jobs, on threads, on earlier jobs, or on which rays were shaded together.
   void run(const TileJob& job, float* accum);
 
   const TracerCounters& counters() const { return counters_; }
   /// Bytes of stream storage this tracer holds (paths, rays + hits, output streams, sort).
   size_t stream_bytes() const;
+  /// Bytes of the per-sample radiance buffer of the largest job run so far (not stream state:
+  /// it is written once per finished path and read once at the end of the job).
+  size_t sample_buffer_bytes() const { return sample_radiance_.capacity() * sizeof(float); }
 
  private:
   struct SampleCursor;
   size_t generate(SampleCursor& cursor, size_t max_new);
   void trace_and_shade();
   void resolve_shadows();
-  void accumulate(const TileJob& job, float* accum);
+  void accumulate(const TileJob& job);
   void swap_in_extension_rays();
+  void move_deferred_to_the_end(size_t from);
   void check_stream() const;
 
   const Bvh8& bvh_;
@@ -90,12 +98,17 @@ class TileTracer {
   PathBuffers path_buf_;
   PathStateSoA paths_;
   std::vector<uint32_t> free_slots_;
-  RayHitBuffers cur_;       ///< the extension-ray stream being traced (double-buffered with out_.ext)
-  size_t cur_count_ = 0;
+  /// The ray stream: [0, traced_count_) to be intersected (new extension and camera rays),
+  /// [traced_count_, cur_count_) deferred by the last shading stage, hits kept. The ray
+  /// arrays are double-buffered with out_.ext.
+  RayHitBuffers cur_;
+  size_t cur_count_ = 0, traced_count_ = 0;
   ShadeOutBuffers out_;
   MaterialSorter sorter_;
-  std::vector<uint32_t> hit_ids_, miss_ids_;
-  std::vector<uint32_t> sample_offsets_;  ///< accumulate(): counting sort of finished paths by sample
+  std::vector<uint32_t> hit_ids_, miss_ids_;  ///< sorted mode: hit_ids_ is shade_sorted's scratch
+  std::vector<uint32_t> deferred_ids_;        ///< stream positions shade_sorted() deferred
+  size_t deferred_count_ = 0;
+  std::vector<float> sample_radiance_;        ///< the job's samples: [(pixel * spp + s) * 3 + c]
   aligned_vector<float> zeros_, infs_;
   std::vector<uint8_t> occluded_;
   TracerCounters counters_;

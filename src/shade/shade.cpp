@@ -52,25 +52,38 @@ void shade_kind(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, cons
   scalar::shade_kind(ctx, cfg, ray_ids, count, rays, paths, out, stats);
 }
 
-void shade_sorted(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, const MaterialSorter& sorted,
-                  bool merge_tails, uint32_t* scratch, size_t scratch_size, const RayHitSoA& rays,
-                  const PathStateSoA& paths, ShadeOutputs& out, ShadeStats& stats) {
+size_t shade_sorted(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, const MaterialSorter& sorted,
+                    bool merge_tails, uint32_t* scratch, size_t scratch_size, const RayHitSoA& rays,
+                    const PathStateSoA& paths, ShadeOutputs& out, ShadeStats& stats, uint32_t* deferred) {
   RS_CHECK(ctx.by_rank && ctx.material_kind, "shading context without shader kinds (build it with ShadingData)");
   RS_CHECK(sorted.key_count() == ctx.material_count + 1 && sorted.rank() == ctx.sort_rank,
            "the stream was not sorted by this context's material ranks");
   RS_CHECK(scratch_size >= sorted.end(ctx.material_count), "shade_sorted scratch smaller than the stream");
   const size_t width = size_t(isa_width(isa));
   const uint32_t* ids = sorted.ids();
+  size_t deferred_count = 0;
+  // Shades ids[0, n) of one material (or one kind when mixed); with deferral only the full
+  // batches, the partial last one goes to `deferred`.
+  auto run = [&](const uint32_t* batch, size_t n, uint32_t material, bool mixed) {
+    const size_t now = deferred ? n / width * width : n;
+    if (now > 0) {
+      if (mixed)
+        shade_kind(isa, ctx, cfg, batch, now, rays, paths, out, stats);
+      else
+        shade(isa, ctx, cfg, material, batch, now, rays, paths, out, stats);
+    }
+    if (now < n) {
+      std::copy(batch + now, batch + n, deferred + deferred_count);
+      deferred_count += n - now;
+    }
+  };
   // Remainders of the current kind: ids in scratch[0, tail), first from material tail_material.
   size_t tail = 0;
   uint32_t tail_material = 0;
   bool tail_mixed = false;
   auto flush = [&] {
     if (tail == 0) return;
-    if (tail_mixed)
-      shade_kind(isa, ctx, cfg, scratch, tail, rays, paths, out, stats);
-    else
-      shade(isa, ctx, cfg, tail_material, scratch, tail, rays, paths, out, stats);
+    run(scratch, tail, tail_material, tail_mixed);
     tail = 0;
     tail_mixed = false;
   };
@@ -78,7 +91,7 @@ void shade_sorted(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, co
     const uint32_t m = ctx.by_rank[r], b = sorted.begin(r), n = sorted.end(r) - b;
     if (n == 0) continue;
     if (!merge_tails) {
-      shade(isa, ctx, cfg, m, ids + b, n, rays, paths, out, stats);
+      run(ids + b, n, m, false);
       continue;
     }
     if (tail > 0 && ctx.material_kind[m] != ctx.material_kind[tail_material]) flush();
@@ -94,6 +107,8 @@ void shade_sorted(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, co
     }
   }
   flush();
+  stats.deferred += deferred_count;
+  return deferred_count;
 }
 
 void shade_mixed(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, const uint32_t* ray_ids, size_t count,

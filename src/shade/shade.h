@@ -64,10 +64,12 @@ struct ShadeConfig {
 struct ShadeStats {
   uint64_t batches = 0, lanes_executed = 0, lanes_active = 0;
   uint64_t merged_batches = 0;  ///< of batches, those of shade_kind (collected remainders of one kind)
+  uint64_t deferred = 0;        ///< hits shade_sorted() left for a later stage (counted again when shaded)
   double utilization() const { return lanes_executed ? double(lanes_active) / double(lanes_executed) : 0.0; }
   ShadeStats& operator+=(const ShadeStats& o) {
     batches += o.batches; lanes_executed += o.lanes_executed; lanes_active += o.lanes_active;
     merged_batches += o.merged_batches;
+    deferred += o.deferred;
     return *this;
   }
 };
@@ -93,10 +95,14 @@ void shade_kind(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, cons
 /// collected with the remainders of the other materials of its kind and shaded by shade_kind(),
 /// so a kind idles lanes in its last batch only, not in one batch per material; without it,
 /// each material's last batch is shaded on its own, masked (the scheme of Áfra et al.).
+/// With `deferred` non-null, the last partial batch of each kind (of each material without
+/// merge_tails) is not shaded: its ray ids are appended to `deferred` (room for as many ids as
+/// the stream has rays) and the count is returned, so that the caller shades them with a later
+/// stage's hits. Every batch run is then full. Returns 0 when `deferred` is null.
 /// `scratch` holds scratch_size ids, at least as many as the stream has rays.
-void shade_sorted(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, const MaterialSorter& sorted,
-                  bool merge_tails, uint32_t* scratch, size_t scratch_size, const RayHitSoA& rays,
-                  const PathStateSoA& paths, ShadeOutputs& out, ShadeStats& stats);
+size_t shade_sorted(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, const MaterialSorter& sorted,
+                    bool merge_tails, uint32_t* scratch, size_t scratch_size, const RayHitSoA& rays,
+                    const PathStateSoA& paths, ShadeOutputs& out, ShadeStats& stats, uint32_t* deferred = nullptr);
 
 /// Packet / unsorted mode: rays with mixed materials (all must hit). Each W-wide batch is
 /// shaded once per distinct material in it, masked to that material's lanes, so SIMD

@@ -1,5 +1,6 @@
 // `render --stats` and `info --json` as a user reads them: every documented field, totals that
-// add up, and the tail-merge counters with and without --no-tail-merge.
+// add up, and the tail-merge and tail-defer counters with and without --no-tail-merge and
+// --no-tail-defer.
 #include <gtest/gtest.h>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -21,9 +22,10 @@ nlohmann::json render_stats(const TempDir& dir, const std::string& name, const s
 
 TEST(CliStats, RenderStatsHoldEveryFieldAndAddUp) {
   TempDir dir;
-  const nlohmann::json merged = render_stats(dir, "merged.json", {});
-  const nlohmann::json plain = render_stats(dir, "plain.json", {"--no-tail-merge"});
-  for (const nlohmann::json* jp : {&merged, &plain}) {
+  const nlohmann::json deferred = render_stats(dir, "deferred.json", {});
+  const nlohmann::json merged = render_stats(dir, "merged.json", {"--no-tail-defer"});
+  const nlohmann::json plain = render_stats(dir, "plain.json", {"--no-tail-merge", "--no-tail-defer"});
+  for (const nlohmann::json* jp : {&deferred, &merged, &plain}) {
     const nlohmann::json& j = *jp;
     SCOPED_TRACE(j.dump());
     EXPECT_EQ(j.at("scene"), "builtin:materials-16");
@@ -58,11 +60,20 @@ TEST(CliStats, RenderStatsHoldEveryFieldAndAddUp) {
     }
     EXPECT_GT(stage_sum, 0.0);
     EXPECT_LT(uint64_t(j.at("stream_bytes_per_thread")), 400000u);
+    // A tile row (2 tiles) is one job: 32 x 16 pixels x 8 samples x RGB floats.
+    EXPECT_EQ(uint64_t(j.at("sample_buffer_bytes_per_thread")), 32u * 16 * 8 * 3 * 4);
     EXPECT_EQ(j.at("samples_accumulated"), 32 * 32 * 8);
   }
-  // The same paths shaded; merging only fills the SIMD calls better.
-  EXPECT_EQ(merged.at("shading").at("lanes_active"), plain.at("shading").at("lanes_active"));
-  EXPECT_EQ(merged.at("rays").at("total"), plain.at("rays").at("total"));
+  // The same paths shaded; merging and deferring only fill the SIMD calls better.
+  for (const nlohmann::json* jp : {&deferred, &merged}) {
+    EXPECT_EQ(jp->at("shading").at("lanes_active"), plain.at("shading").at("lanes_active"));
+    EXPECT_EQ(jp->at("rays").at("total"), plain.at("rays").at("total"));
+  }
+  EXPECT_GT(uint64_t(deferred.at("shading").at("deferred_hits")), 0u);
+  EXPECT_EQ(uint64_t(merged.at("shading").at("deferred_hits")), 0u);
+  EXPECT_EQ(uint64_t(plain.at("shading").at("deferred_hits")), 0u);
+  EXPECT_LT(uint64_t(deferred.at("shading").at("lanes_executed")),
+            uint64_t(merged.at("shading").at("lanes_executed")));
   EXPECT_GT(uint64_t(merged.at("shading").at("merged_batches")), 0u);
   EXPECT_EQ(uint64_t(plain.at("shading").at("merged_batches")), 0u);
   EXPECT_LT(uint64_t(merged.at("shading").at("lanes_executed")), uint64_t(plain.at("shading").at("lanes_executed")));

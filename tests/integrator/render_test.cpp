@@ -61,6 +61,8 @@ TEST_P(SameImageAcrossModes, AgreesPerPixel) {
     RenderSettings s = small(RenderMode::stream, 48, 32, 4);
     s.merge_tails = false;
     variants.push_back(s);
+    s.defer_tails = false;
+    variants.push_back(s);
   }
   if (cpu_supports(Isa::avx512)) {
     RenderSettings s = small(RenderMode::packet, 48, 32, 4);
@@ -73,7 +75,7 @@ TEST_P(SameImageAcrossModes, AgreesPerPixel) {
     // rarely flip a Russian-roulette or lobe choice and change one sample of a pixel.
     EXPECT_LT(mismatch_fraction(ref.film, out.film, 2e-3), 0.01)
         << GetParam() << " mode " << mode_name(s.mode) << " traversal " << traversal_name(s.traversal)
-        << " regenerate " << s.regenerate << " merge tails " << s.merge_tails;
+        << " regenerate " << s.regenerate << " merge tails " << s.merge_tails << " defer tails " << s.defer_tails;
     // (No check of the image means: one diverged path through glass can be a firefly that
     // moves the mean of a 4-spp image by a percent; the per-pixel count above is the test.)
     EXPECT_EQ(out.stats.camera_rays, ref.stats.camera_rays);
@@ -234,6 +236,7 @@ TEST(Render, MergingRemaindersPerShaderKindRaisesUtilizationOnly) {
   if (!cpu_supports(Isa::avx2)) GTEST_SKIP() << "needs AVX2";
   Loaded l("builtin:materials-16");
   RenderSettings s = small(RenderMode::stream, 48, 48, 8);
+  s.defer_tails = false;  // deferral alone fills most partial batches (next test)
   const RenderOutput merged = render(l.scene, l.bvh, s);
   s.merge_tails = false;
   const RenderOutput plain = render(l.scene, l.bvh, s);
@@ -250,6 +253,30 @@ TEST(Render, MergingRemaindersPerShaderKindRaisesUtilizationOnly) {
   EXPECT_EQ(mismatch_fraction(merged.film, plain.film, 1e-5), 0.0);
 }
 
+TEST(Render, DeferringPartialBatchesRaisesUtilizationOnly) {
+  if (!cpu_supports(Isa::avx2)) GTEST_SKIP() << "needs AVX2";
+  Loaded l("builtin:materials-16");
+  for (bool merge : {true, false}) {
+    RenderSettings s = small(RenderMode::stream, 64, 48, 8);  // 12 tiles in jobs of 4
+    s.merge_tails = merge;
+    const RenderOutput deferred = render(l.scene, l.bvh, s);
+    s.defer_tails = false;
+    const RenderOutput now = render(l.scene, l.bvh, s);
+    const auto util = [](const RenderStats& st) { return double(st.lanes_active) / double(st.lanes_executed); };
+    SCOPED_TRACE("merge " + std::to_string(merge));
+    EXPECT_GT(deferred.stats.deferred_hits, 0u);
+    EXPECT_EQ(now.stats.deferred_hits, 0u);
+    EXPECT_LT(deferred.stats.shading_batches, now.stats.shading_batches);
+    EXPECT_GT(util(deferred.stats), util(now.stats) + 0.02);
+    EXPECT_GT(util(deferred.stats), 0.93);
+    // Each hit is shaded once, later or not; rays are neither lost nor traced twice.
+    EXPECT_EQ(deferred.stats.lanes_active, now.stats.lanes_active);
+    EXPECT_EQ(deferred.stats.total_rays(), now.stats.total_rays());
+    EXPECT_EQ(deferred.stats.samples_accumulated, uint64_t(64 * 48 * 8));
+    EXPECT_EQ(mismatch_fraction(deferred.film, now.film, 1e-5), 0.0);
+  }
+}
+
 TEST(Render, StreamBytesPerThreadUnder400KBAt2K) {
   Loaded l("builtin:cornell");
   const RenderStats st = render(l.scene, l.bvh, small(RenderMode::stream, 16, 16, 8)).stats;
@@ -258,12 +285,14 @@ TEST(Render, StreamBytesPerThreadUnder400KBAt2K) {
 }
 
 TEST(Render, RegionMatchesTheFullFrameBitForBit) {
-  // The crop's tiles are cut differently from the full frame's. 16 spp takes two sample waves
-  // in a full tile; materials-16 merges shading remainders, which reorders finished paths.
+  // The crop's tiles and jobs are cut differently from the full frame's. 16 spp takes two
+  // sample waves in a full tile; materials-16 merges and defers shading remainders, which
+  // reorders finished paths; regeneration mixes waves.
   for (const char* name : {"builtin:cornell", "builtin:materials-16"}) {
     Loaded l(name);
-    for (int spp : {4, 16}) {
+    for (auto [spp, regen] : {std::pair{4, false}, {16, false}, {16, true}}) {
       RenderSettings s = small(RenderMode::stream, 40, 30, spp);
+      s.regenerate = regen;
       const Film full = render(l.scene, l.bvh, s).film;
       s.region = Region{5, 7, 29, 30};
       const Film crop = render(l.scene, l.bvh, s).film;
@@ -273,7 +302,7 @@ TEST(Render, RegionMatchesTheFullFrameBitForBit) {
         for (int x = 0; x < crop.width; ++x)
           for (int c = 0; c < 3; ++c)
             ASSERT_EQ(crop.get(x, y)[c], full.get(x + 5, y + 7)[c])
-                << name << " spp " << spp << " at " << x << "," << y;
+                << name << " spp " << spp << " regenerate " << regen << " at " << x << "," << y;
     }
   }
 }

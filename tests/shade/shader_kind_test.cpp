@@ -247,3 +247,65 @@ TEST(ShaderKind, SortedShadingMergesRemaindersPerKind) {
     }
   }
 }
+
+TEST(ShaderKind, SortedShadingDefersOnlyThePartialLastBatch) {
+  // With a deferred list, shade_sorted runs full SIMD batches only and hands back the rest; those
+  // rays are untouched, and shading them afterwards gives every path what one pass gives it.
+  const Scene scene = kind_scene();
+  const ShadingData sd(scene);
+  const ShadingContext& ctx = sd.context();
+  for (size_t n : {size_t(37), size_t(700), size_t(2048)}) {
+    RayHitBuffers rays;
+    PathBuffers init;
+    make_hits(scene, n, uint32_t(40 + n), rays, init);
+    MaterialSorter sorter;
+    sorter.sort(rays.prim.data(), n, ctx.geom.material, ctx.material_count, ctx.sort_rank);
+    std::vector<uint32_t> scratch(n), deferred(n);
+    for (Isa isa : isas()) {
+      for (bool merge : {true, false}) {
+        SCOPED_TRACE(std::string(isa_name(isa)) + ", " + std::to_string(n) + " rays, merge " + std::to_string(merge));
+        ShadeRun later, once;
+        later.paths = once.paths = init;
+        later.out.resize(n);
+        once.out.resize(n);
+        PathStateSoA pl = later.paths.view(), po = once.paths.view();
+        const size_t d = shade_sorted(isa, ctx, ShadeConfig{}, sorter, merge, scratch.data(), n, rays.view(), pl,
+                                      later.out.out, later.stats, deferred.data());
+        shade_sorted(isa, ctx, ShadeConfig{}, sorter, merge, scratch.data(), n, rays.view(), po, once.out.out,
+                     once.stats);
+        // Expected count from the sorted ranges: each unit's (kind's, or material's) remainder.
+        const uint64_t w = uint64_t(isa_width(isa));
+        uint64_t expect = 0;
+        std::map<uint32_t, uint64_t> kind_tail;
+        for (uint32_t r = 0; r < ctx.material_count; ++r) {
+          const uint64_t c = sorter.end(r) - sorter.begin(r);
+          if (merge)
+            kind_tail[ctx.material_kind[ctx.by_rank[r]]] += c % w;
+          else
+            expect += c % w;
+        }
+        for (auto [kind, t] : kind_tail) expect += t % w;
+        EXPECT_EQ(d, expect);
+        EXPECT_EQ(later.stats.deferred, d);
+        EXPECT_EQ(once.stats.deferred, 0u);
+        EXPECT_EQ(later.stats.lanes_active + d, n);
+        EXPECT_EQ(later.stats.lanes_executed, later.stats.lanes_active);  // only full batches ran
+        if (w > 1 && n == 37) {
+          EXPECT_GT(d, 0u);
+        }
+        // The deferred rays are distinct and their paths untouched.
+        std::set<uint32_t> seen(deferred.begin(), deferred.begin() + d);
+        ASSERT_EQ(seen.size(), d);
+        for (size_t k = 0; k < d; ++k) {
+          const uint32_t p = rays.path[deferred[k]];
+          ASSERT_LT(deferred[k], n);
+          EXPECT_EQ(later.paths.bounce[p], init.view().bounce[p]);
+          for (int c = 0; c < 3; ++c) EXPECT_EQ(later.paths.throughput[c][p], init.view().throughput[c][p]);
+        }
+        // Shading them now (as the next stage would, with other hits) completes the same work.
+        shade_mixed(isa, ctx, ShadeConfig{}, deferred.data(), d, rays.view(), pl, later.out.out, later.stats);
+        expect_same_per_path(later, once, n);
+      }
+    }
+  }
+}
