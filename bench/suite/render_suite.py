@@ -44,7 +44,7 @@ class Renderer:
         self.count = 0
 
     def render(self, scene, mode, res, spp, threads, traversal=None, stream_size=None, regenerate=False,
-               simd=None, max_depth=None, tail_merge=True, extra=()):
+               simd=None, max_depth=None, extra=()):
         self.count += 1
         stats = os.path.join(self.tmp, f"r{self.count}.json")
         cmd = [self.raystream, "render", scene, "--mode", mode, "--res", res, "--spp", str(spp),
@@ -58,8 +58,6 @@ class Renderer:
             cmd += ["--stream-size", str(stream_size)]
         if regenerate:
             cmd.append("--regenerate")
-        if not tail_merge:
-            cmd.append("--no-tail-merge")
         if simd:
             cmd += ["--simd", str(simd)]
         if max_depth:
@@ -115,13 +113,13 @@ def run_sweep(rd, scene, sizes, traversals, repeats, res, spp, threads):
 
 
 def run_widths(rd, scenes, widths, res, spp, threads):
-    """{(scene, label): [stats]} of stream mode per (label, simd width, stream size, merge tails) in `widths`, one
+    """{(scene, label): [stats]} of stream mode per (label, simd width, stream size, extra flags) in `widths`, one
     repeat: shading utilization is deterministic (same random decisions), and only it is reported."""
     out = {}
     for i, s in enumerate(scenes):
         log(f"simd widths: {scene_name(s)} ({i + 1}/{len(scenes)})")
-        for label, w, n, merge in widths:
-            out[(s, label)] = [rd.render(s, "stream", res, spp, threads, simd=w, stream_size=n, tail_merge=merge)]
+        for label, w, n, flags in widths:
+            out[(s, label)] = [rd.render(s, "stream", res, spp, threads, simd=w, stream_size=n, extra=flags)]
     return out
 
 

@@ -68,20 +68,23 @@ def utilization_widths(main, wdata, scenes, widths, res_dir, cfg):
         n = scene_name(s)
         md = summary([None if x is None else 100 * x for x in series(main[(s, "stream")], "shading", "simd_utilization")])[0]
         row = [n, fmt(md, 1)]
-        for label, w, size, merge in widths:
+        for label, w, size, flags in widths:
             u = summary([None if x is None else 100 * x for x in series(wdata[(s, label)], "shading", "simd_utilization")])[0]
             row.append(fmt(u, 1))
-            csv_rows.append([n, w, size, int(merge), u])
+            csv_rows.append([n, w, size, " ".join(flags), u])
         rows.append(row)
     write_csv(os.path.join(res_dir, "2_stream_utilization_by_width.csv"),
-              ["scene", "simd_width", "stream_size", "tail_merge", "util_pct"], csv_rows)
+              ["scene", "simd_width", "stream_size", "flags", "util_pct"], csv_rows)
     head = ("\n\nStream mode at other SIMD widths and stream sizes (" + cfg + ": twice the spp above, so that at "
             "the full preset's 16 spp a 4K stream starts full; one render each, as utilization does not depend on "
             "timing). The paper's 90 % is "
             "at 8 lanes; Intel's code for it (embree-benchmark-protoray) uses 2K streams for AVX2 and 4K for "
-            "AVX-512. A material batch is cut into ceil(k / W) SIMD calls, so without tail merging the last call of "
-            "each material idles on average W / 2 lanes; with it (the default) the remainders of all materials of "
-            "one shader kind share calls, so only each kind's last call idles.\n\n")
+            "AVX-512. A material batch is cut into ceil(k / W) SIMD calls, so in the paper's scheme (no tail merge, no "
+            "defer) the last call of each material idles on average W / 2 lanes in every stage. Merging (default) "
+            "collects the remainders of all materials of one shader kind, so only each kind's last call idles; "
+            "deferring (default) keeps that partial call's rays in the stream for the next stage, so that calls "
+            "idle only in a job's last stages (a job: about 4 streams of samples, several tiles at 8 spp). "
+            "'no defer' keeps merging on.\n\n")
     return head + md_table(["scene", "16-wide, 2K (above) %"] + [f"{label} %" for label, *_ in widths], rows)
 
 

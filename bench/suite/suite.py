@@ -22,9 +22,11 @@ from render_suite import scene_name  # noqa: E402
 MODES = ["single", "packet", "stream"]
 TRAVERSALS = ["single", "drst", "orst"]
 # Stream mode at other SIMD widths / stream sizes for section 2: (label, --simd, --stream-size,
-# merge tails); "no tail merge" is the paper's scheme of one masked last call per material.
-WIDTHS = [("16-wide, 2K, no tail merge", 16, 2048, False), ("8-wide, 2K", 8, 2048, True),
-          ("8-wide, 2K, no tail merge", 8, 2048, False), ("16-wide, 4K", 16, 4096, True)]
+# extra flags). The default merges the remainders of one shader kind and defers each partial
+# batch to the next stage; "paper" turns both off: one masked last call per material and stage.
+PAPER = ("--no-tail-merge", "--no-tail-defer")
+WIDTHS = [("16-wide, 2K, no defer", 16, 2048, ("--no-tail-defer",)), ("16-wide, 2K, paper", 16, 2048, PAPER),
+          ("8-wide, 2K", 8, 2048, ()), ("8-wide, 2K, paper", 8, 2048, PAPER), ("16-wide, 4K", 16, 4096, ())]
 
 # Presets. Full: about 20 minutes on 2 busy cores, 5 on 2 idle ones. Quick: under 3 minutes (CI smoke run).
 # A stream holds the paths of one 16x16 tile at the pass's spp (stream size / 256), so renders that
