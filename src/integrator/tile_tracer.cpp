@@ -145,9 +145,11 @@ void TileTracer::trace_and_shade() {
   const HitSoA hits{cur_.t.data(), cur_.u.data(), cur_.v.data(), cur_.prim.data()};
   {
     StageScope scope(counters_.timers, Stage::intersection);
-    if (traced > 0) intersect_stream(cfg_.kernel, bvh_, rays, nullptr, traced, hits);  // the rest are deferred hits
+    if (traced > 0) {  // the rest are deferred hits
+      intersect_stream(cfg_.kernel, bvh_, rays, nullptr, traced, hits);
+      ++counters_.trace_batches;
+    }
   }
-  ++counters_.trace_batches;
   const RayHitSoA rh = cur_.view();
   const ShadingContext& ctx = shading_.context();
   out_.clear();
@@ -314,6 +316,9 @@ void TileTracer::check_stream() const {
     owner[p] = 2;
   }
   RS_CHECK(free_slots_.size() + cur_count_ == cfg_.capacity, "path slots lost");
+  RS_CHECK(traced_count_ <= cur_count_, "deferred block out of range");
+  for (size_t i = traced_count_; i < cur_count_; ++i)
+    RS_CHECK(cur_.prim[i] != invalid_prim, "deferred ray without its hit");
 }
 
 void TileTracer::run(const TileJob& job, float* accum) {
