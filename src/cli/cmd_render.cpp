@@ -167,7 +167,7 @@ static void write_stats(const std::string& path, const RenderArgs& a, const Rend
   j["shading"] = {{"lanes_active", st.lanes_active}, {"lanes_executed", st.lanes_executed},
                   {"simd_utilization", st.lanes_executed ? double(st.lanes_active) / double(st.lanes_executed) : 0.0},
                   {"batches", st.shading_batches}, {"merged_batches", st.merged_batches},
-                  {"deferred_hits", st.deferred_hits}};
+                  {"deferred_hits", st.deferred_hits}, {"deferred_again", st.deferred_again}};
   j["time_breakdown_seconds"] = {{"ray_generation", st.t_ray_generation}, {"intersection", st.t_intersection},
                                  {"sorting", st.t_sorting},               {"shading", st.t_shading},
                                  {"shadow_intersection", st.t_shadow},    {"accumulation", st.t_accumulation}};

@@ -220,6 +220,7 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
   st.lanes_executed = total.shading.lanes_executed;
   st.merged_batches = total.shading.merged_batches;
   st.deferred_hits = total.shading.deferred;
+  st.deferred_again = total.shading.deferred_again;
   st.shading_batches = total.shading.batches;
   st.samples_accumulated = total.samples + total.dropped_samples - discarded_samples;
   st.dropped_samples = total.dropped_samples;

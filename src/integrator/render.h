@@ -37,7 +37,7 @@ struct RenderSettings {
   int stream_size = 2048;
   bool regenerate = false;
   bool merge_tails = true;       ///< stream mode: shade material remainders together per shader kind
-  bool defer_tails = true;       ///< stream mode: partial shading batches wait for the next stage's hits
+  bool defer_tails = true;       ///< stream mode: partial shading batches wait for later stages' hits
   std::optional<Region> region;  ///< crop of the full width x height frame
   std::string env_map;           ///< equirectangular EXR environment, empty = none
   float env_scale = 1.0f;
@@ -51,6 +51,7 @@ struct RenderStats {
   uint64_t lanes_active = 0, lanes_executed = 0;
   uint64_t shading_batches = 0, merged_batches = 0;  ///< SIMD shading calls; of them, merged kind tails
   uint64_t deferred_hits = 0;        ///< hits left for a later stage (shaded then, counted once in lanes_active)
+  uint64_t deferred_again = 0;       ///< of deferred_hits, hits that had been deferred before
   double render_seconds = 0;
   double t_ray_generation = 0, t_intersection = 0, t_sorting = 0, t_shading = 0, t_shadow = 0, t_accumulation = 0;
   uint64_t samples_accumulated = 0;  ///< path samples that reached the image (width x height x spp)

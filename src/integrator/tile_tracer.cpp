@@ -164,11 +164,11 @@ void TileTracer::trace_and_shade() {
     }
     StageScope scope(counters_.timers, Stage::shading);
     // hit_ids_ is free in sorted mode: it collects the tails merged by shader kind. Partial
-    // batches wait for the next stage's hits, unless this stage has no new rays (nothing
-    // else is left to shade with them).
+    // batches wait for a later stage's hits, unless this stage has no new rays (nothing else
+    // is left to shade with them); the rays that waited, [traced, n), go first.
     uint32_t* defer = cfg_.defer_tails && traced > 0 ? deferred_ids_.data() : nullptr;
     deferred_count_ = shade_sorted(cfg_.shade_isa, ctx, cfg_.shade, sorter_, cfg_.merge_tails, hit_ids_.data(),
-                                   hit_ids_.size(), rh, paths_, out_.out, stats, defer);
+                                   hit_ids_.size(), rh, paths_, out_.out, stats, defer, uint32_t(traced));
     misses = sorter_.end(ctx.material_count) - sorter_.begin(ctx.material_count);
     miss_ids = sorter_.ids() + sorter_.begin(ctx.material_count);
   } else {

@@ -7,8 +7,8 @@
 //   single: capacity 1,        single-ray kernel,       scalar shading
 //   packet: capacity W,        packet8/16 kernel,       SIMD shading once per material in the packet
 //   stream: capacity 256..16K, single/DRST/ORST kernel, counting sort + SIMD shading per material
-//           (remainders merged per shader kind; each kind's partial last batch deferred to
-//           the next stage, whose hits fill it)
+//           (remainders merged per shader kind; each kind's partial last batch kept in the
+//           stream until later stages' hits fill it)
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -30,7 +30,7 @@ struct TracerConfig {
   Isa shade_isa = Isa::scalar;
   bool sort_by_material = false;
   bool merge_tails = true;      ///< sorted mode: shade material remainders together per shader kind
-  bool defer_tails = true;      ///< sorted mode: keep each partial last batch in the stream for the next stage
+  bool defer_tails = true;      ///< sorted mode: keep each partial last batch in the stream for later stages' hits
   bool regenerate = false;      ///< top the stream up with new camera paths after every bounce
   int frame_width = 0;          ///< full-frame width: pixel index = y * frame_width + x
   int tile_size = 16;           ///< a wave of camera rays covers one tile_size^2 tile at capacity / tile_size^2 spp
@@ -99,7 +99,7 @@ class TileTracer {
   PathStateSoA paths_;
   std::vector<uint32_t> free_slots_;
   /// The ray stream: [0, traced_count_) to be intersected (new extension and camera rays),
-  /// [traced_count_, cur_count_) deferred by the last shading stage, hits kept. The ray
+  /// [traced_count_, cur_count_) deferred by earlier shading stages, hits kept. The ray
   /// arrays are double-buffered with out_.ext.
   RayHitBuffers cur_;
   size_t cur_count_ = 0, traced_count_ = 0;

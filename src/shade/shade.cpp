@@ -54,16 +54,18 @@ void shade_kind(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, cons
 
 size_t shade_sorted(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, const MaterialSorter& sorted,
                     bool merge_tails, uint32_t* scratch, size_t scratch_size, const RayHitSoA& rays,
-                    const PathStateSoA& paths, ShadeOutputs& out, ShadeStats& stats, uint32_t* deferred) {
+                    const PathStateSoA& paths, ShadeOutputs& out, ShadeStats& stats, uint32_t* deferred,
+                    uint32_t waited_from) {
   RS_CHECK(ctx.by_rank && ctx.material_kind, "shading context without shader kinds (build it with ShadingData)");
   RS_CHECK(sorted.key_count() == ctx.material_count + 1 && sorted.rank() == ctx.sort_rank,
            "the stream was not sorted by this context's material ranks");
   RS_CHECK(scratch_size >= sorted.end(ctx.material_count), "shade_sorted scratch smaller than the stream");
   const size_t width = size_t(isa_width(isa));
   const uint32_t* ids = sorted.ids();
+  const auto waited = [waited_from](uint32_t id) { return id >= waited_from; };
   size_t deferred_count = 0;
-  // Shades ids[0, n) of one material (or one kind when mixed); with deferral only the full
-  // batches, the partial last one goes to `deferred`.
+  // Shades batch[0, n) of one material (of one kind when mixed); with deferral only the full
+  // batches, and the rest goes to `deferred`.
   auto run = [&](const uint32_t* batch, size_t n, uint32_t material, bool mixed) {
     const size_t now = deferred ? n / width * width : n;
     if (now > 0) {
@@ -74,15 +76,21 @@ size_t shade_sorted(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, 
     }
     if (now < n) {
       std::copy(batch + now, batch + n, deferred + deferred_count);
+      stats.deferred_again += uint64_t(std::count_if(batch + now, batch + n, waited));
       deferred_count += n - now;
     }
   };
+  // The sort is stable, so a material's range lists its ids in ascending order and the rays
+  // that waited come last: full batches are taken from the back of the range, the remainder
+  // from the front. A kind's collected remainders put the rays that waited first. So a ray is
+  // deferred again only if its kind runs no SIMD call with it.
   // Remainders of the current kind: ids in scratch[0, tail), first from material tail_material.
   size_t tail = 0;
   uint32_t tail_material = 0;
   bool tail_mixed = false;
   auto flush = [&] {
     if (tail == 0) return;
+    if (deferred && tail >= width) std::partition(scratch, scratch + tail, waited);
     run(scratch, tail, tail_material, tail_mixed);
     tail = 0;
     tail_mixed = false;
@@ -90,20 +98,26 @@ size_t shade_sorted(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, 
   for (uint32_t r = 0; r < ctx.material_count; ++r) {
     const uint32_t m = ctx.by_rank[r], b = sorted.begin(r), n = sorted.end(r) - b;
     if (n == 0) continue;
+    const size_t rem = n % width;
     if (!merge_tails) {
-      run(ids + b, n, m, false);
+      if (deferred && rem > 0 && n > width) {
+        // full batches from the back (they hold the rays that waited), the remainder deferred
+        shade(isa, ctx, cfg, m, ids + b + rem, n - rem, rays, paths, out, stats);
+        run(ids + b, rem, m, false);
+      } else {
+        run(ids + b, n, m, false);
+      }
       continue;
     }
     if (tail > 0 && ctx.material_kind[m] != ctx.material_kind[tail_material]) flush();
-    const size_t full = n / width * width;
-    if (full > 0) shade(isa, ctx, cfg, m, ids + b, full, rays, paths, out, stats);
-    if (full < n) {
+    if (n > rem) shade(isa, ctx, cfg, m, ids + b + rem, n - rem, rays, paths, out, stats);
+    if (rem > 0) {
       if (tail == 0)
         tail_material = m;
       else
         tail_mixed = true;
-      std::copy(ids + b + full, ids + b + n, scratch + tail);
-      tail += n - full;
+      std::copy(ids + b, ids + b + rem, scratch + tail);
+      tail += rem;
     }
   }
   flush();

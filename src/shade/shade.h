@@ -32,7 +32,7 @@
 //           shade_sorted() over the material ranges; misses (key material_count) see the
 //           environment and end (shade_misses() or the integrator's own loop);
 //           trace out.shadow for occlusion and add contrib to radiance[path] if unoccluded,
-//           splat radiance of out.finished paths, then out.ext is the next ray stream.
+//           add the radiance of out.finished paths to the image, then out.ext is the next ray stream.
 // Packet mode: shade_mixed() on the packet's W ray ids. Scalar reference / single ray: call
 // shade(Isa::scalar, ...) with count 1, or use the W = 1 templates directly (surface_point<1>,
 // make_bsdf<1>, Bsdf<1>::eval/pdf/sample, sample_light<1>, sample_env<1>, emitted<1>: shader.h,
@@ -65,11 +65,13 @@ struct ShadeStats {
   uint64_t batches = 0, lanes_executed = 0, lanes_active = 0;
   uint64_t merged_batches = 0;  ///< of batches, those of shade_kind (collected remainders of one kind)
   uint64_t deferred = 0;        ///< hits shade_sorted() left for a later stage (counted again when shaded)
+  uint64_t deferred_again = 0;  ///< of deferred, hits that had been deferred before
   double utilization() const { return lanes_executed ? double(lanes_active) / double(lanes_executed) : 0.0; }
   ShadeStats& operator+=(const ShadeStats& o) {
     batches += o.batches; lanes_executed += o.lanes_executed; lanes_active += o.lanes_active;
     merged_batches += o.merged_batches;
     deferred += o.deferred;
+    deferred_again += o.deferred_again;
     return *this;
   }
 };
@@ -98,11 +100,14 @@ void shade_kind(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, cons
 /// With `deferred` non-null, the last partial batch of each kind (of each material without
 /// merge_tails) is not shaded: its ray ids are appended to `deferred` (room for as many ids as
 /// the stream has rays) and the count is returned, so that the caller shades them with a later
-/// stage's hits. Every batch run is then full. Returns 0 when `deferred` is null.
+/// stage's hits. Every batch run is then full. Rays with ids >= waited_from were deferred by an
+/// earlier call: they are shaded first, and deferred again only if their kind (their material,
+/// without merge_tails) runs no full batch with them. Returns 0 when `deferred` is null.
 /// `scratch` holds scratch_size ids, at least as many as the stream has rays.
 size_t shade_sorted(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, const MaterialSorter& sorted,
                     bool merge_tails, uint32_t* scratch, size_t scratch_size, const RayHitSoA& rays,
-                    const PathStateSoA& paths, ShadeOutputs& out, ShadeStats& stats, uint32_t* deferred = nullptr);
+                    const PathStateSoA& paths, ShadeOutputs& out, ShadeStats& stats, uint32_t* deferred = nullptr,
+                    uint32_t waited_from = UINT32_MAX);
 
 /// Packet / unsorted mode: rays with mixed materials (all must hit). Each W-wide batch is
 /// shaded once per distinct material in it, masked to that material's lanes, so SIMD

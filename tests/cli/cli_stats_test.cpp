@@ -70,6 +70,8 @@ TEST(CliStats, RenderStatsHoldEveryFieldAndAddUp) {
     EXPECT_EQ(jp->at("rays").at("total"), plain.at("rays").at("total"));
   }
   EXPECT_GT(uint64_t(deferred.at("shading").at("deferred_hits")), 0u);
+  EXPECT_LT(uint64_t(deferred.at("shading").at("deferred_again")), uint64_t(deferred.at("shading").at("deferred_hits")));
+  EXPECT_EQ(uint64_t(merged.at("shading").at("deferred_again")), 0u);
   EXPECT_EQ(uint64_t(merged.at("shading").at("deferred_hits")), 0u);
   EXPECT_EQ(uint64_t(plain.at("shading").at("deferred_hits")), 0u);
   EXPECT_LT(uint64_t(deferred.at("shading").at("lanes_executed")),

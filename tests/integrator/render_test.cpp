@@ -265,6 +265,7 @@ TEST(Render, DeferringPartialBatchesRaisesUtilizationOnly) {
     const auto util = [](const RenderStats& st) { return double(st.lanes_active) / double(st.lanes_executed); };
     SCOPED_TRACE("merge " + std::to_string(merge));
     EXPECT_GT(deferred.stats.deferred_hits, 0u);
+    EXPECT_LT(deferred.stats.deferred_again, deferred.stats.deferred_hits);
     EXPECT_EQ(now.stats.deferred_hits, 0u);
     EXPECT_LT(deferred.stats.shading_batches, now.stats.shading_batches);
     EXPECT_GT(util(deferred.stats), util(now.stats) + 0.02);

@@ -309,3 +309,80 @@ TEST(ShaderKind, SortedShadingDefersOnlyThePartialLastBatch) {
     }
   }
 }
+
+TEST(ShaderKind, RaysThatWaitedAreShadedFirst) {
+  // Stage 1 defers some hits. Stage 2 lists W fresh hits of every material first and the
+  // deferred rays after them (ids >= waited_from), as the integrator does: every material then
+  // runs a full batch, so no ray that waited may be deferred again, merged or not.
+  const Scene scene = kind_scene();
+  const ShadingData sd(scene);
+  const ShadingContext& ctx = sd.context();
+  const size_t n1 = 700;
+  RayHitBuffers first, fresh_pool;
+  PathBuffers init, fresh_paths;
+  make_hits(scene, n1, 91, first, init);
+  make_hits(scene, 4096, 92, fresh_pool, fresh_paths);
+  for (Isa isa : isas()) {
+    const size_t w = size_t(isa_width(isa));
+    if (w == 1) continue;
+    for (bool merge : {true, false}) {
+      SCOPED_TRACE(std::string(isa_name(isa)) + ", merge " + std::to_string(merge));
+      MaterialSorter sorter;
+      sorter.sort(first.prim.data(), n1, ctx.geom.material, ctx.material_count, ctx.sort_rank);
+      std::vector<uint32_t> scratch(4096 + n1), d1(n1);
+      ShadeRun stage;
+      stage.paths = init;
+      stage.out.resize(n1);
+      PathStateSoA pv = stage.paths.view();
+      const size_t nd = shade_sorted(isa, ctx, ShadeConfig{}, sorter, merge, scratch.data(), n1, first.view(), pv,
+                                     stage.out.out, stage.stats, d1.data());
+      ASSERT_GT(nd, 0u);
+      // Stage 2: w fresh hits per hit material (path slots after stage 1's), then the deferred rays.
+      RayHitBuffers second;
+      second.resize(4096 + n1);
+      size_t n2 = 0;
+      std::map<uint32_t, size_t> per_material;
+      const auto copy_ray = [&](const RayHitBuffers& from, size_t i, uint32_t path) {
+        for (int c = 0; c < 3; ++c) {
+          second.org[c][n2] = from.org[c][i];
+          second.dir[c][n2] = from.dir[c][i];
+        }
+        second.t[n2] = from.t[i], second.u[n2] = from.u[i], second.v[n2] = from.v[i];
+        second.prim[n2] = from.prim[i], second.path[n2] = path;
+        ++n2;
+      };
+      std::set<uint32_t> hit_materials;
+      for (size_t i = 0; i < n1; ++i) hit_materials.insert(ctx.geom.material[first.prim[i]]);
+      for (size_t i = 0; i < 4096; ++i) {
+        const uint32_t m = ctx.geom.material[fresh_pool.prim[i]];
+        if (per_material[m] < w) {
+          ++per_material[m];
+          copy_ray(fresh_pool, i, uint32_t(n1 + i));
+        }
+      }
+      for (uint32_t m : hit_materials) ASSERT_EQ(per_material[m], w) << "material " << m;
+      const uint32_t waited_from = uint32_t(n2);
+      for (size_t k = 0; k < nd; ++k) copy_ray(first, d1[k], first.path[d1[k]]);
+      PathBuffers paths2;
+      paths2.resize(n1 + 4096);
+      PathStateSoA p2 = paths2.view(), pi = init.view(), pf = fresh_paths.view();
+      for (size_t p = 0; p < n1 + 4096; ++p) {
+        const PathStateSoA& src = p < n1 ? pi : pf;
+        const size_t q = p < n1 ? p : p - n1;
+        for (int c = 0; c < 3; ++c) p2.throughput[c][p] = src.throughput[c][q], p2.radiance[c][p] = src.radiance[c][q];
+        p2.prev_pdf[p] = src.prev_pdf[q], p2.pixel[p] = src.pixel[q], p2.sample[p] = src.sample[q];
+        p2.bounce[p] = src.bounce[q];
+      }
+      sorter.sort(second.prim.data(), n2, ctx.geom.material, ctx.material_count, ctx.sort_rank);
+      ShadeOutBuffers out2;
+      out2.resize(n2);
+      ShadeStats st2;
+      std::vector<uint32_t> d2(n2);
+      const size_t nd2 = shade_sorted(isa, ctx, ShadeConfig{}, sorter, merge, scratch.data(), scratch.size(),
+                                      second.view(), p2, out2.out, st2, d2.data(), waited_from);
+      for (size_t k = 0; k < nd2; ++k) EXPECT_LT(d2[k], waited_from) << "a ray that waited was deferred again";
+      EXPECT_EQ(st2.deferred_again, 0u);
+      EXPECT_EQ(st2.lanes_active + nd2, n2);
+    }
+  }
+}
