@@ -82,8 +82,9 @@ size_t shade_sorted(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, 
   };
   // The sort is stable, so a material's range lists its ids in ascending order and the rays
   // that waited come last: full batches are taken from the back of the range, the remainder
-  // from the front. A kind's collected remainders put the rays that waited first. So a ray is
-  // deferred again only if its kind runs no SIMD call with it.
+  // from the front, and a kind's collected remainders put the rays that waited first. So a ray
+  // that waited is deferred again only if its material runs no full batch and its kind's
+  // remainders fill no SIMD call either (without merging: its material runs no full batch).
   // Remainders of the current kind: ids in scratch[0, tail), first from material tail_material.
   size_t tail = 0;
   uint32_t tail_material = 0;
