@@ -64,34 +64,32 @@ size_t shade_sorted(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, 
   const uint32_t* ids = sorted.ids();
   const auto waited = [waited_from](uint32_t id) { return id >= waited_from; };
   size_t deferred_count = 0;
-  // Shades batch[0, n) of one material (of one kind when mixed); with deferral only the full
-  // batches, and the rest goes to `deferred`.
+  // The sort is stable, so a material's range lists its ids in ascending order and the rays
+  // that waited come last. Every batch is therefore cut the same way: full SIMD calls from the
+  // back, the remainder from the front. With deferral the remainder is deferred, so a ray that
+  // waited is deferred again only if its material runs no full call and its kind's collected
+  // remainders (which put the rays that waited last) fill no call either.
   auto run = [&](const uint32_t* batch, size_t n, uint32_t material, bool mixed) {
-    const size_t now = deferred ? n / width * width : n;
-    if (now > 0) {
+    const size_t rem = deferred ? n % width : 0;
+    if (n > rem) {
       if (mixed)
-        shade_kind(isa, ctx, cfg, batch, now, rays, paths, out, stats);
+        shade_kind(isa, ctx, cfg, batch + rem, n - rem, rays, paths, out, stats);
       else
-        shade(isa, ctx, cfg, material, batch, now, rays, paths, out, stats);
+        shade(isa, ctx, cfg, material, batch + rem, n - rem, rays, paths, out, stats);
     }
-    if (now < n) {
-      std::copy(batch + now, batch + n, deferred + deferred_count);
-      stats.deferred_again += uint64_t(std::count_if(batch + now, batch + n, waited));
-      deferred_count += n - now;
+    if (rem > 0) {
+      std::copy(batch, batch + rem, deferred + deferred_count);
+      stats.deferred_again += uint64_t(std::count_if(batch, batch + rem, waited));
+      deferred_count += rem;
     }
   };
-  // The sort is stable, so a material's range lists its ids in ascending order and the rays
-  // that waited come last: full batches are taken from the back of the range, the remainder
-  // from the front, and a kind's collected remainders put the rays that waited first. So a ray
-  // that waited is deferred again only if its material runs no full batch and its kind's
-  // remainders fill no SIMD call either (without merging: its material runs no full batch).
   // Remainders of the current kind: ids in scratch[0, tail), first from material tail_material.
   size_t tail = 0;
   uint32_t tail_material = 0;
   bool tail_mixed = false;
   auto flush = [&] {
     if (tail == 0) return;
-    if (deferred && tail >= width) std::partition(scratch, scratch + tail, waited);
+    if (deferred && tail >= width) std::partition(scratch, scratch + tail, [&](uint32_t id) { return !waited(id); });
     run(scratch, tail, tail_material, tail_mixed);
     tail = 0;
     tail_mixed = false;
@@ -99,18 +97,12 @@ size_t shade_sorted(Isa isa, const ShadingContext& ctx, const ShadeConfig& cfg, 
   for (uint32_t r = 0; r < ctx.material_count; ++r) {
     const uint32_t m = ctx.by_rank[r], b = sorted.begin(r), n = sorted.end(r) - b;
     if (n == 0) continue;
-    const size_t rem = n % width;
     if (!merge_tails) {
-      if (deferred && rem > 0 && n > width) {
-        // full batches from the back (they hold the rays that waited), the remainder deferred
-        shade(isa, ctx, cfg, m, ids + b + rem, n - rem, rays, paths, out, stats);
-        run(ids + b, rem, m, false);
-      } else {
-        run(ids + b, n, m, false);
-      }
+      run(ids + b, n, m, false);
       continue;
     }
     if (tail > 0 && ctx.material_kind[m] != ctx.material_kind[tail_material]) flush();
+    const size_t rem = n % width;
     if (n > rem) shade(isa, ctx, cfg, m, ids + b + rem, n - rem, rays, paths, out, stats);
     if (rem > 0) {
       if (tail == 0)
