@@ -24,6 +24,9 @@ struct ShadeRun {
   PathBuffers paths;
   ShadeOutBuffers out;
   ShadeStats stats;
+  ShadeRun() = default;
+  /// Starts from a copy of `init`, with output streams for n appends.
+  ShadeRun(const PathBuffers& init, size_t n) : paths(init) { out.resize(n); }
 };
 
 /// Adds the quad a, a + e1, a + e1 + e2, a + e2 (two triangles, normal e1 x e2) with material m.

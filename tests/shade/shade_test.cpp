@@ -88,9 +88,7 @@ TEST(Shade, UnreferencedPathsAndTailLanesUntouched) {
     init.prev_pdf[i] = -1.0f;
   }
   for (Isa isa : isas()) {
-    ShadeRun r;
-    r.paths = init;
-    r.out.resize(n);
+    ShadeRun r(init, n);
     shade_each_material(isa, sd, ShadeConfig{}, rays, n, r);
     for (size_t i = n; i < slots; ++i) {
       ASSERT_EQ(r.paths.throughput[0][i], -7.0f) << isa_name(isa);
@@ -120,10 +118,7 @@ TEST(Shade, MixedModeEqualsSortedModePerPath) {
   std::vector<uint32_t> ids(n);
   std::iota(ids.begin(), ids.end(), 0u);
   for (Isa isa : isas()) {
-    ShadeRun a, b;
-    a.paths = b.paths = init;
-    a.out.resize(n);
-    b.out.resize(n);
+    ShadeRun a(init, n), b(init, n);
     shade_each_material(isa, sd, ShadeConfig{}, rays, n, a);
     shade_mixed(isa, sd.context(), ShadeConfig{}, ids.data(), n, rays.view(), b.paths.view(), b.out.out, b.stats);
     std::map<uint32_t, size_t> ea, eb;
@@ -188,9 +183,7 @@ TEST(Shade, ShadowRaysPointAtTheLight) {
   RayHitBuffers rays;
   PathBuffers paths;
   make_hits(scene, n, 5, rays, paths);
-  ShadeRun r;
-  r.paths = paths;
-  r.out.resize(n);
+  ShadeRun r(paths, n);
   shade_each_material(Isa::scalar, sd, ShadeConfig{}, rays, n, r);
   const ShadowStreamOut& sh = r.out.out.shadow;
   ASSERT_GT(sh.count, n / 2);

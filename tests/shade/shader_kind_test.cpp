@@ -105,6 +105,14 @@ void expect_same_per_path(const ShadeRun& a, const ShadeRun& b, size_t slots) {
 
 uint64_t round_up(uint64_t n, uint64_t w) { return (n + w - 1) / w * w; }
 
+/// Per shader kind, the rays its materials leave over after their full SIMD calls of w lanes.
+std::map<uint32_t, uint64_t> kind_remainders(const ShadingContext& ctx, const MaterialSorter& sorter, uint64_t w) {
+  std::map<uint32_t, uint64_t> tail;
+  for (uint32_t r = 0; r < ctx.material_count; ++r)
+    tail[ctx.material_kind[ctx.by_rank[r]]] += (sorter.end(r) - sorter.begin(r)) % w;
+  return tail;
+}
+
 }  // namespace
 
 TEST(ShaderKind, MaterialsThatRunTheSameCodeShareAKind) {
@@ -159,10 +167,7 @@ TEST(ShaderKind, KindBatchEqualsShadingEachMaterialOnItsOwn) {
         per_material[m].push_back(i);
       }
       if (per_material.size() < 2) continue;
-      ShadeRun merged, each;
-      merged.paths = each.paths = init;
-      merged.out.resize(n);
-      each.out.resize(n);
+      ShadeRun merged(init, n), each(init, n);
       PathStateSoA pm = merged.paths.view(), pe = each.paths.view();
       shade_kind(isa, ctx, cfg, ids.data(), ids.size(), rays.view(), pm, merged.out.out, merged.stats);
       for (const auto& [m, v] : per_material)
@@ -213,10 +218,7 @@ TEST(ShaderKind, SortedShadingMergesRemaindersPerKind) {
     std::vector<uint32_t> scratch(n);
     for (Isa isa : isas()) {
       SCOPED_TRACE(std::string(isa_name(isa)) + ", " + std::to_string(n) + " rays");
-      ShadeRun merged, plain;
-      merged.paths = plain.paths = init;
-      merged.out.resize(n);
-      plain.out.resize(n);
+      ShadeRun merged(init, n), plain(init, n);
       PathStateSoA pm = merged.paths.view(), pp = plain.paths.view();
       shade_sorted(isa, ctx, ShadeConfig{}, sorter, true, scratch.data(), n, rays.view(), pm, merged.out.out,
                    merged.stats);
@@ -227,14 +229,12 @@ TEST(ShaderKind, SortedShadingMergesRemaindersPerKind) {
       // whole SIMD calls; with it, only each kind's collected remainders do.
       const uint64_t w = uint64_t(isa_width(isa));
       uint64_t expect_plain = 0, expect_merged = 0;
-      std::map<uint32_t, uint64_t> kind_tail;
       for (uint32_t r = 0; r < ctx.material_count; ++r) {
         const uint64_t c = sorter.end(r) - sorter.begin(r);
         expect_plain += round_up(c, w);
         expect_merged += c / w * w;
-        kind_tail[ctx.material_kind[ctx.by_rank[r]]] += c % w;
       }
-      for (auto [kind, t] : kind_tail) expect_merged += round_up(t, w);
+      for (auto [kind, t] : kind_remainders(ctx, sorter, w)) expect_merged += round_up(t, w);
       EXPECT_EQ(plain.stats.lanes_active, n);
       EXPECT_EQ(merged.stats.lanes_active, n);
       EXPECT_EQ(plain.stats.lanes_executed, expect_plain);
@@ -264,10 +264,7 @@ TEST(ShaderKind, SortedShadingDefersOnlyThePartialLastBatch) {
     for (Isa isa : isas()) {
       for (bool merge : {true, false}) {
         SCOPED_TRACE(std::string(isa_name(isa)) + ", " + std::to_string(n) + " rays, merge " + std::to_string(merge));
-        ShadeRun later, once;
-        later.paths = once.paths = init;
-        later.out.resize(n);
-        once.out.resize(n);
+        ShadeRun later(init, n), once(init, n);
         PathStateSoA pl = later.paths.view(), po = once.paths.view();
         const size_t d = shade_sorted(isa, ctx, ShadeConfig{}, sorter, merge, scratch.data(), n, rays.view(), pl,
                                       later.out.out, later.stats, deferred.data());
@@ -276,15 +273,10 @@ TEST(ShaderKind, SortedShadingDefersOnlyThePartialLastBatch) {
         // Expected count from the sorted ranges: each unit's (kind's, or material's) remainder.
         const uint64_t w = uint64_t(isa_width(isa));
         uint64_t expect = 0;
-        std::map<uint32_t, uint64_t> kind_tail;
-        for (uint32_t r = 0; r < ctx.material_count; ++r) {
-          const uint64_t c = sorter.end(r) - sorter.begin(r);
-          if (merge)
-            kind_tail[ctx.material_kind[ctx.by_rank[r]]] += c % w;
-          else
-            expect += c % w;
-        }
-        for (auto [kind, t] : kind_tail) expect += t % w;
+        if (merge)
+          for (auto [kind, t] : kind_remainders(ctx, sorter, w)) expect += t % w;
+        else
+          for (uint32_t r = 0; r < ctx.material_count; ++r) expect += (sorter.end(r) - sorter.begin(r)) % w;
         EXPECT_EQ(d, expect);
         EXPECT_EQ(later.stats.deferred, d);
         EXPECT_EQ(once.stats.deferred, 0u);
@@ -317,72 +309,60 @@ TEST(ShaderKind, RaysThatWaitedAreShadedFirst) {
   const Scene scene = kind_scene();
   const ShadingData sd(scene);
   const ShadingContext& ctx = sd.context();
-  const size_t n1 = 700;
-  RayHitBuffers first, fresh_pool;
-  PathBuffers init, fresh_paths;
-  make_hits(scene, n1, 91, first, init);
-  make_hits(scene, 4096, 92, fresh_pool, fresh_paths);
+  // One pool of hits with their own path slots: stage 1 shades [0, n1), stage 2 draws fresh
+  // hits from [n1, n1 + fresh).
+  const size_t n1 = 700, fresh = 4096;
+  RayHitBuffers pool;
+  PathBuffers init;
+  make_hits(scene, n1 + fresh, 91, pool, init);
+  std::set<uint32_t> hit_materials;
+  for (size_t i = 0; i < n1; ++i) hit_materials.insert(ctx.geom.material[pool.prim[i]]);
   for (Isa isa : isas()) {
     const size_t w = size_t(isa_width(isa));
     if (w == 1) continue;
     for (bool merge : {true, false}) {
       SCOPED_TRACE(std::string(isa_name(isa)) + ", merge " + std::to_string(merge));
       MaterialSorter sorter;
-      sorter.sort(first.prim.data(), n1, ctx.geom.material, ctx.material_count, ctx.sort_rank);
-      std::vector<uint32_t> scratch(4096 + n1), d1(n1);
-      ShadeRun stage;
-      stage.paths = init;
-      stage.out.resize(n1);
+      sorter.sort(pool.prim.data(), n1, ctx.geom.material, ctx.material_count, ctx.sort_rank);
+      std::vector<uint32_t> scratch(n1 + fresh), d1(n1);
+      ShadeRun stage(init, n1);
       PathStateSoA pv = stage.paths.view();
-      const size_t nd = shade_sorted(isa, ctx, ShadeConfig{}, sorter, merge, scratch.data(), n1, first.view(), pv,
+      const size_t nd = shade_sorted(isa, ctx, ShadeConfig{}, sorter, merge, scratch.data(), n1, pool.view(), pv,
                                      stage.out.out, stage.stats, d1.data());
       ASSERT_GT(nd, 0u);
-      // Stage 2: w fresh hits per hit material (path slots after stage 1's), then the deferred rays.
+      // Stage 2: w fresh hits per hit material, then the deferred rays.
       RayHitBuffers second;
-      second.resize(4096 + n1);
+      second.resize(n1 + fresh);
       size_t n2 = 0;
-      std::map<uint32_t, size_t> per_material;
-      const auto copy_ray = [&](const RayHitBuffers& from, size_t i, uint32_t path) {
+      const auto copy_ray = [&](size_t i) {
         for (int c = 0; c < 3; ++c) {
-          second.org[c][n2] = from.org[c][i];
-          second.dir[c][n2] = from.dir[c][i];
+          second.org[c][n2] = pool.org[c][i];
+          second.dir[c][n2] = pool.dir[c][i];
         }
-        second.t[n2] = from.t[i], second.u[n2] = from.u[i], second.v[n2] = from.v[i];
-        second.prim[n2] = from.prim[i], second.path[n2] = path;
+        second.t[n2] = pool.t[i], second.u[n2] = pool.u[i], second.v[n2] = pool.v[i];
+        second.prim[n2] = pool.prim[i], second.path[n2] = pool.path[i];
         ++n2;
       };
-      std::set<uint32_t> hit_materials;
-      for (size_t i = 0; i < n1; ++i) hit_materials.insert(ctx.geom.material[first.prim[i]]);
-      for (size_t i = 0; i < 4096; ++i) {
-        const uint32_t m = ctx.geom.material[fresh_pool.prim[i]];
-        if (per_material[m] < w) {
-          ++per_material[m];
-          copy_ray(fresh_pool, i, uint32_t(n1 + i));
+      std::map<uint32_t, size_t> per_material;
+      for (size_t i = n1; i < n1 + fresh; ++i) {
+        size_t& c = per_material[ctx.geom.material[pool.prim[i]]];
+        if (c < w) {
+          ++c;
+          copy_ray(i);
         }
       }
       for (uint32_t m : hit_materials) ASSERT_EQ(per_material[m], w) << "material " << m;
       const uint32_t waited_from = uint32_t(n2);
-      for (size_t k = 0; k < nd; ++k) copy_ray(first, d1[k], first.path[d1[k]]);
-      PathBuffers paths2;
-      paths2.resize(n1 + 4096);
-      PathStateSoA p2 = paths2.view(), pi = init.view(), pf = fresh_paths.view();
-      for (size_t p = 0; p < n1 + 4096; ++p) {
-        const PathStateSoA& src = p < n1 ? pi : pf;
-        const size_t q = p < n1 ? p : p - n1;
-        for (int c = 0; c < 3; ++c) p2.throughput[c][p] = src.throughput[c][q], p2.radiance[c][p] = src.radiance[c][q];
-        p2.prev_pdf[p] = src.prev_pdf[q], p2.pixel[p] = src.pixel[q], p2.sample[p] = src.sample[q];
-        p2.bounce[p] = src.bounce[q];
-      }
+      for (size_t k = 0; k < nd; ++k) copy_ray(d1[k]);
       sorter.sort(second.prim.data(), n2, ctx.geom.material, ctx.material_count, ctx.sort_rank);
-      ShadeOutBuffers out2;
-      out2.resize(n2);
-      ShadeStats st2;
+      ShadeRun stage2(init, n2);
+      PathStateSoA p2 = stage2.paths.view();
       std::vector<uint32_t> d2(n2);
       const size_t nd2 = shade_sorted(isa, ctx, ShadeConfig{}, sorter, merge, scratch.data(), scratch.size(),
-                                      second.view(), p2, out2.out, st2, d2.data(), waited_from);
+                                      second.view(), p2, stage2.out.out, stage2.stats, d2.data(), waited_from);
       for (size_t k = 0; k < nd2; ++k) EXPECT_LT(d2[k], waited_from) << "a ray that waited was deferred again";
-      EXPECT_EQ(st2.deferred_again, 0u);
-      EXPECT_EQ(st2.lanes_active + nd2, n2);
+      EXPECT_EQ(stage2.stats.deferred_again, 0u);
+      EXPECT_EQ(stage2.stats.lanes_active + nd2, n2);
     }
   }
 }
