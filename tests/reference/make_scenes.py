@@ -93,20 +93,26 @@ def sphere(material, center, radius, segments=64, rings=32):
     grid = []
     for j in range(rings + 1):
         theta = math.pi * j / rings
+        # exact poles (sin(pi) is not 0) and a seam whose two columns are bit-identical, so the
+        # mesh is closed: a ray leaving glass through a crack would skip its refraction
+        st = 0.0 if j in (0, rings) else math.sin(theta)
+        ct = 1.0 if j == 0 else -1.0 if j == rings else math.cos(theta)
         row = []
         for i in range(segments + 1):
-            phi = 2.0 * math.pi * i / segments
-            d = (math.sin(theta) * math.sin(phi), math.cos(theta), math.sin(theta) * math.cos(phi))
+            phi = 2.0 * math.pi * (i % segments) / segments
+            d = (st * math.sin(phi), ct, st * math.cos(phi))
             row.append(m.vertex(add(center, mul(d, radius)), (i / segments, j / rings)))
         grid.append(row)
     for j in range(rings):
         for i in range(segments):
             a, b = grid[j][i], grid[j][i + 1]
             c, d = grid[j + 1][i], grid[j + 1][i + 1]
-            # a-b on the upper ring, c-d below; counter-clockwise from outside: a, c, d and a, d, b
-            if j > 0:
-                m.indices += [a, c, d]
+            # a-b on the upper ring, c-d below; counter-clockwise from outside: a, c, d and a, d, b.
+            # At the top ring a and b are both the pole (a, d, b would have no area), at the
+            # bottom ring c and d are.
             if j < rings - 1:
+                m.indices += [a, c, d]
+            if j > 0:
                 m.indices += [a, d, b]
     return m
 
