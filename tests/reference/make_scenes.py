@@ -266,7 +266,7 @@ def srgb_to_linear(c):
 
 # ---------------------------------------------------------------- the scenes
 
-# Camera of the open scenes: (eye, target, up, vfov in degrees); 160x120 images.
+# Camera of the open scenes: (eye, target, up, vfov in degrees); 320x240 images.
 OPEN_CAMERA = ((0.0, 1.7, 5.2), (0.0, 0.55, 0.0), (0.0, 1.0, 0.0), 36.0)
 GROUND = lambert("ground", (0.55, 0.5, 0.45))
 RED = lambert("red", (0.7, 0.12, 0.08))
@@ -405,17 +405,18 @@ def scene_emitters():
 
 # Manifest columns: name, width, height, lighting (sky:SCALE = uniform sky, env:FILE:SCALE =
 # equirectangular map, none = the scene's emitters only), Cycles spp per seed (2 seeds), raystream
-# spp per seed in the CTest (4 seeds). render_cycles.py and tests/reference/cycles_reference_test.cpp read it.
+# spp per seed in the CTest (8 seeds). 1000+ blocks of 8x8 pixels per image: with a few hundred,
+# "at most 1 % beyond 3 sigma" is 3 blocks, which noise alone exceeds now and then. render_cycles.py and tests/reference/cycles_reference_test.cpp read it.
 MANIFEST = [
-    ("cornell", 128, 128, "none", 4096, 32),
-    ("lambert", 160, 120, "sky:1", 2048, 16),
-    ("ggx-r10", 160, 120, "sky:1", 2048, 16),
-    ("ggx-r30", 160, 120, "sky:1", 2048, 16),
-    ("glass-smooth", 160, 120, "sky:1", 4096, 32),
-    ("glass-rough", 160, 120, "sky:1", 4096, 32),
-    ("textured", 160, 120, "sky:1", 2048, 16),
-    ("envmap", 160, 120, "env:envmap.exr:1", 2048, 16),
-    ("emitters", 160, 120, "none", 4096, 32),
+    ("cornell", 256, 256, "none", 2048, 4),
+    ("lambert", 320, 240, "sky:1", 1024, 2),
+    ("ggx-r10", 320, 240, "sky:1", 1024, 2),
+    ("ggx-r30", 320, 240, "sky:1", 1024, 2),
+    ("glass-smooth", 320, 240, "sky:1", 2048, 4),
+    ("glass-rough", 320, 240, "sky:1", 2048, 4),
+    ("textured", 320, 240, "sky:1", 1024, 2),
+    ("envmap", 320, 240, "env:envmap.exr:1", 1024, 4),
+    ("emitters", 320, 240, "none", 2048, 4),
 ]
 
 

@@ -8,7 +8,7 @@ off by default) are for experiments (README.md); the committed references use th
 
 For each scene of scenes/manifest.txt it builds a Blender scene from the .gltf file itself (its
 own small glTF reader: the same triangles, no importer), maps each material to the Cycles closure
-that matches raystream's (README.md), renders every seed and writes refs/NAME.seedS.exr (32-bit
+that matches raystream's (README.md), renders every seed and writes refs/NAME.seedS.exr (half
 float RGB) and refs/NAME.json (Blender version, every setting that matters, the times). Blender is
 z-up and raystream y-up: points map (x, y, z) -> (x, -z, y), a rotation, so windings (the emitting
 side) and the camera frame carry over unchanged.
@@ -297,8 +297,8 @@ def build_scene(name, width, height, lighting, scenes_dir, threads, depth, emitt
             setattr(rd, attr, False)
     rd.image_settings.file_format = "OPEN_EXR"
     rd.image_settings.color_mode = "RGB"
-    rd.image_settings.color_depth = "32"
-    rd.image_settings.exr_codec = "ZIP"
+    rd.image_settings.color_depth = "16"  # half: its 2^-11 rounding is far below the noise, a third of the size
+    rd.image_settings.exr_codec = "PIZ"
     scene.view_settings.view_transform = "Standard"
     scene.view_settings.look = "None"
     scene.view_settings.exposure = 0.0
@@ -348,7 +348,7 @@ def main():
         spp = max(1, int(int(cycles_spp) * o["spp_scale"]))
         meta = {"scene": name + ".gltf", "blender": bpy.app.version_string, "engine": "CYCLES", "device": "CPU",
                 "resolution": [int(w), int(h)], "lighting": lighting, "samples_per_seed": spp, "threads": threads,
-                "seeds": o["seeds"], "view_transform": "Standard", "look": "None", "output": "OpenEXR 32-bit float RGB",
+                "seeds": o["seeds"], "view_transform": "Standard", "look": "None", "output": "OpenEXR half float RGB, PIZ",
                 "emitters_sample_as_light": o["emitter_sampling"], "shadow_terminator_offsets": 0.0, "renders": []}
         for seed in o["seeds"]:
             scene, kinds = build_scene(name, int(w), int(h), lighting, o["scenes"], threads, o["depth"],
