@@ -7,10 +7,12 @@
 // Scene: one large plane under the uniform white sky (radiance 1; the default light of a scene
 // without lights) and nothing else, so every path leaves after one scattering event and a
 // pixel's expected value is the directional albedo of the material at its view angle:
-// reflection, plus for a dielectric interface the transmission to the sky below it. The albedo
-// is computed here by quadrature of the BSDF's formulas, written independently of src/shade
-// (double precision, the exact complex Fresnel equations, integration over microfacet normals),
-// and the render of every mode is compared with it within its own noise (several seeds).
+// reflection, plus for a dielectric interface the transmission to the sky on its other side
+// (seen from outside and, with the camera under the plane, from inside the glass, where total
+// internal reflection sets in). The albedo is computed here by quadrature of the BSDF's
+// formulas, written independently of src/shade (double precision, the exact complex Fresnel
+// equations, integration over microfacet normals), and the render of every mode is compared
+// with it within its own noise (several seeds).
 #include <gtest/gtest.h>
 #include <array>
 #include <cmath>
@@ -49,9 +51,11 @@ double fresnel_complex(double cos_i, double eta, double k) {
   return 0.5 * (std::norm(rs) + std::norm(rp));
 }
 
-/// Unpolarised reflectance of a dielectric, light arriving from outside (relative index eta > 1).
+/// Unpolarised reflectance of a dielectric interface of relative index eta (transmitted side
+/// over incident side; eta < 1 from inside glass, with total internal reflection).
 double fresnel_dielectric(double cos_i, double eta) {
   const double st2 = (1.0 - cos_i * cos_i) / (eta * eta);
+  if (st2 >= 1.0) return 1.0;
   const double ct = std::sqrt(1.0 - st2);
   const double rs = (cos_i - eta * ct) / (cos_i + eta * ct), rp = (eta * cos_i - ct) / (eta * cos_i + ct);
   return 0.5 * (rs * rs + rp * rp);
@@ -64,7 +68,7 @@ double fresnel_dielectric(double cos_i, double eta) {
 /// (pbrt-v4's transmission, radiance scaled by 1/eta^2) (1 - F) G2 (o.m) / (mu_o cos theta_m
 /// eta^2). Their 1 / cos theta_m ~ 1 / sqrt(1 - u) at grazing normals is removed by u = 1 - s^2
 /// (weight 2 s), so the midpoint rule converges. fresnel(c) is the reflectance at o.m = c;
-/// eta = 0 means opaque.
+/// eta is the relative index of the side below (< 1 seen from inside glass), 0 = opaque.
 Rgb microfacet_albedo(double mu_o, double alpha, const std::function<Rgb(double)>& fresnel, double eta, int n) {
   const double so = std::sqrt(1.0 - mu_o * mu_o);
   const double lo = lambda(mu_o, alpha);
@@ -86,8 +90,9 @@ Rgb microfacet_albedo(double mu_o, double alpha, const std::function<Rgb(double)
         const double g2 = 1.0 / (1.0 + lo + lambda(iz, alpha));
         for (int c = 0; c < 3; ++c) sum[size_t(c)] += f[size_t(c)] * g2 * common;
       }
-      if (eta > 0.0) {
-        const double ct = std::sqrt(1.0 - (1.0 - om * om) / (eta * eta));
+      const double st2 = eta > 0.0 ? (1.0 - om * om) / (eta * eta) : 1.0;
+      if (st2 < 1.0) {  // else opaque, or total internal reflection at this microfacet
+        const double ct = std::sqrt(1.0 - st2);
         const double tz = -mu_o / eta + mz * (om / eta - ct);  // refracted direction's z
         if (tz < 0.0) {
           const double g2 = 1.0 / (1.0 + lo + lambda(-tz, alpha));
@@ -105,6 +110,7 @@ struct Case {
   Material material;
   /// Albedo at view cosine mu with quadrature resolution n.
   std::function<Rgb(double mu, int n)> albedo;
+  bool below = false;  ///< camera under the plane: a dielectric seen from its inside
 };
 
 Material make(MaterialType type, float roughness, Vec3 base) {
@@ -165,29 +171,36 @@ std::vector<Case> cases() {
   out.push_back({"ggx_f0_1_r60", make(MaterialType::conductor, 0.6f, Vec3(1.0f)), [](double mu, int n) {
                    return microfacet_albedo(mu, 0.36, [](double) { return Rgb{1, 1, 1}; }, 0.0, n);
                  }});
-  for (float r : {0.3f, 0.6f}) {
-    Material m = make(MaterialType::dielectric, r, Vec3(1.0f));
-    m.ior = 1.5f;
-    out.push_back({r < 0.5f ? "glass_r30" : "glass_r60", m, [r](double mu, int n) {
-                     return microfacet_albedo(
-                         mu, double(r) * r,
-                         [](double c) { const double f = fresnel_dielectric(c, 1.5); return Rgb{f, f, f}; }, 1.5, n);
-                   }});
-  }
+  for (float r : {0.1f, 0.3f, 0.6f})
+    for (bool inside : {false, true}) {
+      Material m = make(MaterialType::dielectric, r, Vec3(1.0f));
+      m.ior = 1.5f;
+      const double eta = inside ? 1.0 / 1.5 : 1.5;
+      static const char* names[2][3] = {{"glass_r10", "glass_r30", "glass_r60"},
+                                        {"glass_r10_inside", "glass_r30_inside", "glass_r60_inside"}};
+      out.push_back({names[inside][r < 0.2f ? 0 : r < 0.5f ? 1 : 2], m,
+                     [r, eta](double mu, int n) {
+                       return microfacet_albedo(
+                           mu, double(r) * r,
+                           [eta](double c) { const double f = fresnel_dielectric(c, eta); return Rgb{f, f, f}; }, eta, n);
+                     },
+                     inside});
+    }
   out.push_back({"lambert", make(MaterialType::diffuse, 1.0f, Vec3(0.5f, 0.25f, 0.75f)),
                  [](double, int) { return Rgb{0.5, 0.25, 0.75}; }});
   return out;
 }
 
-constexpr int res = 128, quadrature = 256;
+constexpr int res = 256, quadrature = 256;  // 1024 blocks
 
-/// The plane y = 0 (200 x 200, facing +y) seen from height 1, 45 degrees down, vfov 70.
-Scene plane_scene(const Material& m) {
+/// The plane y = 0 (200 x 200, facing +y) seen from height 1, 45 degrees down, vfov 70, or
+/// from below (height -1, 45 degrees up).
+Scene plane_scene(const Material& m, bool below) {
   Scene sc;
   sc.name = "albedo-plane";
   sc.materials.push_back(m);
   MeshBuilder(sc.mesh).quad({-100, 0, 100}, {200, 0, 0}, {0, 0, -200});
-  sc.camera.eye = {0, 1, 0};
+  sc.camera.eye = {0, below ? -1.0f : 1.0f, 0};
   sc.camera.target = {0, 0, -1};
   sc.camera.vfov_deg = 70;
   sc.has_camera = true;
@@ -209,7 +222,7 @@ Film expected_image(const Scene& sc, const Case& k) {
       Rgb acc{};
       for (int s = 0; s < 16; ++s) {
         const Ray r = cam.generate(float(x + (s % 4 + 0.5) / 4), float(y + (s / 4 + 0.5) / 4));
-        const double mu = -double(r.dir.y);
+        const double mu = std::fabs(double(r.dir.y));
         EXPECT_GT(mu, mu0) << "the plane must fill the view at angles the table covers";
         const double t = (mu - mu0) / (1.0 - mu0) * (nodes - 1);
         const int i = std::min(int(t), nodes - 2);
@@ -243,19 +256,25 @@ class AlbedoIntegral : public ::testing::TestWithParam<std::tuple<int, RenderMod
 TEST_P(AlbedoIntegral, PlaneUnderWhiteSkyShowsTheAlbedo) {
   const auto [index, mode] = GetParam();
   const Case k = cases()[size_t(index)];
-  if (!mode_runs_here(mode)) GTEST_SKIP() << mode_label(mode) << " mode needs AVX2; " << k.name << " not compared";
-  const LoadedScene l(plane_scene(k.material));
+  if (!mode_runs_here(mode)) GTEST_SKIP() << mode_name(mode) << " mode needs AVX2; " << k.name << " not compared";
+  const LoadedScene l(plane_scene(k.material, k.below));
   RenderSettings s;
   s.width = s.height = res;
-  s.spp = 8 * spp_scale();
+  s.spp = 1 * spp_scale();
   s.max_depth = reference_max_depth();
   s.mode = mode;
   const std::vector<Film> t = render_seeds(l, s);
   const Film expected = expected_image(l.scene, k);
   const ImageComparison c = compare_within_noise(pointers(t), {&expected});
-  std::printf("%s, %s mode, %d spp x %d seeds, against the quadrature\n%s\n", k.name, mode_label(mode), s.spp,
+  std::printf("%s, %s mode, %d spp x %d seeds, against the quadrature\n%s\n", k.name, mode_name(mode), s.spp,
               test_seeds, c.describe().c_str());
-  for (int ch = 0; ch < 3; ++ch) EXPECT_LT(std::fabs(c.relative(ch)), 0.005) << "image mean, channel " << "RGB"[ch];
+  for (int ch = 0; ch < 3; ++ch) {
+    EXPECT_LT(std::fabs(c.relative(ch)), 0.005) << "image mean, channel " << "RGB"[ch];
+    // the reference is exact up to the quadrature's 2e-4 (ConvergedAndMatchesKnownValues), so
+    // the mean must also agree within the render's noise
+    EXPECT_LT(std::fabs(c.relative(ch)) / std::max(c.relative_sigma(ch), 2e-4), 4.0)
+        << "channel " << "RGB"[ch] << ": the mean is off by more than its noise";
+  }
   EXPECT_LE(c.beyond_fraction(), 0.01) << c.describe();
 }
 

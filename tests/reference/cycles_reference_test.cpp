@@ -1,13 +1,13 @@
 // Every reference scene (scenes/, made by make_scenes.py) rendered by raystream in each mode
 // agrees with Blender Cycles (refs/, rendered by render_cycles.py) within the noise of both:
-// the image mean per channel within 0.5 %, and at most 1 % of 8x8 block-channels beyond 3
-// sigma, sigma estimated from the seeds of each side (noise_compare.h).
+// the image mean per channel within 0.5 % (and, where Cycles' closures match exactly, within
+// 4 sigma), and at most 1 % of 8x8 block-channels beyond 3 sigma, sigma estimated from the
+// seeds of each side (noise_compare.h).
 #include <gtest/gtest.h>
 #include <cmath>
 #include <cstdio>
 #include <set>
 #include <tuple>
-#include "image/exr_io.h"
 #include "noise_compare.h"
 #include "reference_util.h"
 
@@ -16,6 +16,12 @@ namespace {
 
 const char* const scene_names[] = {"cornell", "lambert",  "ggx-r10",  "ggx-r30", "glass-smooth",
                                    "glass-rough", "textured", "envmap", "emitters"};
+
+/// Scenes whose closures Cycles 3.4 only approximates (README.md): rough glass, where Cycles
+/// takes the Fresnel term of the macro normal. They are held to the acceptance bounds only;
+/// the others also to a mean within 4 sigma of its noise, which catches smaller errors (a
+/// path depth of 8 instead of 64 darkens the Cornell box by 0.3 %, 7 sigma).
+bool approximate_match(const std::string& name) { return name == "glass-rough"; }
 
 TEST(CyclesManifest, ListsExactlyTheTestedScenes) {
   std::set<std::string> listed, tested(std::begin(scene_names), std::end(scene_names));
@@ -51,7 +57,7 @@ class CyclesReference : public ::testing::TestWithParam<std::tuple<const char*, 
 
 TEST_P(CyclesReference, AgreesWithinNoise) {
   const auto [name, mode] = GetParam();
-  if (!mode_runs_here(mode)) GTEST_SKIP() << mode_label(mode) << " mode needs AVX2; " << name << " not compared";
+  if (!mode_runs_here(mode)) GTEST_SKIP() << mode_name(mode) << " mode needs AVX2; " << name << " not compared";
   const std::optional<ManifestRow> row = manifest_row(name);
   ASSERT_TRUE(row) << name << " is not in scenes/manifest.txt";
   const LoadedScene l(load_scene(scenes_dir() + "/" + name + ".gltf"));
@@ -64,13 +70,18 @@ TEST_P(CyclesReference, AgreesWithinNoise) {
     ASSERT_EQ(r.back().width, s.width);
     ASSERT_EQ(r.back().height, s.height);
   }
-  const ImageComparison c = compare_within_noise(pointers(t), pointers(r));
-  std::printf("%s, %s mode, %d spp x %d seeds (Cycles %d x 2), depth %d\n%s\n", name, mode_label(mode), s.spp,
+  dump_pair(std::string(name) + "." + mode_name(mode), t, r);
+  // the references are half floats (render_cycles.py): 10 mantissa bits
+  const ImageComparison c = compare_within_noise(pointers(t), pointers(r), 8, nullptr, 10);
+  std::printf("%s, %s mode, %d spp x %d seeds (Cycles %d x 2), depth %d\n%s\n", name, mode_name(mode), s.spp,
               test_seeds, row->cycles_spp, s.max_depth, c.describe().c_str());
   for (int ch = 0; ch < 3; ++ch) {
     EXPECT_LT(std::fabs(c.relative(ch)), 0.005) << "image mean, channel " << "RGB"[ch];
     // the check must be able to see a 0.5 % difference through the noise of both sides
     EXPECT_LT(c.relative_sigma(ch), 0.005 / 4) << "too noisy to test the mean, channel " << "RGB"[ch];
+    if (!approximate_match(name))
+      EXPECT_LT(std::fabs(c.relative(ch)) / c.relative_sigma(ch), 4.0)
+          << "channel " << "RGB"[ch] << ": the mean is off by more than its noise";
   }
   EXPECT_LE(c.beyond_fraction(), 0.01) << c.describe();
 }

@@ -6,9 +6,9 @@
 // and BSDF sampling combined by MIS). At a Lambert point x (normal n, albedo rho) with the whole
 // light in view the radiance is rho / pi * E, and the irradiance from a polygon of radiance L is
 // Lambert's E = L / 2 * sum over edges of angle(a_i, a_i+1) * n . normalize(a_i x a_i+1), with
-// a_i = v_i - x. The test takes the points of the walls and the ceiling above the taller box
-// (no shadow can reach them: every occluder lies below them and the light above), finds them
-// per pixel by casting 12 x 12 camera rays against the scene's triangles by brute force (no
+// a_i = v_i - x. The test takes the pixels that see only one wall (or the ceiling), above the
+// taller box (no shadow can reach there: every occluder lies below and the light above), finds
+// their points by casting 8 x 8 camera rays per pixel against the scene's triangles by brute force (no
 // BVH), and compares every mode with the per-pixel average of the formula within the render's
 // own noise.
 #include <gtest/gtest.h>
@@ -75,7 +75,7 @@ std::optional<Hit> closest_hit(const TriangleMesh& m, D3 o, D3 d) {
   return best;
 }
 
-constexpr int sub = 12;
+constexpr int sub = 8;
 
 /// The scene, the expected image and the mask of the compared pixels (computed once).
 struct DirectLightReference {
@@ -111,7 +111,7 @@ DirectLightReference make_reference() {
     for (const D3& v : t)
       if (!(v.y > box_top)) throw std::runtime_error("the light must lie above every occluder");
 
-  // expected image and mask: pixels whose every ray meets a wall (or the ceiling) above the boxes
+  // expected image and mask: pixels whose every ray meets the same wall (or the ceiling) above the boxes
   const int w = row->width, h = row->height;
   const CameraFrame cam(sc.camera, w, h);
   ref.expected = Film(w, h);
@@ -120,6 +120,8 @@ DirectLightReference make_reference() {
     for (int x = 0; x < w; ++x) {
       std::array<double, 3> acc{};
       bool ok = true;
+      const Material* first = nullptr;
+      D3 first_n{0, 0, 0};
       for (int s = 0; s < sub * sub && ok; ++s) {
         const Ray r = cam.generate(float(x + (s % sub + 0.5) / sub), float(y + (s / sub + 0.5) / sub));
         const D3 o = d3(r.org), d = d3(r.dir);
@@ -134,6 +136,13 @@ DirectLightReference make_reference() {
         if (!ok) break;
         D3 n = unit(d3(geometric_normal(m, hit->tri)));
         if (dot(n, d) > 0) n = n * -1.0;
+        // one wall per pixel: where two meet, the 8 x 8 rays would only approximate the share of each
+        if (!first) {
+          first = &mat;
+          first_n = n;
+        }
+        ok = first == &mat && dot(n, first_n) > 0.9999;
+        if (!ok) break;
         double f = 0;
         for (const auto& t : light) f += polygon_factor(p, n, t);
         for (int c = 0; c < 3; ++c) acc[size_t(c)] += double(mat.base_color[c]) / M_PI * double(le[c]) * f;
@@ -155,7 +164,7 @@ class CornellDirectLight : public ::testing::TestWithParam<RenderMode> {};
 
 TEST_P(CornellDirectLight, MatchesThePolygonFormula) {
   const RenderMode mode = GetParam();
-  if (!mode_runs_here(mode)) GTEST_SKIP() << mode_label(mode) << " mode needs AVX2; direct light not compared";
+  if (!mode_runs_here(mode)) GTEST_SKIP() << mode_name(mode) << " mode needs AVX2; direct light not compared";
   const DirectLightReference& ref = reference();
   const int w = ref.row.width, h = ref.row.height;
   ASSERT_GT(ref.masked, size_t(w * h / 5)) << "too few unshadowed wall pixels to test";
@@ -166,9 +175,10 @@ TEST_P(CornellDirectLight, MatchesThePolygonFormula) {
   s.max_depth = 1;  // direct light only
   s.mode = mode;
   const std::vector<Film> t = render_seeds(ref.loaded, s);
+  dump_pair(std::string("cornell-direct.") + mode_name(mode), t, {ref.expected});
   const ImageComparison c = compare_within_noise(pointers(t), {&ref.expected}, 8, &ref.mask);
   std::printf("cornell direct light, %s mode, %d spp x %d seeds, %zu pixels against the polygon formula\n%s\n",
-              mode_label(mode), s.spp, test_seeds, ref.masked, c.describe().c_str());
+              mode_name(mode), s.spp, test_seeds, ref.masked, c.describe().c_str());
   for (int ch = 0; ch < 3; ++ch) {
     EXPECT_LT(std::fabs(c.relative(ch)), 0.005) << "channel " << "RGB"[ch];
     EXPECT_LT(std::fabs(c.relative(ch)) / c.relative_sigma(ch), 4.0)

@@ -27,6 +27,7 @@ struct ImageComparison {
   size_t beyond = 0;          ///< of those, |z| > z_limit
   double z_limit = 3.0;
   BlockZ worst;               ///< largest |z|
+  std::vector<BlockZ> beyond_list;  ///< the first few block-channels beyond z_limit
 
   double relative(int c) const { return mean_test[c] / mean_ref[c] - 1.0; }
   double relative_sigma(int c) const { return mean_sigma[c] / mean_ref[c]; }
@@ -43,7 +44,16 @@ struct ImageComparison {
                   "%.5g, sigma %.3g, z = %+.2f",
                   z_limit, beyond, block_channels, 100 * beyond_fraction(), worst.bx, worst.by, "RGB"[worst.channel],
                   worst.test, worst.ref, worst.sigma, worst.z);
-    return s + buf;
+    s += buf;
+    if (beyond > 1) {
+      s += "\nbeyond:";
+      for (const BlockZ& b : beyond_list) {
+        std::snprintf(buf, sizeof buf, " (%d, %d) %c %+.1f%% z %+.1f;", b.bx, b.by, "RGB"[b.channel],
+                      100 * (b.test / b.ref - 1), b.z);
+        s += buf;
+      }
+    }
+    return s;
   }
 };
 
@@ -71,10 +81,12 @@ struct SeedStats {
 /// block pixels; with a mask (one byte per pixel, 1 = compare) only masked pixels count and a
 /// block needs at least 3/4 of its pixels masked. A floor on sigma of 1e-5 of the block value
 /// (or of the image mean, if larger) absorbs float rounding where both sides are noise-free
-/// (pixels that see only the sky, or no light at all).
+/// (pixels that see only the sky, or no light at all). ref_mantissa_bits > 0 says the reference
+/// was stored with that many mantissa bits (10: half float): its rounding, the same in every
+/// seed where a region is noise-free, adds a uniform error of one ulp, variance ulp^2 / 12.
 inline ImageComparison compare_within_noise(const std::vector<const Film*>& test, const std::vector<const Film*>& ref,
                                             int block = 8, const std::vector<uint8_t>* mask = nullptr,
-                                            double z_limit = 3.0) {
+                                            int ref_mantissa_bits = 0, double z_limit = 3.0) {
   ImageComparison out;
   out.z_limit = z_limit;
   const int w = test.at(0)->width, h = test.at(0)->height;
@@ -133,11 +145,15 @@ inline ImageComparison compare_within_noise(const std::vector<const Film*>& test
         z.test = bt[size_t(c)] / m;
         z.ref = br[size_t(c)] / m;
         const double floor = 1e-5 * std::max({std::fabs(z.test), std::fabs(z.ref), out.mean_ref[size_t(c)]});
-        z.sigma = std::sqrt(bv[size_t(c)] / (double(m) * m) + floor * floor);
+        const double ulp = ref_mantissa_bits > 0 && z.ref > 0.0 ? std::ldexp(1.0, std::ilogb(z.ref) - ref_mantissa_bits) : 0.0;
+        z.sigma = std::sqrt(bv[size_t(c)] / (double(m) * m) + floor * floor + ulp * ulp / 12.0);
         const double d = z.test - z.ref;
         z.z = d == 0.0 ? 0.0 : z.sigma > 0.0 ? d / z.sigma : std::copysign(INFINITY, d);
         ++out.block_channels;
-        out.beyond += std::fabs(z.z) > z_limit;
+        if (std::fabs(z.z) > z_limit) {
+          ++out.beyond;
+          if (out.beyond_list.size() < 12) out.beyond_list.push_back(z);
+        }
         if (out.worst.bx < 0 || std::fabs(z.z) > std::fabs(out.worst.z)) out.worst = z;
       }
     }

@@ -1,7 +1,8 @@
 // What the reference tests share: where the scenes and references live, the manifest, the
-// settings every comparison renders with, and the two-seed render.
+// knobs every comparison reads, and the renders of several seeds.
 #pragma once
 #include <gtest/gtest.h>
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <optional>
@@ -10,6 +11,7 @@
 #include <utility>
 #include <vector>
 #include "bvh/builder.h"
+#include "image/exr_io.h"
 #include "integrator/render.h"
 #include "scene/load_scene.h"
 #include "simd/isa.h"
@@ -56,7 +58,22 @@ inline int env_int(const char* name, int fallback) {
 inline int reference_max_depth() { return env_int("RS_REFERENCE_MAX_DEPTH", 64); }
 inline int spp_scale() { return std::max(1, env_int("RS_REFERENCE_SPP_SCALE", 1)); }
 
-inline const char* mode_label(RenderMode m) { return mode_name(m); }
+/// Mean of films (same size).
+inline Film mean_of(const std::vector<Film>& films) {
+  Film m(films.at(0).width, films.at(0).height);
+  for (const Film& f : films)
+    for (size_t i = 0; i < m.rgb.size(); ++i) m.rgb[i] += f.rgb[i] / float(films.size());
+  return m;
+}
+
+/// With RS_REFERENCE_DUMP=DIR, writes DIR/NAME.test.exr and DIR/NAME.ref.exr (the seed means)
+/// for looking at a disagreement.
+inline void dump_pair(const std::string& name, const std::vector<Film>& test, const std::vector<Film>& ref) {
+  const char* dir = std::getenv("RS_REFERENCE_DUMP");
+  if (!dir || !*dir) return;
+  write_exr(std::string(dir) + "/" + name + ".test.exr", mean_of(test));
+  write_exr(std::string(dir) + "/" + name + ".ref.exr", mean_of(ref));
+}
 
 struct LoadedScene {
   Scene scene;
@@ -64,16 +81,19 @@ struct LoadedScene {
   explicit LoadedScene(Scene s) : scene(std::move(s)), bvh(build_bvh8(scene.mesh)) {}
 };
 
-/// Renders of raystream's side: this many seeds, so that each pixel's variance estimate has 3
-/// degrees of freedom (two seeds give one, and blocks whose noise sits in a few edge pixels
-/// then get heavy-tailed z-scores).
-constexpr int test_seeds = 4;
+/// Renders of raystream's side: this many seeds (of few samples each), so that each pixel's
+/// variance estimate has 7 degrees of freedom. With two seeds (one degree), blocks whose noise
+/// sits in a few edge pixels get heavy-tailed z-scores; with 8 seeds and 1000+ blocks per image,
+/// renders of raystream against raystream (RS_REFERENCE_SEED_BASE) stay well under 1 % (README).
+constexpr int test_seeds = 8;
 
-/// Renders with settings s at seeds 1 .. test_seeds.
+/// Renders with settings s at seeds base + 1 .. base + test_seeds; RS_REFERENCE_SEED_BASE sets
+/// base (default 0), for measuring how often pure noise fails a comparison.
 inline std::vector<Film> render_seeds(const LoadedScene& l, RenderSettings s) {
   std::vector<Film> out;
+  const int base = env_int("RS_REFERENCE_SEED_BASE", 0);
   for (int k = 1; k <= test_seeds; ++k) {
-    s.seed = uint32_t(k);
+    s.seed = uint32_t(base + k);
     out.push_back(render(l.scene, l.bvh, s).film);
   }
   return out;
