@@ -16,6 +16,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 #include "bench_common.h"
@@ -38,6 +39,7 @@ constexpr size_t chunk = 1024;  // rays per parallel task (a multiple of 16)
 struct Variant {
   std::string name;
   bool occlusion;
+  Isa isa;  ///< ratios are to Embree's kernels of this ISA
   std::function<void(size_t, size_t)> run;  // traces rays [b, e)
 };
 
@@ -95,6 +97,8 @@ static int bench_main(int argc, char** argv) {
   app.add_option("--max-leaf", build.max_leaf_size, "BVH leaf size limit")->check(CLI::Range(1, 32));
   app.add_flag("--spatial", build.spatial_splits, "build with spatial splits");
   app.add_flag("--cpu-time", use_cpu_time, "the calling thread's CPU time (needs --threads 1)");
+  bool single_pass = false;
+  app.add_flag("--single-pass", single_pass, "trace each set once per variant, no warm-up or checks (instruction counts under callgrind)");
   add_common_options(app, n, repeats, threads, set_filter, scenes);
   CLI11_PARSE(app, argc, argv);
   if (scenes.empty()) scenes = default_scenes();
@@ -105,19 +109,28 @@ static int bench_main(int argc, char** argv) {
   }
   if (threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
 
-  std::printf("| scene | rays | kernel | Mrays/s (median) | x Embree 1 | Mrays/s (best) | x Embree 1 (best) | nodes/ray | tris/ray |\n"
+  std::printf("| scene | rays | kernel | Mrays/s (median) | x Embree default | x Embree robust | Mrays/s (best) | nodes/ray | tris/ray |\n"
               "|---|---|---|---:|---:|---:|---:|---:|---:|\n");
+  // Embree per ISA: "isa=avx2" forces its AVX2 kernels; the AVX-512 row uses its own choice.
+  std::vector<Isa> isas{Isa::avx2};
+  if (cpu_supports(Isa::avx512)) isas.push_back(Isa::avx512);
   for (const std::string& spec : scenes) {
     Scene scene = load_shared_scene(spec);  // the meta.json camera: interiors seen from inside
     const std::string name = std::filesystem::path(spec).stem().string();
     const Bvh8 bvh = build_bvh8(scene.mesh, build);
-    const EmbreeScene emb(scene.mesh, /*robust=*/false, RTC_BUILD_QUALITY_MEDIUM);
+    // emb[isa][robust]
+    std::unique_ptr<EmbreeScene> emb[3][2];
+    for (Isa isa : isas)
+      for (int robust = 0; robust < 2; ++robust)
+        emb[int(isa)][robust] = std::make_unique<EmbreeScene>(scene.mesh, robust != 0, RTC_BUILD_QUALITY_MEDIUM,
+                                                              isa == Isa::avx2 ? "isa=avx2" : nullptr);
+    const EmbreeScene& native = *emb[int(isas.back())][0];
     const Bbox3 bounds = mesh_bounds(scene.mesh);
     const float eps = 1e-4f * length(bounds.extent());
     std::vector<std::pair<std::string, RayBatch>> sets(3);
     sets[0].first = "camera";
     sets[0].second.rays = camera_rays(scene.camera, n, 1);
-    const std::vector<SurfacePoint> pts = first_hits(emb, scene.mesh, sets[0].second.rays);
+    const std::vector<SurfacePoint> pts = first_hits(native, scene.mesh, sets[0].second.rays);
     sets[1].first = "diffuse";
     sets[1].second.rays = diffuse_rays(pts, n, eps, 2);
     sets[2].first = "shadow";
@@ -131,51 +144,63 @@ static int bench_main(int argc, char** argv) {
       std::vector<float> tout(m);
       const RaySoA rs = rb.soa();
       std::vector<Variant> vs;
+      // references first: Embree default and robust, closest and any hit, per ISA
+      for (Isa isa : isas)
+        for (int robust = 0; robust < 2; ++robust) {
+          const EmbreeScene& e = *emb[int(isa)][robust];
+          const std::string label = std::string("embree ") + isa_name(isa) + (robust ? " robust" : "");
+          vs.push_back({label + " Intersect1", false, isa, [&](size_t b, size_t en) {
+                          for (size_t i = b; i < en; ++i) tout[i] = e.intersect(rb.rays[i]).t;
+                        }});
+          vs.push_back({label + " Occluded1", true, isa, [&](size_t b, size_t en) {
+                          for (size_t i = b; i < en; ++i) occ[i] = e.occluded(rb.rays[i]);
+                        }});
+        }
+      const size_t n_refs = vs.size();
       auto ours = [&](const char* label, Kernel k, Isa isa) {
         if (!kernel_available(k, isa)) return;
-        vs.push_back({std::string(label), false, [&, k, isa](size_t b, size_t e) {
+        vs.push_back({std::string(label), false, isa, [&, k, isa](size_t b, size_t e) {
                         HitSoA h = hb.soa();
                         RaySoA r{rs.org_x + b, rs.org_y + b, rs.org_z + b, rs.dir_x + b, rs.dir_y + b, rs.dir_z + b,
                                  rs.tnear + b, rs.tfar + b};
                         intersect_stream(k, isa, bvh, r, nullptr, e - b, HitSoA{h.t + b, h.u + b, h.v + b, h.prim + b});
                       }});
-        vs.push_back({std::string(label) + " occl", true, [&, k, isa](size_t b, size_t e) {
+        vs.push_back({std::string(label) + " occl", true, isa, [&, k, isa](size_t b, size_t e) {
                         RaySoA r{rs.org_x + b, rs.org_y + b, rs.org_z + b, rs.dir_x + b, rs.dir_y + b, rs.dir_z + b,
                                  rs.tnear + b, rs.tfar + b};
                         occluded_stream(k, isa, bvh, r, nullptr, e - b, occ.data() + b);
                       }});
       };
-      vs.push_back({"embree Intersect1", false, [&](size_t b, size_t e) {
-                      for (size_t i = b; i < e; ++i) tout[i] = emb.intersect(rb.rays[i]).t;
-                    }});
-      vs.push_back({"embree Occluded1", true, [&](size_t b, size_t e) {
-                      for (size_t i = b; i < e; ++i) occ[i] = emb.occluded(rb.rays[i]);
-                    }});
       for (bool coherent : {false, true}) {
         const std::string ctx = coherent ? " coherent" : " incoherent";
-        vs.push_back({"embree Intersect8" + ctx, false, [&, coherent](size_t b, size_t e) {
-                        embree_packets<8, RTCRayHit8, RTCRay8>(emb.scene(), rb, b, e, coherent, false, tout.data());
+        const Isa isa = isas.back();
+        vs.push_back({"embree Intersect8" + ctx, false, isa, [&, coherent](size_t b, size_t e) {
+                        embree_packets<8, RTCRayHit8, RTCRay8>(native.scene(), rb, b, e, coherent, false, tout.data());
                       }});
-        vs.push_back({"embree Intersect16" + ctx, false, [&, coherent](size_t b, size_t e) {
-                        embree_packets<16, RTCRayHit16, RTCRay16>(emb.scene(), rb, b, e, coherent, false, tout.data());
-                      }});
+        if (isa == Isa::avx512)
+          vs.push_back({"embree Intersect16" + ctx, false, isa, [&, coherent](size_t b, size_t e) {
+                          embree_packets<16, RTCRayHit16, RTCRay16>(native.scene(), rb, b, e, coherent, false, tout.data());
+                        }});
       }
-      vs.push_back({"embree Occluded16 incoherent", true, [&](size_t b, size_t e) {
-                      embree_packets<16, RTCRay16, RTCRay16>(emb.scene(), rb, b, e, false, true, tout.data());
-                    }});
-      ours("single avx2", Kernel::single, Isa::avx2);
-      ours("single avx512", Kernel::single, Isa::avx512);
-      ours("packet8 avx2", Kernel::packet8, Isa::avx2);
-      ours("packet16 avx512", Kernel::packet16, Isa::avx512);
+      if (isas.back() == Isa::avx512)
+        vs.push_back({"embree Occluded16 incoherent", true, Isa::avx512, [&](size_t b, size_t e) {
+                        embree_packets<16, RTCRay16, RTCRay16>(native.scene(), rb, b, e, false, true, tout.data());
+                      }});
+      for (Kernel k : {Kernel::single, Kernel::packet8, Kernel::packet16, Kernel::drst, Kernel::orst})
+        for (Isa isa : isas) ours((std::string(kernel_name(k)) + " " + isa_name(isa)).c_str(), k, isa);
 
       if (!filter.empty()) {
-        // keep the two Embree single-ray references (ratios) plus the matching variants
-        std::vector<Variant> kept(vs.begin(), vs.begin() + 2);
-        for (size_t v = 2; v < vs.size(); ++v)
+        // keep the Embree single-ray references (ratios) plus the matching variants
+        std::vector<Variant> kept(vs.begin(), vs.begin() + ptrdiff_t(n_refs));
+        for (size_t v = n_refs; v < vs.size(); ++v)
           if (vs[v].name.find(filter) != std::string::npos) kept.push_back(vs[v]);
         vs = kept;
       }
       std::vector<std::vector<double>> secs(vs.size());
+      if (single_pass) {
+        for (size_t v = 0; v < vs.size(); ++v) seconds_of(vs[v].run, m);
+        continue;
+      }
       for (size_t v = 0; v < vs.size(); ++v) seconds_of(vs[v].run, std::min(m, size_t(65536)));  // warm up
       for (int r = 0; r < repeats; ++r)
         for (size_t v = 0; v < vs.size(); ++v) secs[v].push_back(seconds_of(vs[v].run, m));
@@ -199,8 +224,10 @@ static int bench_main(int argc, char** argv) {
         occluded_stream(Kernel::single, bvh, r, nullptr, e - b, occ.data() + b, &st_o);
       }
       auto best = [](const std::vector<double>& x) { return *std::min_element(x.begin(), x.end()); };
-      const double ref_i = median(secs[0]), ref_o = median(secs[1]);
-      const double best_i = best(secs[0]), best_o = best(secs[1]);
+      // reference seconds: [isa][robust][occlusion]
+      double ref[3][2][2] = {};
+      for (size_t v = 0; v < n_refs; ++v)
+        ref[int(vs[v].isa)][vs[v].name.find("robust") != std::string::npos][vs[v].occlusion] = median(secs[v]);
       for (size_t v = 0; v < vs.size(); ++v) {
         const double s = median(secs[v]);
         const bool single = vs[v].name.rfind("single", 0) == 0;
@@ -210,10 +237,10 @@ static int bench_main(int argc, char** argv) {
           std::snprintf(nodes, sizeof nodes, "%.1f", st.nodes_per_ray());
           std::snprintf(tris, sizeof tris, "%.1f", st.tris_per_ray());
         }
-        const double sb = best(secs[v]);
+        const int i = int(vs[v].isa), o = vs[v].occlusion;
         std::printf("| %s | %s | %s | %.2f | %.2f | %.2f | %.2f | %s | %s |\n", name.c_str(), set_name.c_str(),
-                    vs[v].name.c_str(), double(m) / s * 1e-6, (vs[v].occlusion ? ref_o : ref_i) / s, double(m) / sb * 1e-6,
-                    (vs[v].occlusion ? best_o : best_i) / sb, nodes, tris);
+                    vs[v].name.c_str(), double(m) / s * 1e-6, ref[i][0][o] / s, ref[i][1][o] / s,
+                    double(m) / best(secs[v]) * 1e-6, nodes, tris);
       }
       std::fflush(stdout);
     }

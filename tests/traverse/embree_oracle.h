@@ -13,9 +13,11 @@ namespace rs::test {
 class EmbreeScene {
  public:
   /// robust: RTC_SCENE_FLAG_ROBUST (Embree's watertight mode, the oracle); otherwise Embree's
-  /// default fast kernels (the benchmark reference).
-  EmbreeScene(const TriangleMesh& mesh, bool robust, RTCBuildQuality quality = RTC_BUILD_QUALITY_MEDIUM) {
-    device_ = rtcNewDevice(nullptr);
+  /// default fast kernels (the benchmark reference). device_config goes to rtcNewDevice, e.g.
+  /// "isa=avx2" to force Embree's AVX2 kernels on an AVX-512 CPU.
+  EmbreeScene(const TriangleMesh& mesh, bool robust, RTCBuildQuality quality = RTC_BUILD_QUALITY_MEDIUM,
+              const char* device_config = nullptr) {
+    device_ = rtcNewDevice(device_config);
     if (!device_) throw std::runtime_error("rtcNewDevice failed");
     scene_ = rtcNewScene(device_);
     rtcSetSceneFlags(scene_, robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE);
