@@ -16,6 +16,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,6 +24,7 @@
 #include "bvh/builder.h"
 #include "bvh/stats.h"
 #include "scene/load_scene.h"
+#include "scene/ray_file.h"
 #include "support/shared_camera.h"
 #include "traverse/embree_oracle.h"
 #include "traverse/ray_sets.h"
@@ -96,8 +98,14 @@ static int bench_main(int argc, char** argv) {
   app.add_option("--filter", filter, "only kernels whose name contains this");
   app.add_option("--max-leaf", build.max_leaf_size, "BVH leaf size limit")->check(CLI::Range(1, 32));
   app.add_flag("--spatial", build.spatial_splits, "build with spatial splits");
+  app.add_option("--triangle", build.triangle_test, "our triangle test: watertight or moller")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, TriangleTest>{{"watertight", TriangleTest::watertight},
+                                                                              {"moller", TriangleTest::moller}}));
   app.add_flag("--cpu-time", use_cpu_time, "the calling thread's CPU time (needs --threads 1)");
   bool single_pass = false;
+  std::string dump_dir, ref_filter;
+  app.add_option("--ref-filter", ref_filter, "only the Embree references whose name contains this (the others' ratios read 0)");
+  app.add_option("--dump-rays", dump_dir, "also write each set as DIR/<scene>-<set>.rays (for peer kernels, e.g. tinybvh-bench)");
   app.add_flag("--single-pass", single_pass, "trace each set once per variant, no warm-up or checks (instruction counts under callgrind)");
   add_common_options(app, n, repeats, threads, set_filter, scenes);
   CLI11_PARSE(app, argc, argv);
@@ -137,6 +145,7 @@ static int bench_main(int argc, char** argv) {
     sets[2].second.rays = shadow_rays(pts, &scene, bounds, n, eps, 3);
     for (auto& [set_name, rb] : sets) {
       rb.finish();
+      if (!dump_dir.empty()) write_rays(dump_dir + "/" + name + "-" + set_name + ".rays", rb.rays);
       if (rb.size() == 0 || (!set_filter.empty() && set_name != set_filter)) continue;
       const size_t m = rb.size();
       HitBatch hb(m);
@@ -156,7 +165,7 @@ static int bench_main(int argc, char** argv) {
                           for (size_t i = b; i < en; ++i) occ[i] = e.occluded(rb.rays[i]);
                         }});
         }
-      const size_t n_refs = vs.size();
+      size_t n_refs = vs.size();
       auto ours = [&](const char* label, Kernel k, Isa isa) {
         if (!kernel_available(k, isa)) return;
         vs.push_back({std::string(label), false, isa, [&, k, isa](size_t b, size_t e) {
@@ -189,6 +198,15 @@ static int bench_main(int argc, char** argv) {
       for (Kernel k : {Kernel::single, Kernel::packet8, Kernel::packet16, Kernel::drst, Kernel::orst})
         for (Isa isa : isas) ours((std::string(kernel_name(k)) + " " + isa_name(isa)).c_str(), k, isa);
 
+      if (!ref_filter.empty()) {
+        std::vector<Variant> kept;
+        for (size_t v = 0; v < n_refs; ++v)
+          if (vs[v].name.find(ref_filter) != std::string::npos) kept.push_back(vs[v]);
+        const size_t kept_refs = kept.size();
+        kept.insert(kept.end(), vs.begin() + ptrdiff_t(n_refs), vs.end());
+        n_refs = kept_refs;
+        vs = kept;
+      }
       if (!filter.empty()) {
         // keep the Embree single-ray references (ratios) plus the matching variants
         std::vector<Variant> kept(vs.begin(), vs.begin() + ptrdiff_t(n_refs));

@@ -16,6 +16,7 @@
 #include "bvh/node_order.h"
 #include "bvh/object_split.h"
 #include "bvh/spatial_split.h"
+#include "bvh/tri_block.h"
 #include "core/error.h"
 
 namespace rs {
@@ -251,7 +252,7 @@ class Builder {
       if (!cfg_.spatial_splits || std::find(prims, prims + n, p) == prims + n) prims[n++] = p;
     }
     const size_t nb = (n + 3) / 4, first = seg.blocks.size();
-    seg.blocks.resize(first + nb);  // value-initialised: unused slots get zero vertices
+    seg.blocks.resize(first + nb);  // value-initialised: unused slots get zeros
     for (size_t k = 0; k < nb * 4; ++k) {
       TriBlock4& b = seg.blocks[first + k / 4];
       const size_t j = k % 4;
@@ -260,11 +261,8 @@ class Builder {
         continue;
       }
       const uint32_t prim = prims[k];
-      const Vec3 v0 = mesh_.vertex(prim, 0), v1 = mesh_.vertex(prim, 1), v2 = mesh_.vertex(prim, 2);
-      b.v0x[j] = v0.x, b.v0y[j] = v0.y, b.v0z[j] = v0.z;
-      b.v1x[j] = v1.x, b.v1y[j] = v1.y, b.v1z[j] = v1.z;
-      b.v2x[j] = v2.x, b.v2y[j] = v2.y, b.v2z[j] = v2.z;
       b.prim[j] = prim;
+      write_triangle(b, j, mesh_.vertex(prim, 0), mesh_.vertex(prim, 1), mesh_.vertex(prim, 2), cfg_.triangle_test);
     }
     return make_leaf_ref(uint32_t(first), uint32_t(nb));
   }
@@ -368,6 +366,7 @@ Bvh8 build_bvh8(const TriangleMesh& mesh, const BuildConfig& cfg) {
 
   Bvh8 bvh;
   bvh.bounds = root.geom.to_bbox();
+  bvh.triangle_test = cfg.triangle_test;
   if (root.size() == 0) {
     bvh.nodes.push_back(empty_bvh8_node());
     return bvh;

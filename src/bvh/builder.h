@@ -40,6 +40,8 @@ struct BuildConfig {
   /// Apply the SAH leaf test also to the children being split inline while a node is filled
   /// (off: Embree's rule, the test runs only when a child becomes a node of its own).
   bool sah_leaf_when_opening = false;
+  /// The triangle test the leaves are laid out for (bvh/bvh8.h TriBlock4).
+  TriangleTest triangle_test = TriangleTest::watertight;
   /// Baseline for quality comparisons: split at the object median of the axis with the
   /// largest centroid extent; leaves of max_leaf_size primitives. No SAH at all.
   bool median_split = false;

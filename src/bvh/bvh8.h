@@ -47,17 +47,33 @@ struct alignas(64) Bvh8Node {
 };
 static_assert(sizeof(Bvh8Node) == 256);
 
-/// Four triangles SoA (Embree's Triangle4 idea). Unused slots have prim == invalid_prim and
-/// all-zero vertices; kernels mask them out by prim. 160 bytes (32-byte aligned, no padding
-/// to a cache-line multiple): the leaf loads are the kernels' main cache misses, and the
-/// smaller blocks cut the leaf memory by a sixth (kernels load 16-byte quads only).
-struct alignas(32) TriBlock4 {
-  float v0x[4], v0y[4], v0z[4];
-  float v1x[4], v1y[4], v1z[4];
-  float v2x[4], v2y[4], v2z[4];
-  uint32_t prim[4];  ///< original triangle index (scene load order)
+/// The ray/triangle test a BVH's leaves are laid out for (BuildConfig::triangle_test, the
+/// `--triangle` option). A research axis of its own: the same tree and traversal with either.
+enum class TriangleTest : uint8_t {
+  /// Woop, Benthin and Wald 2013: no ray passes between triangles that share an edge; t from
+  /// the plane through v0 with a precomputed unit normal (exact fallback for grazing rays).
+  watertight,
+  /// Moller-Trumbore on precomputed edges and normal (Embree's default Triangle4): fewer
+  /// operations, but a ray can slip through a shared edge.
+  moller,
 };
-static_assert(sizeof(TriBlock4) == 160);
+
+/// Four triangles SoA (Embree's Triangle4 idea); p[k][axis][slot]. Unused slots have prim ==
+/// invalid_prim and all-zero data; kernels mask them out by prim.
+///  - watertight: p[0], p[1], p[2] = v0, v1, v2; n = unit normal of (v1 - v0) x (v2 - v0), in
+///    double and rounded, so t = dot(n, v0 - org) / dot(n, dir) is accurate even for slivers;
+///    NaN for nearly collinear triangles, where no rounded normal is (the kernels then compute t
+///    in double from the vertices).
+///  - moller: p[0] = v0, p[1] = e1 = v0 - v1, p[2] = e2 = v2 - v0 (float, as Embree), n = Ng =
+///    (v1 - v0) x (v2 - v0) (in double, rounded).
+/// 208 bytes: the kernels read p and prim (160 bytes) for every test and n only for rays that
+/// pass the edge tests, so n comes last.
+struct alignas(16) TriBlock4 {
+  float p[3][3][4];
+  uint32_t prim[4];
+  float n[3][4];
+};
+static_assert(sizeof(TriBlock4) == 208);
 
 /// A BVH8 over a triangle mesh. nodes[0] is always the root (an inner node; a scene with no
 /// valid triangle gives a root whose 8 slots are empty, so every ray misses).
@@ -65,6 +81,7 @@ struct Bvh8 {
   aligned_vector<Bvh8Node> nodes;
   aligned_vector<TriBlock4> blocks;
   Bbox3 bounds;
+  TriangleTest triangle_test = TriangleTest::watertight;  ///< the layout of blocks
 
   size_t node_bytes() const { return nodes.size() * sizeof(Bvh8Node); }
   size_t block_bytes() const { return blocks.size() * sizeof(TriBlock4); }

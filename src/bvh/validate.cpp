@@ -1,4 +1,5 @@
 #include "bvh/validate.h"
+#include "bvh/tri_block.h"
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -93,11 +94,8 @@ std::string validate(const Bvh8& bvh, const TriangleMesh& mesh) {
           const std::string tri = where + ": triangle " + std::to_string(p);
           if (p >= ntri) return tri + " out of range";
           if (!usable(mesh, p)) return tri + " is not valid but referenced";
-          const Vec3 v[3] = {{blk.v0x[j], blk.v0y[j], blk.v0z[j]},
-                             {blk.v1x[j], blk.v1y[j], blk.v1z[j]},
-                             {blk.v2x[j], blk.v2y[j], blk.v2z[j]}};
-          for (int q = 0; q < 3; ++q)
-            if (!(v[q] == mesh.vertex(p, q))) return tri + ": block vertices differ from the mesh";
+          if (!holds_triangle(blk, j, mesh.vertex(p, 0), mesh.vertex(p, 1), mesh.vertex(p, 2), bvh.triangle_test))
+            return tri + ": block data differ from the mesh";
           for (size_t q = leaf_begin; q < refs.size(); ++q)
             if (refs[q].prim == p) return tri + " twice in one leaf";
           refs.push_back({p, b});

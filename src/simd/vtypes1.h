@@ -32,6 +32,10 @@ RS_INLINE float vabs(float a) { return std::fabs(a); }
 RS_INLINE float vfloor(float a) { return std::floor(a); }
 RS_INLINE float rcp(float a) { return 1.0f / a; }
 RS_INLINE float copysign_(float a, float s) { return std::copysign(a, s); }
+/// a with its sign flipped where s is negative (sign bit set): a ^ (s & -0).
+RS_INLINE float xorsign(float a, float s) {
+  return std::bit_cast<float>(std::bit_cast<uint32_t>(a) ^ (std::bit_cast<uint32_t>(s) & 0x80000000u));
+}
 RS_INLINE float reduce_min(float a) { return a; }
 RS_INLINE float reduce_max(float a) { return a; }
 RS_INLINE float reduce_add(float a) { return a; }

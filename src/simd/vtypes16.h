@@ -87,6 +87,8 @@ RS_INLINE vfloat16 copysign_(vfloat16 a, vfloat16 s) {
   return _mm512_castsi512_ps(
       _mm512_ternarylogic_epi32(sign, _mm512_castps_si512(s), _mm512_castps_si512(a), 0xCA));
 }
+/// a with its sign flipped where s is negative (sign bit set): a ^ (s & -0).
+RS_INLINE vfloat16 xorsign(vfloat16 a, vfloat16 s) { return _mm512_xor_ps(a, _mm512_and_ps(s, _mm512_set1_ps(-0.0f))); }
 RS_INLINE vmask16 is_finite_(vfloat16 a) { return vabs(a) <= vfloat16(3.402823466e38f); }
 RS_INLINE vfloat16 select(vmask16 m, vfloat16 a, vfloat16 b) { return _mm512_mask_blend_ps(m, b, a); }
 RS_INLINE float reduce_min(vfloat16 a) { return _mm512_reduce_min_ps(a); }

@@ -93,6 +93,8 @@ RS_INLINE vfloat8 copysign_(vfloat8 a, vfloat8 s) {
   const __m256 sign = _mm256_set1_ps(-0.0f);
   return _mm256_or_ps(_mm256_andnot_ps(sign, a), _mm256_and_ps(sign, s));
 }
+/// a with its sign flipped where s is negative (sign bit set): a ^ (s & -0).
+RS_INLINE vfloat8 xorsign(vfloat8 a, vfloat8 s) { return _mm256_xor_ps(a, _mm256_and_ps(s, _mm256_set1_ps(-0.0f))); }
 RS_INLINE vmask8 is_finite_(vfloat8 a) { return vabs(a) <= vfloat8(3.402823466e38f); }
 RS_INLINE vfloat8 select(vmask8 m, vfloat8 a, vfloat8 b) { return _mm256_blendv_ps(b, a, m); }
 RS_INLINE float reduce_min(vfloat8 a) {

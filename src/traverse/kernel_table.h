@@ -11,6 +11,7 @@ using Occluded1Fn = bool (*)(const Bvh8&, const Ray&, TraversalStats*);
 using IntersectStreamFn = void (*)(const Bvh8&, const RaySoA&, const uint32_t*, size_t, const HitSoA&,
                                    TraversalStats*);
 using OccludedStreamFn = void (*)(const Bvh8&, const RaySoA&, const uint32_t*, size_t, uint8_t*, TraversalStats*);
+using ScratchBytesFn = size_t (*)();
 
 /// Kernels of one ISA; a null entry means "not available on this ISA".
 struct KernelTable {
@@ -18,11 +19,8 @@ struct KernelTable {
   Occluded1Fn occluded1 = nullptr;
   IntersectStreamFn intersect[kernel_count] = {};
   OccludedStreamFn occluded[kernel_count] = {};
+  ScratchBytesFn scratch_bytes[kernel_count] = {};  ///< null: the kernel keeps no scratch
 };
-
-/// A research switch of the stream kernels from the environment (README, "Research switches"):
-/// its value, or `fallback` where unset. Anything but a whole number is an InputError.
-uint32_t tuning_switch(const char* name, uint32_t fallback);
 
 /// Baseline (no SIMD assumption) reference kernels: single ray only.
 void register_scalar_kernels(KernelTable& t);

@@ -1,48 +1,38 @@
-// Per-ISA TU: single-ray kernels (intersect1, occluded1) and their stream entry points.
+// Per-ISA TU: single-ray kernels (intersect1, occluded1) and their stream entry points, for
+// both triangle tests (the BVH's leaf layout picks one).
 #include "traverse/kernel_table.h"
+#include "traverse/single_ray.h"
 #include "traverse/stream_single_loop.h"
-#include "traverse/single_impl.h"
 
 namespace rs::RS_ISA {
 
 namespace {
 
 template <bool Stats>
-void intersect1_impl(const Bvh8& bvh, const Ray& ray, Hit& hit, TraversalStats* stats) {
+void intersect1_t(const Bvh8& bvh, const Ray& ray, Hit& hit, TraversalStats* stats) {
   TraversalStats st;
-  const TravRay1 r = make_trav_ray1(ray);
-  float tfar = ray.tfar;
-  hit = Hit{};
-  traverse1<false, Stats>(bvh, r, make_inner_ref(0), tfar, hit, st);
-  if constexpr (Stats) {
-    ++st.rays;
-    *stats += st;
-  }
+  if (bvh.triangle_test == TriangleTest::watertight) intersect1_with<TriangleTest::watertight, Stats>(bvh, ray, hit, st);
+  else intersect1_with<TriangleTest::moller, Stats>(bvh, ray, hit, st);
+  if constexpr (Stats) *stats += st;
 }
 
 void intersect1_fn(const Bvh8& bvh, const Ray& ray, Hit& hit, TraversalStats* stats) {
-  if (stats) intersect1_impl<true>(bvh, ray, hit, stats);
-  else intersect1_impl<false>(bvh, ray, hit, stats);
+  if (stats) intersect1_t<true>(bvh, ray, hit, stats);
+  else intersect1_t<false>(bvh, ray, hit, stats);
 }
 
 template <bool Stats>
-bool occluded1_impl(const Bvh8& bvh, const Ray& ray, TraversalStats* stats) {
+bool occluded1_t(const Bvh8& bvh, const Ray& ray, TraversalStats* stats) {
   TraversalStats st;
-  const TravRay1 r = make_trav_ray1(ray);
-  float tfar = ray.tfar;
-  Hit unused;
-  const bool occluded = traverse1<true, Stats>(bvh, r, make_inner_ref(0), tfar, unused, st);
-  if constexpr (Stats) {
-    ++st.rays;
-    *stats += st;
-  }
-  return occluded;
+  const bool occ = bvh.triangle_test == TriangleTest::watertight ? occluded1_with<TriangleTest::watertight, Stats>(bvh, ray, st)
+                                                                 : occluded1_with<TriangleTest::moller, Stats>(bvh, ray, st);
+  if constexpr (Stats) *stats += st;
+  return occ;
 }
 
 bool occluded1_fn(const Bvh8& bvh, const Ray& ray, TraversalStats* stats) {
-  return stats ? occluded1_impl<true>(bvh, ray, stats) : occluded1_impl<false>(bvh, ray, stats);
+  return stats ? occluded1_t<true>(bvh, ray, stats) : occluded1_t<false>(bvh, ray, stats);
 }
-
 
 void intersect_stream_single(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t count,
                              const HitSoA& hits, TraversalStats* stats) {

@@ -1,24 +1,11 @@
 // Baseline dispatch of the public traversal API to the per-ISA kernel tables.
 #include "traverse/traverse.h"
-#include <cerrno>
-#include <cstdlib>
 #include <cstring>
 #include <string>
 #include "core/error.h"
 #include "traverse/kernel_table.h"
 
 namespace rs {
-
-uint32_t tuning_switch(const char* name, uint32_t fallback) {
-  const char* s = std::getenv(name);
-  if (!s || !*s) return fallback;
-  char* end = nullptr;
-  errno = 0;
-  const unsigned long long v = std::strtoull(s, &end, 10);
-  if (*s < '0' || *s > '9' || *end || errno || v > 0xFFFFFFFFull)
-    throw InputError(std::string(name) + "='" + s + "': not a whole number from 0 to 4294967295");
-  return uint32_t(v);
-}
 
 namespace {
 
@@ -60,6 +47,11 @@ Kernel parse_kernel(const char* name) {
   for (int k = 0; k < kernel_count; ++k)
     if (std::strcmp(name, kernel_name(Kernel(k))) == 0) return Kernel(k);
   throw InputError(std::string("unknown kernel '") + name + "' (expected single, packet8, packet16, drst or orst)");
+}
+
+size_t kernel_scratch_bytes(Kernel kernel, Isa isa) {
+  const ScratchBytesFn fn = cpu_supports(isa) ? table(isa).scratch_bytes[int(kernel)] : nullptr;
+  return fn ? fn() : 0;
 }
 
 bool kernel_available(Kernel kernel, Isa isa) {

@@ -71,7 +71,8 @@ struct TraversalStats {
   double rays_per_node_visit() const { return node_groups ? double(node_visits) / double(node_groups) : 1.0; }
 };
 
-/// Closest hit of one ray (watertight, Woop et al. 2013). Thread-safe; bvh is only read.
+/// Closest hit of one ray, with the BVH's triangle test (Bvh8::triangle_test). Thread-safe;
+/// bvh is only read.
 [[nodiscard]] Hit intersect1(const Bvh8& bvh, const Ray& ray);
 [[nodiscard]] Hit intersect1(Isa isa, const Bvh8& bvh, const Ray& ray, TraversalStats* stats = nullptr);
 /// Whether any triangle is hit with tnear <= t <= tfar.
@@ -94,5 +95,9 @@ void occluded_stream(Kernel kernel, Isa isa, const Bvh8& bvh, const RaySoA& rays
 
 /// Whether `kernel` has an implementation for `isa` (tests and benches skip the others).
 bool kernel_available(Kernel kernel, Isa isa);
+
+/// Bytes the calling thread's scratch buffers of `kernel` on `isa` hold (capacity; the stream
+/// kernels keep theirs per thread between calls), 0 for kernels without scratch.
+size_t kernel_scratch_bytes(Kernel kernel, Isa isa);
 
 }  // namespace rs

@@ -1,82 +1,71 @@
-// Baseline scalar kernels (Isa::scalar): plain C++ single-ray BVH8 traversal with the same
-// watertight triangle test and padded slab test as the SIMD kernels, children visited in
-// sorted entry-distance order. The reference for CPUs without AVX2.
-#include <cmath>
+// Baseline scalar kernels (Isa::scalar): single-ray BVH8 traversal with the node and triangle
+// tests at W = 1 (node_test.h, triangle_test.h: the SIMD kernels' arithmetic lane for lane),
+// children visited in sorted entry-distance order. The reference for CPUs without AVX2.
 #include <utility>
 #include "core/error.h"
 #include "traverse/kernel_table.h"
+#include "traverse/node_test.h"
 #include "traverse/stream_single_loop.h"
-#include "traverse/watertight.h"
+#include "traverse/triangle_test.h"
 
 namespace rs {
 
 namespace {
 
 struct ScalarRay {
-  Vec3 org, dir, rdir;
+  SlabRay slab;
+  uint32_t octant;
   float tnear;
-  WoopSetup w;
+  Vec3 org, dir;
+  WatertightSetup w;
 };
 
-// NaN (0 * inf: origin on a slab plane, zero direction along it) counts as inside.
-float slab_near(float plane, float o, float rd) {
-  float t = (plane - o) * rd;
-  return std::isnan(t) ? -inf : t;
-}
-float slab_far(float plane, float o, float rd) {
-  float t = (plane - o) * rd;
-  return std::isnan(t) ? inf : t;
-}
-
+template <bool Exact>
 bool box_hit(const Bvh8Node& n, int c, const ScalarRay& r, float tfar, float& dist) {
   const float* lo[3] = {n.lo_x, n.lo_y, n.lo_z};
   const float* hi[3] = {n.hi_x, n.hi_y, n.hi_z};
-  float tn = r.tnear, tf = tfar;
+  float pn[3], pf[3];
   for (int a = 0; a < 3; ++a) {
-    const bool neg = std::signbit(r.rdir[a]);
-    tn = std::max(tn, slab_near(neg ? hi[a][c] : lo[a][c], r.org[a], r.rdir[a]));
-    tf = std::min(tf, slab_far(neg ? lo[a][c] : hi[a][c], r.org[a], r.rdir[a]));
+    const bool neg = (r.octant >> a) & 1u;
+    pn[a] = (neg ? hi : lo)[a][c];
+    pf[a] = (neg ? lo : hi)[a][c];
   }
-  dist = tn;
-  return tn * box_round_down <= tf * box_round_up;
+  return slab_test<Exact>(pn, pf, r.slab.rdir, r.slab.c, r.slab.e, r.tnear, tfar, dist);
 }
 
-// Watertight test of one triangle; on a hit within [tnear, tfar] sets t, u, v.
+/// Triangle s of block b; on a hit within [tnear, tfar] sets t and the barycentrics.
+template <TriangleTest T>
 bool tri_hit(const TriBlock4& b, int s, const ScalarRay& r, float tfar, float& t, float& u, float& v) {
-  const float* p = b.v0x;
-  auto rel = [&](int vtx, int axis) { return p[(vtx * 3 + axis) * 4 + s] - r.org[axis]; };
-  const float akz = rel(0, r.w.kz), bkz = rel(1, r.w.kz), ckz = rel(2, r.w.kz);
-  const float ax = rel(0, r.w.kx) - r.w.sx * akz, ay = rel(0, r.w.ky) - r.w.sy * akz;
-  const float bx = rel(1, r.w.kx) - r.w.sx * bkz, by = rel(1, r.w.ky) - r.w.sy * bkz;
-  const float cx = rel(2, r.w.kx) - r.w.sx * ckz, cy = rel(2, r.w.ky) - r.w.sy * ckz;
-  float eu = cx * by - cy * bx, ev = ax * cy - ay * cx, ew = bx * ay - by * ax;
-  if (eu == 0.0f || ev == 0.0f || ew == 0.0f) woop_edges_double(ax, ay, bx, by, cx, cy, eu, ev, ew);
-  if ((eu < 0 || ev < 0 || ew < 0) && (eu > 0 || ev > 0 || ew > 0)) return false;
-  const float det = eu + ev + ew;
-  if (det == 0.0f) return false;
-  auto vtx = [&](int v, int axis) { return p[(v * 3 + axis) * 4 + s]; };
-  const float va[3] = {vtx(0, 0), vtx(0, 1), vtx(0, 2)}, vb[3] = {vtx(1, 0), vtx(1, 1), vtx(1, 2)},
-              vc[3] = {vtx(2, 0), vtx(2, 1), vtx(2, 2)}, o[3] = {r.org.x, r.org.y, r.org.z},
-              d[3] = {r.dir.x, r.dir.y, r.dir.z};
-  bool redo;
-  float tt = plane_distance(va, vb, vc, o, d, redo);
-  if (RS_UNLIKELY(redo)) tt = plane_distance_exact(va, vb, vc, o, d);
-  if (!(tt >= r.tnear && tt <= tfar)) return false;
-  t = tt;
-  u = ev / det;
-  v = ew / det;
+  if constexpr (T == TriangleTest::watertight) {
+    const WatertightSetup& w = r.w;
+    const auto tri = [&](int k, int i) { return b.p[k][w.k[i]][s]; };
+    const auto nrm = [&](int i) { return b.n[w.k[i]][s]; };
+    WatertightEdges<float> e;
+    const bool cand = watertight_edges(tri, w.org, w.sx, w.sy, e);
+    if (!cand) return false;
+    float det;
+    if (!watertight_hit(cand, e, tri, nrm, w.org, w.dir, w.dd, r.tnear, tfar, t, det)) return false;
+    u = e.v / det;
+    v = e.w / det;
+  } else {
+    const auto tri = [&](int k, int a) { return b.p[k][a][s]; };
+    const auto nrm = [&](int a) { return b.n[a][s]; };
+    const float o[3] = {r.org.x, r.org.y, r.org.z}, d[3] = {r.dir.x, r.dir.y, r.dir.z};
+    float T_, U, V, absden;
+    if (!moller_test(tri, nrm, o, d, r.tnear, tfar, T_, U, V, absden)) return false;
+    t = T_ / absden;
+    u = U / absden;
+    v = V / absden;
+  }
   return true;
 }
 
-template <bool Any>
-bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, TraversalStats* stats) {
-  ScalarRay r{ray.org, ray.dir, {1.0f / ray.dir.x, 1.0f / ray.dir.y, 1.0f / ray.dir.z}, ray.tnear, woop_setup(ray.dir)};
-  TraversalStats st;
-  float tfar = ray.tfar;
+template <TriangleTest T, bool Any, bool Exact>
+bool traverse(const Bvh8& bvh, const ScalarRay& r, float tfar, Hit& hit, TraversalStats& st) {
   constexpr int cap = 7 * 64 + 8;
   std::pair<float, NodeRef> stack[cap];
   int sp = 0;
-  stack[sp++] = {ray.tnear, make_inner_ref(0)};
+  stack[sp++] = {r.tnear, make_inner_ref(0)};
   bool found = false;
   while (sp > 0) {
     auto [dist, ref] = stack[--sp];
@@ -88,7 +77,7 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, TraversalStats* stats) 
       int k = 0;
       for (int c = 0; c < 8; ++c) {
         float d;
-        if (n.child[c] != bvh8_empty && box_hit(n, c, r, tfar, d)) hits[k++] = {d, n.child[c]};
+        if (n.child[c] != bvh8_empty && box_hit<Exact>(n, c, r, tfar, d)) hits[k++] = {d, n.child[c]};
       }
       // insertion sort far-to-near, so the nearest is popped first
       for (int i = 1; i < k; ++i)
@@ -105,15 +94,36 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, TraversalStats* stats) 
         if (blk.prim[s] == invalid_prim) continue;
         ++st.tri_tests;
         float t, u, v;
-        if (!tri_hit(blk, s, r, tfar, t, u, v)) continue;
+        if (!tri_hit<T>(blk, s, r, tfar, t, u, v)) continue;
         found = true;
-        if constexpr (Any) goto done;
+        if constexpr (Any) return true;
         tfar = t;
         hit = {t, u, v, blk.prim[s]};
       }
     }
   }
-done: __attribute__((unused));
+  return found;
+}
+
+template <bool Any>
+bool trace(const Bvh8& bvh, const Ray& ray, Hit& hit, TraversalStats* stats) {
+  const bool exact = slab_exact(ray.dir, slab_reach(bvh.bounds, ray.org));
+  ScalarRay r;
+  r.slab = slab_ray(ray.org, ray.dir, exact);
+  r.octant = dir_octant(ray.dir);
+  r.tnear = ray.tnear;
+  r.org = ray.org;
+  r.dir = ray.dir;
+  r.w = watertight_setup(ray.org, ray.dir);
+  TraversalStats st;
+  bool found;
+  const bool wt = bvh.triangle_test == TriangleTest::watertight;
+  if (exact)
+    found = wt ? traverse<TriangleTest::watertight, Any, true>(bvh, r, ray.tfar, hit, st)
+               : traverse<TriangleTest::moller, Any, true>(bvh, r, ray.tfar, hit, st);
+  else
+    found = wt ? traverse<TriangleTest::watertight, Any, false>(bvh, r, ray.tfar, hit, st)
+               : traverse<TriangleTest::moller, Any, false>(bvh, r, ray.tfar, hit, st);
   if (stats) {
     ++st.rays;
     *stats += st;
@@ -123,14 +133,13 @@ done: __attribute__((unused));
 
 void intersect1_scalar(const Bvh8& bvh, const Ray& ray, Hit& hit, TraversalStats* stats) {
   hit = Hit{};
-  traverse<false>(bvh, ray, hit, stats);
+  trace<false>(bvh, ray, hit, stats);
 }
 
 bool occluded1_scalar(const Bvh8& bvh, const Ray& ray, TraversalStats* stats) {
   Hit unused;
-  return traverse<true>(bvh, ray, unused, stats);
+  return trace<true>(bvh, ray, unused, stats);
 }
-
 
 void intersect_stream_scalar(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t count,
                              const HitSoA& hits, TraversalStats* stats) {

@@ -74,10 +74,23 @@ TEST(Bvh8Validate, DetectsInvalidTriangleInLeaf) {
   EXPECT_NE(validate(f.bvh, f.mesh).find("not valid"), std::string::npos);
 }
 
-TEST(Bvh8Validate, DetectsWrongBlockVertices) {
-  Fixture f;
-  f.bvh.blocks[0].v1x[0] += 1.0f;
-  EXPECT_NE(validate(f.bvh, f.mesh), "");
+TEST(Bvh8Validate, DetectsWrongBlockData) {
+  for (TriangleTest test : {TriangleTest::watertight, TriangleTest::moller}) {
+    Fixture f;
+    BuildConfig cfg;
+    cfg.triangle_test = test;
+    f.bvh = build_bvh8(f.mesh, cfg);
+    EXPECT_EQ(validate(f.bvh, f.mesh), "");
+    for (float* field : {&f.bvh.blocks[0].p[1][0][0], &f.bvh.blocks[0].n[2][0]}) {
+      const float keep = *field;
+      *field += 1.0f;
+      EXPECT_NE(validate(f.bvh, f.mesh).find("block data differ"), std::string::npos);
+      *field = keep;
+    }
+    // the other test's layout for the same triangles is not what this BVH says it holds
+    f.bvh.triangle_test = test == TriangleTest::watertight ? TriangleTest::moller : TriangleTest::watertight;
+    EXPECT_NE(validate(f.bvh, f.mesh), "");
+  }
 }
 
 }  // namespace

@@ -302,27 +302,5 @@ TEST(Traverse, GrazingRaysGiveAccurateT) {
   }
 }
 
-// The stream kernels' research switches: whole numbers only, named in the error otherwise
-// (their non-default settings run the stream tests in tests/traverse/CMakeLists.txt).
-TEST(Traverse, TuningSwitchesTakeWholeNumbersOnly) {
-  const char* name = "RS_TEST_TUNING_SWITCH";
-  ::unsetenv(name);
-  EXPECT_EQ(tuning_switch(name, 7), 7u);
-  ::setenv(name, "", 1);
-  EXPECT_EQ(tuning_switch(name, 7), 7u);
-  ::setenv(name, "16", 1);
-  EXPECT_EQ(tuning_switch(name, 7), 16u);
-  for (const char* bad : {"yes", "-1", "8x", " 8", "4294967296", "1e3"}) {
-    ::setenv(name, bad, 1);
-    try {
-      (void)tuning_switch(name, 7);
-      ADD_FAILURE() << "accepted '" << bad << "'";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
-    }
-  }
-  ::unsetenv(name);
-}
-
 }  // namespace
 }  // namespace rs

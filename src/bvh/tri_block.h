@@ -1,0 +1,14 @@
+// Writing triangles into TriBlock4 leaves in the layout of each triangle test (bvh8.h).
+#pragma once
+#include "bvh/bvh8.h"
+#include "core/vec3.h"
+
+namespace rs {
+
+/// Fills slot j of b with triangle (v0, v1, v2) in the layout of `test` (prim is not touched).
+void write_triangle(TriBlock4& b, int j, Vec3 v0, Vec3 v1, Vec3 v2, TriangleTest test);
+
+/// Whether slot j of b holds exactly what write_triangle writes for (v0, v1, v2).
+bool holds_triangle(const TriBlock4& b, int j, Vec3 v0, Vec3 v1, Vec3 v2, TriangleTest test);
+
+}  // namespace rs

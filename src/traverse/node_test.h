@@ -1,0 +1,95 @@
+// The one ray/box slab test of every kernel, in the two shapes Embree's intersectNode has:
+// "1 ray x 8 children" (F = vfloat8, the ray's constants broadcast, a node's planes loaded)
+// and "W rays x 1 box" (F = vfloat<W>, one ray per lane, a child's planes broadcast); W = 1 is
+// the scalar kernel. Every shape computes the same per-(ray, box) arithmetic.
+//
+// Robustness (Woop et al. 2013, 4.1; Embree's robust mode): a box the ray truly meets within
+// [tnear, tfar] is never rejected, so the watertight triangle test inside it is never skipped.
+// Two forms, chosen once per ray (slab_exact):
+//  - fast: t = fma(plane, rdir, c) per plane with c = -org * rdir (Embree's form: 6 fma, then a
+//    tree of 3 max and 3 min). Its error is at most 2 eps |t| + 1.01 eps |org * rdir| (eps =
+//    2^-24: the roundings of 1 / dir, of c and of the fma), so the interval is widened to
+//    [tn (1 - s) - E, tf (1 + s) + E] with s = 2^-20 and E = 2^-20 max |org * rdir| (two more
+//    fma): conservative by a factor of 8, and the boxes grow by about 1e-6 of their distance.
+//  - exact: t = (plane - org) * rdir, widened by (1 -/+ s): for rays with a zero or tiny
+//    direction component, where the fma form's products would overflow or lose the axis.
+//    rdir = 1/0 = +-inf there, and (plane - org) * inf is -inf, +inf, or NaN (origin on the
+//    plane); max/min return their second operand for NaN, so a NaN slab is ignored.
+// Per-ISA TUs and the baseline scalar kernel (RS_INLINE templates only).
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include "bvh/bvh8.h"
+#include "core/platform.h"
+#include "core/ray.h"
+#include "simd/vtypes.h"
+
+namespace rs {
+
+/// Relative widening s of the slab interval (see the file comment).
+constexpr float slab_pad = 0x1p-20f;
+constexpr float slab_scale_near = 1.0f - slab_pad, slab_scale_far = 1.0f + slab_pad;
+
+/// Whether a ray needs the exact slab form: a direction component of zero, or so small that
+/// plane * (1 / dir) could overflow for the scene's coordinates (`reach`: max |coordinate| of
+/// the BVH bounds and the origin).
+RS_INLINE bool slab_exact(Vec3 dir, float reach) {
+  const float m = std::fmin(std::fabs(dir.x), std::fmin(std::fabs(dir.y), std::fabs(dir.z)));
+  return !(m * 0x1p100f > reach);  // also true for NaN
+}
+
+/// Largest |coordinate| the box test of this ray multiplies by 1 / dir.
+RS_INLINE float slab_reach(const Bbox3& bounds, Vec3 org) {
+  float r = 0.0f;
+  for (int a = 0; a < 3; ++a)
+    r = std::fmax(r, std::fmax(std::fabs(org[a]), std::fmax(std::fabs(bounds.lo[a]), std::fabs(bounds.hi[a]))));
+  return r;
+}
+
+/// Slab constants of one ray (scalar; broadcast or gathered into lanes by the kernels). Fast
+/// form: rdir, c = -org * rdir and the absolute widening E. Exact form: rdir, c = org, E = 0.
+struct SlabRay {
+  float rdir[3], c[3], e;
+};
+
+RS_INLINE SlabRay slab_ray(Vec3 org, Vec3 dir, bool exact) {
+  SlabRay r;
+  float qmax = 0.0f;
+  for (int a = 0; a < 3; ++a) {
+    r.rdir[a] = 1.0f / dir[a];  // +-inf for dir = 0 (exact form only)
+    const float q = org[a] * r.rdir[a];
+    r.c[a] = exact ? org[a] : -q;
+    qmax = std::fmax(qmax, std::fabs(q));
+  }
+  r.e = exact ? 0.0f : qmax * slab_pad;
+  return r;
+}
+
+/// Bit a set: dir[a] < 0 (that axis enters through the box's hi plane). -0 counts as negative,
+/// as 1 / -0 = -inf.
+RS_INLINE uint32_t dir_octant(Vec3 dir) {
+  return uint32_t(std::signbit(dir.x)) | uint32_t(std::signbit(dir.y)) << 1 | uint32_t(std::signbit(dir.z)) << 2;
+}
+
+/// The slab test of one (ray, box) pair per lane: entry and exit planes pn, pf per axis, the
+/// ray's constants (SlabRay in lanes), and [tnear, tfar]. Returns the lanes whose widened
+/// interval is not empty; tn gets its lower end, a lower bound of the true entry distance.
+template <bool Exact, class F>
+RS_INLINE auto slab_test(const F (&pn)[3], const F (&pf)[3], const F (&rdir)[3], const F (&c)[3], F e, F tnear,
+                         F tfar, F& tn) {
+  if constexpr (!Exact) {
+    // trees of max/min: two levels of latency instead of three
+    const F a = vmax(vmax(fmadd(pn[0], rdir[0], c[0]), fmadd(pn[1], rdir[1], c[1])), vmax(fmadd(pn[2], rdir[2], c[2]), tnear));
+    const F b = vmin(vmin(fmadd(pf[0], rdir[0], c[0]), fmadd(pf[1], rdir[1], c[1])), vmin(fmadd(pf[2], rdir[2], c[2]), tfar));
+    tn = fmsub(a, F(slab_scale_near), e);
+    return tn <= fmadd(b, F(slab_scale_far), e);
+  } else {
+    // NaN-able terms first in each max/min (see the file comment)
+    const F a = vmax((pn[0] - c[0]) * rdir[0], vmax((pn[1] - c[1]) * rdir[1], vmax((pn[2] - c[2]) * rdir[2], tnear)));
+    const F b = vmin((pf[0] - c[0]) * rdir[0], vmin((pf[1] - c[1]) * rdir[1], vmin((pf[2] - c[2]) * rdir[2], tfar)));
+    tn = a * F(slab_scale_near);
+    return tn <= b * F(slab_scale_far);
+  }
+}
+
+}  // namespace rs

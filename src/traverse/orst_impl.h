@@ -1,0 +1,239 @@
+// Ordered ray stream traversal, ORST (Fuetterling, Lojewski, Pfreundt and Ebert,
+// "Efficient Ray Tracing Kernels for Modern CPU Architectures", JCGT 2015), on the BVH8,
+// closest and any hit.
+//
+// Rays are first grouped by direction octant; each group traverses with one node stack whose
+// child order is, for closest hit, the precomputed traversal-order look-up
+// Bvh8Node::order[octant], the order each ray of the group prefers, and for any hit the
+// single-ray kernel's largest box first (slot order). Every ray keeps a stack of 8-bit frames, one per tree level,
+// holding the children it hit at that level (ORST's per-ray bit stack with fixed frames, so a
+// visit reads one byte instead of shifting). The ray-index array is partitioned in place at
+// each node visit, rays with the node's bit first: a node's active rays are always a prefix
+// [0, k) of its parent's prefix, so no index lists are copied. Leaves reached by 8+ rays are
+// tested 16 (AVX-512) or 8 rays per op (stream_lanes.h); groups that shrink below a few rays,
+// and smaller leaves, are finished per ray by the single-ray kernel.
+// Templates over the lane width, the triangle test and the compile-time tuning (OrstTuning);
+// orst.cpp instantiates the production setting, traverse/research.cpp the others. Per-ISA TUs.
+#pragma once
+#include <bit>
+#include <vector>
+#include "traverse/stream_lanes.h"
+
+namespace rs::RS_ISA {
+
+struct OrstEntry {
+  NodeRef ref;
+  uint32_t slot;   ///< the child slot of ref in its parent
+  uint32_t depth;  ///< the parent's level: frame that holds the hit bits for ref
+  uint32_t count;  ///< the parent's active rays, ids[0, count)
+};
+
+struct OrstScratch : LaneScratch {
+  aligned_vector<uint32_t> ids;    ///< local ray indices, grouped by octant (+16 readable padding)
+  aligned_vector<uint8_t> frames;  ///< frames[d * n + r]: children hit by ray r at its level-d node
+  std::vector<OrstEntry> stack;
+  aligned_vector<uint32_t> rest;   ///< orst_partition16: the inactive ids of a partition
+};
+
+/// One per thread, shared by every tuning of this ISA.
+inline OrstScratch& orst_scratch() {
+  static thread_local OrstScratch sc;
+  return sc;
+}
+
+/// Frames of the k rays ids[0, k) at n, one ray (or two, AVX-512) per instruction over the
+/// children. Returns the children hit by any of them.
+template <bool Wide>
+RS_INLINE uint32_t orst_test_rays(const Bvh8Node& n, uint32_t octant, const LaneRay* rays, const uint32_t* ids, uint32_t k,
+                                  uint8_t* frame) {
+  uint32_t any_hit = 0, i = 0;
+#if defined(RS_ISA_avx512)
+  if constexpr (Wide)
+    for (; i + 1 < k; i += 2) {
+      vfloat16 tn;
+      const uint32_t bits = ray_box_hits2(n, rays[ids[i]], rays[ids[i + 1]], octant, octant, tn);
+      frame[ids[i]] = uint8_t(bits);
+      frame[ids[i + 1]] = uint8_t(bits >> 8);
+      any_hit |= bits;
+    }
+#endif
+  for (; i < k; ++i) {
+    vfloat8 tn;
+    const uint32_t bits = ray_box_hits(n, rays[ids[i]], octant, tn);
+    frame[ids[i]] = uint8_t(bits);
+    any_hit |= bits;
+  }
+  return (any_hit | any_hit >> 8) & 0xFFu;
+}
+
+/// Tests the k active rays ids[0, k) against the children of n (a level-d node), records their
+/// hit frames and pushes the children hit by any of them, farthest in `order` first.
+template <int W, OrstTuning Tn, bool Any, bool Stats>
+RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32_t octant, OrstScratch& sc, const uint32_t* ids,
+                          uint32_t k, uint32_t stream_n, TraversalStats& st) {
+  // + 4 bytes: orst_partition16 gathers 32-bit words
+  if (sc.frames.size() < size_t(d + 1) * stream_n + 4) sc.frames.resize(size_t(d + 2) * stream_n + 4);
+  uint8_t* frame = sc.frames.data() + size_t(d) * stream_n;
+  const uint32_t any_hit = orst_test_rays<(W > 8)>(n, octant, sc.rays.data(), ids, k, frame);
+  if constexpr (Stats) {
+    st.node_visits += k;
+    ++st.node_groups;
+  }
+  if constexpr (Any) {
+    // any hit: the largest hit box first, as the single-ray kernel (the builder sorts slots by
+    // increasing box area; a large box is the likeliest occluder): the last slot on top
+    for (uint32_t s = 0; s < 8; ++s)
+      if ((any_hit >> s) & 1u) sc.stack.push_back({n.child[s], s, d, k});
+  } else {
+    const uint32_t order = n.order[octant];
+    for (int j = 7; j >= 0; --j) {
+      const uint32_t s = (order >> (4 * j)) & 15u;
+      if ((any_hit >> s) & 1u) sc.stack.push_back({n.child[s], s, d, k});
+    }
+  }
+  if constexpr (Tn.prefetch)
+    for (uint32_t b = any_hit; b; b &= b - 1) prefetch_ref(bvh, n.child[std::countr_zero(b)]);
+}
+
+#if defined(RS_ISA_avx512)
+/// The pop's in-place partition of ids[0, count), 16 ids per op: ids whose frame has `slot`
+/// (and, any hit, that are not occluded) first, the others after them in order. Returns the
+/// number of the first. The frame and occluded bytes are gathered as 32-bit words (their
+/// buffers carry 4 bytes of padding); inactive lanes read nothing.
+template <bool Any>
+RS_INLINE uint32_t orst_partition16(uint32_t* ids, uint32_t count, const uint8_t* frame, const uint8_t* occluded,
+                                    uint32_t slot, uint32_t* rest) {
+  uint32_t k = 0, m = 0;
+  const __m512i bit = _mm512_set1_epi32(int(1u << slot));
+  for (uint32_t i = 0; i < count; i += 16) {
+    const __mmask16 valid = count - i >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (count - i)) - 1);
+    const __m512i v = _mm512_maskz_loadu_epi32(valid, ids + i);
+    const __m512i f = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), valid, v, frame, 1);
+    __mmask16 act = _mm512_mask_test_epi32_mask(valid, f, bit);
+    if constexpr (Any) {
+      const __m512i o = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), act, v, occluded, 1);
+      act = _mm512_mask_testn_epi32_mask(act, o, _mm512_set1_epi32(0xFF));
+    }
+    const __mmask16 inact = __mmask16(valid & ~act);
+    const uint32_t na = uint32_t(__builtin_popcount(act)), ni = uint32_t(__builtin_popcount(inact));
+    // stores below i + 16 only: the lanes read are consumed; masked, so nothing past count
+    _mm512_mask_storeu_epi32(ids + k, __mmask16((1u << na) - 1), _mm512_maskz_compress_epi32(act, v));
+    _mm512_mask_storeu_epi32(rest + m, __mmask16((1u << ni) - 1), _mm512_maskz_compress_epi32(inact, v));
+    k += na;
+    m += ni;
+  }
+  std::copy(rest, rest + m, ids + k);
+  return k;
+}
+#endif
+
+template <int W, TriangleTest T, OrstTuning Tn, bool Any, bool Stats>
+void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t* ids, uint32_t count, uint32_t octant, uint32_t stream_n,
+                TraversalStats& st) {
+  sc.stack.clear();
+  orst_visit<W, Tn, Any, Stats>(bvh, bvh.nodes[0], 0, octant, sc, ids, count, stream_n, st);
+  const uint8_t* occluded = sc.occluded.data();
+  while (!sc.stack.empty()) {
+    const OrstEntry e = sc.stack.back();
+    sc.stack.pop_back();
+
+    // partition the parent's active rays in place: rays that hit this child first
+    const uint8_t* frame = sc.frames.data() + size_t(e.depth) * stream_n;
+    uint32_t k = 0;
+#if defined(RS_ISA_avx512)
+    if constexpr (W == 16 && Tn.vector_partition)
+      k = orst_partition16<Any>(ids, e.count, frame, occluded, e.slot, sc.rest.data());
+    else
+#endif
+    for (uint32_t i = 0; i < e.count; ++i) {
+      const uint32_t r = ids[i];
+      bool active = (frame[r] >> e.slot) & 1u;
+      if constexpr (Any) active = active && !occluded[r];
+      ids[i] = ids[k];
+      ids[k] = r;
+      k += active ? 1u : 0u;
+    }
+    if (k == 0) continue;
+
+    if (!is_inner(e.ref)) {
+      if (k >= Tn.leaf_min_rays) {
+        lane_leaf<W, T, Any, Stats>(bvh, e.ref, sc, ids, k, st);
+        continue;
+      }
+    } else if (k >= Tn.min_rays) {
+      orst_visit<W, Tn, Any, Stats>(bvh, bvh.nodes[node_index(e.ref)], e.depth + 1, octant, sc, ids, k, stream_n, st);
+      continue;
+    }
+    // small groups: single-ray traversal of the subtree
+    const uint64_t visits = st.node_visits;
+    for (uint32_t i = 0; i < k; ++i) lane_finish_single<T, Any, Stats>(bvh, sc, ids[i], e.ref, st);
+    if constexpr (Stats) st.node_groups += st.node_visits - visits;
+  }
+}
+
+template <int W, TriangleTest T, OrstTuning Tn, bool Any, bool Stats>
+void orst_chunk(const Bvh8& bvh, OrstScratch& sc, uint32_t n, TraversalStats& st) {
+  // group by octant (counting sort of the local indices)
+  uint32_t begin[9] = {};
+  const uint8_t* oct = sc.octant.data();
+  for (uint32_t i = 0; i < n; ++i) ++begin[oct[i] + 1];
+  for (int o = 0; o < 8; ++o) begin[o + 1] += begin[o];
+  // 16 readable entries past the end: lane loads of a group's last W ids (masked lanes)
+  if (sc.ids.size() < n + 16) sc.ids.resize(n + 16, 0);
+  std::fill(sc.ids.begin() + n, sc.ids.begin() + n + 16, 0u);
+  if (sc.rest.size() < n + 16) sc.rest.resize(n + 16);
+  uint32_t cursor[8];
+  for (int o = 0; o < 8; ++o) cursor[o] = begin[o];
+  for (uint32_t i = 0; i < n; ++i) sc.ids[cursor[oct[i]]++] = i;
+  for (uint32_t o = 0; o < 8; ++o) {
+    const uint32_t c = begin[o + 1] - begin[o];
+    if (c > 0) orst_group<W, T, Tn, Any, Stats>(bvh, sc, sc.ids.data() + begin[o], c, o, n, st);
+  }
+}
+
+template <int W, TriangleTest T, OrstTuning Tn, bool Any, bool Stats>
+void orst_run(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t count, const HitSoA* hits,
+              uint8_t* occluded, TraversalStats* stats) {
+  OrstScratch& sc = orst_scratch();
+  TraversalStats st;
+  trace_lane_chunks<T, Any, Stats>(bvh, sc, rays, ids, count, hits, occluded, st,
+                                   [&](uint32_t n) { orst_chunk<W, T, Tn, Any, Stats>(bvh, sc, n, st); });
+  if constexpr (Stats) {
+    st.rays = count;
+    *stats += st;
+  }
+}
+
+/// The ORST entry points of one tuning, dispatching on the BVH's triangle test and on stats.
+template <int W, OrstTuning Tn>
+void orst_intersect(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t count, const HitSoA& hits,
+                    TraversalStats* stats) {
+  const bool wt = bvh.triangle_test == TriangleTest::watertight;
+  if (stats)
+    (wt ? orst_run<W, TriangleTest::watertight, Tn, false, true> : orst_run<W, TriangleTest::moller, Tn, false, true>)(
+        bvh, rays, ids, count, &hits, nullptr, stats);
+  else
+    (wt ? orst_run<W, TriangleTest::watertight, Tn, false, false> : orst_run<W, TriangleTest::moller, Tn, false, false>)(
+        bvh, rays, ids, count, &hits, nullptr, nullptr);
+}
+
+template <int W, OrstTuning Tn>
+void orst_occluded(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t count, uint8_t* occluded,
+                   TraversalStats* stats) {
+  const bool wt = bvh.triangle_test == TriangleTest::watertight;
+  if (stats)
+    (wt ? orst_run<W, TriangleTest::watertight, Tn, true, true> : orst_run<W, TriangleTest::moller, Tn, true, true>)(
+        bvh, rays, ids, count, nullptr, occluded, stats);
+  else
+    (wt ? orst_run<W, TriangleTest::watertight, Tn, true, false> : orst_run<W, TriangleTest::moller, Tn, true, false>)(
+        bvh, rays, ids, count, nullptr, occluded, nullptr);
+}
+
+/// Bytes of the calling thread's ORST scratch.
+inline size_t orst_scratch_bytes() {
+  const OrstScratch& sc = orst_scratch();
+  return sc.bytes() + sc.ids.capacity() * sizeof(uint32_t) + sc.frames.capacity() +
+         sc.stack.capacity() * sizeof(OrstEntry) + sc.rest.capacity() * sizeof(uint32_t);
+}
+
+}  // namespace rs::RS_ISA

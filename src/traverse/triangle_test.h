@@ -1,0 +1,188 @@
+// The two ray/triangle tests of every kernel (TriangleTest, bvh/bvh8.h), written once over the
+// lane type F: "1 ray x 8 triangles" (F = vfloat8: two TriBlock4 loaded, the ray broadcast),
+// "W rays x 1 triangle" (F = vfloat<W>: the triangle broadcast, one ray per lane) and the
+// scalar kernel (F = float). The caller loads the triangle data into lanes; everything after
+// that is here, so every kernel gets bit-identical hits for the same (ray, triangle).
+//
+//  - watertight (Woop, Benthin and Wald, "Watertight Ray/Triangle Intersection", JCGT 2013):
+//    vertices relative to the origin, sheared so the ray runs along +z, and the 2D edge
+//    functions U, V, W; a hit iff they share a sign. Edge functions that come out exactly 0 are
+//    redone in double (their sign decides the tie). Needs -ffp-contract=off: U of a shared
+//    edge must be exactly the negated U of the neighbour. t comes from the triangle's plane and
+//    its precomputed unit normal; grazing rays, and nearly collinear triangles (no normal),
+//    redo it in double from the vertices.
+//  - moller (Moller-Trumbore in Embree's form, on precomputed edges and normal): divisions
+//    deferred, signs folded by the determinant's sign. Not watertight.
+// Per-ISA TUs and the baseline scalar kernel (RS_INLINE templates, static out-of-line helpers).
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <utility>
+#include "bvh/bvh8.h"
+#include "core/platform.h"
+#include "core/ray.h"
+#include "simd/vtypes.h"
+
+namespace rs {
+
+template <class F> using MaskOf = decltype(F() < F());
+
+/// Scalar lane access for the rare per-lane paths (W = 1: the value itself).
+template <class F> RS_INLINE void store_lanes(F v, float* out) {
+  if constexpr (std::is_same_v<F, float>) *out = v;
+  else v.storeu(out);
+}
+template <class F> RS_INLINE F load_lanes(const float* in) {
+  if constexpr (std::is_same_v<F, float>) return *in;
+  else return F::loadu(in);
+}
+template <class F> constexpr int lanes_of = std::is_same_v<F, float> ? 1 : int(sizeof(F) / sizeof(float));
+
+// ---- watertight ---------------------------------------------------------------------------
+
+/// Per-ray setup of the watertight test: kz is the axis of the largest |dir| component; kx, ky
+/// follow it cyclically and are swapped when dir[kz] < 0, which keeps the winding.
+struct WatertightSetup {
+  int k[3];         ///< kx, ky, kz
+  float sx, sy, sz;  ///< shear: dir[kx] / dir[kz], dir[ky] / dir[kz], 1 / dir[kz]
+  float org[3], dir[3];  ///< in the order kx, ky, kz
+  float dd;              ///< |dir|^2
+};
+
+RS_INLINE WatertightSetup watertight_setup(Vec3 org, Vec3 dir) {
+  WatertightSetup s;
+  const float ax = std::fabs(dir.x), ay = std::fabs(dir.y), az = std::fabs(dir.z);
+  const int kz = (ax >= ay && ax >= az) ? 0 : (ay >= az ? 1 : 2);
+  int kx = kz == 2 ? 0 : kz + 1, ky = kx == 2 ? 0 : kx + 1;
+  if (dir[kz] < 0.0f) std::swap(kx, ky);
+  s.k[0] = kx, s.k[1] = ky, s.k[2] = kz;
+  // one division: the shear only has to be the same for every triangle the ray meets
+  s.sz = 1.0f / dir[kz];
+  s.sx = dir[kx] * s.sz;
+  s.sy = dir[ky] * s.sz;
+  for (int i = 0; i < 3; ++i) s.org[i] = org[s.k[i]], s.dir[i] = dir[s.k[i]];
+  s.dd = dot(dir, dir);
+  return s;
+}
+
+/// Edge functions U, V, W of one lane recomputed in double from the sheared vertices: the
+/// products of two floats are exact in double, so only the final subtraction rounds.
+RS_INLINE void watertight_edges_double(float ax, float ay, float bx, float by, float cx, float cy, float& u, float& v,
+                                       float& w) {
+  u = float(double(cx) * double(by) - double(cy) * double(bx));
+  v = float(double(ax) * double(cy) - double(ay) * double(cx));
+  w = float(double(bx) * double(ay) - double(by) * double(ax));
+}
+
+/// t = dot(n, a - o) / dot(n, d) of one lane in double, with n = (b - a) x (c - a) from the
+/// exact float inputs: for grazing rays, where the float form loses up to eps / cos(n, d).
+/// Out of line (rare) and static (internal linkage), so every TU, of whatever ISA, has its own.
+RS_NOINLINE static inline float watertight_t_exact(const float (&a)[3], const float (&b)[3], const float (&c)[3],
+                                                   const float (&o)[3], const float (&d)[3]) {
+  double p[3], q[3], r[3];
+  for (int i = 0; i < 3; ++i) p[i] = double(b[i]) - a[i], q[i] = double(c[i]) - a[i], r[i] = double(a[i]) - o[i];
+  const double n[3] = {p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]};
+  return float((n[0] * r[0] + n[1] * r[1] + n[2] * r[2]) / (n[0] * double(d[0]) + n[1] * double(d[1]) + n[2] * double(d[2])));
+}
+
+/// One ray against one triangle per lane, after the edge stage: the sheared 2D vertices and
+/// the edge functions. Kept for the hit stage of the lanes that pass.
+template <class F>
+struct WatertightEdges {
+  F ax, ay, bx, by, cx, cy;
+  F u, v, w;
+};
+
+/// Edge stage. tri(k, i) loads component i (in the ray's axis order kx, ky, kz) of vertex k
+/// into lanes; o is the origin in that order. Returns the lanes inside all three edges, ties
+/// (exact zeros) included: only those can hit, and only their zeros need the double redo.
+template <class F, class Tri>
+RS_INLINE MaskOf<F> watertight_edges(const Tri& tri, const F (&o)[3], F sx, F sy, WatertightEdges<F>& e) {
+  // The shear may use fma: it maps each vertex the same way in every triangle, so shared
+  // vertices stay bit-identical. Only the edge functions must avoid fma.
+  const F az = tri(0, 2) - o[2];
+  e.ax = fnmadd(sx, az, tri(0, 0) - o[0]), e.ay = fnmadd(sy, az, tri(0, 1) - o[1]);
+  const F bz = tri(1, 2) - o[2];
+  e.bx = fnmadd(sx, bz, tri(1, 0) - o[0]), e.by = fnmadd(sy, bz, tri(1, 1) - o[1]);
+  const F cz = tri(2, 2) - o[2];
+  e.cx = fnmadd(sx, cz, tri(2, 0) - o[0]), e.cy = fnmadd(sy, cz, tri(2, 1) - o[1]);
+  e.u = e.cx * e.by - e.cy * e.bx;
+  e.v = e.ax * e.cy - e.ay * e.cx;
+  e.w = e.bx * e.ay - e.by * e.ax;
+  const F zero(0.0f);
+  return (vmin(vmin(e.u, e.v), e.w) >= zero) | (vmax(vmax(e.u, e.v), e.w) <= zero);
+}
+
+/// Hit stage of the lanes `cand` (from watertight_edges): exact-zero edges redone in double,
+/// the determinant, t from the unit normal (nrm(i): component i in the ray's axis order), and
+/// [tnear, tfar]. o, d are the ray in that axis order, dd = |d|^2. Returns the hit lanes with
+/// t and det (barycentrics of v1, v2: e.v / det, e.w / det).
+template <class F, class Tri, class Nrm>
+RS_INLINE MaskOf<F> watertight_hit(MaskOf<F> cand, WatertightEdges<F>& e, const Tri& tri, const Nrm& nrm,
+                                   const F (&o)[3], const F (&d)[3], F dd, F tnear, F tfar, F& t, F& det) {
+  using M = MaskOf<F>;
+  constexpr int W = lanes_of<F>;
+  const F zero(0.0f);
+  if (const uint32_t z = movemask(cand & ((e.u == zero) | (e.v == zero) | (e.w == zero))); RS_UNLIKELY(z)) {
+    alignas(64) float f[9][W];
+    store_lanes(e.ax, f[0]), store_lanes(e.ay, f[1]), store_lanes(e.bx, f[2]), store_lanes(e.by, f[3]);
+    store_lanes(e.cx, f[4]), store_lanes(e.cy, f[5]), store_lanes(e.u, f[6]), store_lanes(e.v, f[7]);
+    store_lanes(e.w, f[8]);
+    for (uint32_t m = z; m; m &= m - 1) {
+      const int i = __builtin_ctz(m);
+      watertight_edges_double(f[0][i], f[1][i], f[2][i], f[3][i], f[4][i], f[5][i], f[6][i], f[7][i], f[8][i]);
+    }
+    e.u = load_lanes<F>(f[6]), e.v = load_lanes<F>(f[7]), e.w = load_lanes<F>(f[8]);
+    cand = cand & ((vmin(vmin(e.u, e.v), e.w) >= zero) | (vmax(vmax(e.u, e.v), e.w) <= zero));
+  }
+  det = e.u + e.v + e.w;
+  const F n0 = nrm(0), n1 = nrm(1), n2 = nrm(2);
+  const F den = fmadd(n2, d[2], fmadd(n1, d[1], n0 * d[0]));
+  const F num = fmadd(n2, tri(0, 2) - o[2], fmadd(n1, tri(0, 1) - o[1], n0 * (tri(0, 0) - o[0])));
+  t = num / den;
+  const M ok = cand & (det != zero);
+  // grazing (|cos(n, d)| < 1e-3; n is a unit vector), or a cap triangle (n is NaN, bvh8.h):
+  // t in double
+  if (const uint32_t g = movemask(andnot(den * den >= F(1e-6f) * dd, ok)); RS_UNLIKELY(g)) {
+    alignas(64) float f[16][W];
+    for (int k = 0; k < 3; ++k)
+      for (int i = 0; i < 3; ++i) store_lanes(tri(k, i), f[3 * k + i]);
+    for (int i = 0; i < 3; ++i) store_lanes(o[i], f[9 + i]), store_lanes(d[i], f[12 + i]);
+    store_lanes(t, f[15]);
+    for (uint32_t m = g; m; m &= m - 1) {
+      const int i = __builtin_ctz(m);
+      const float ai[3] = {f[0][i], f[1][i], f[2][i]}, bi[3] = {f[3][i], f[4][i], f[5][i]},
+                  ci[3] = {f[6][i], f[7][i], f[8][i]}, oi[3] = {f[9][i], f[10][i], f[11][i]},
+                  di[3] = {f[12][i], f[13][i], f[14][i]};
+      f[15][i] = watertight_t_exact(ai, bi, ci, oi, di);
+    }
+    t = load_lanes<F>(f[15]);
+  }
+  return ok & (t >= tnear) & (t <= tfar);
+}
+
+// ---- Moller-Trumbore ----------------------------------------------------------------------
+
+/// One ray against one triangle per lane (Embree's MoellerTrumboreIntersector1). tri(k, a)
+/// loads axis a of v0 (k = 0), e1 = v0 - v1 (k = 1) or e2 = v2 - v0 (k = 2), nrm(a) of ng =
+/// (v1 - v0) x (v2 - v0); o and d are the ray. Returns the hit lanes in [tnear, tfar] with T,
+/// U, V and |den|: t = T / |den|, u = U / |den|, v = V / |den|.
+template <class F, class Tri, class Nrm>
+RS_INLINE MaskOf<F> moller_test(const Tri& tri, const Nrm& nrm, const F (&o)[3], const F (&d)[3], F tnear, F tfar,
+                                F& T, F& U, F& V, F& absden) {
+  using M = MaskOf<F>;
+  const F cx = tri(0, 0) - o[0], cy = tri(0, 1) - o[1], cz = tri(0, 2) - o[2];
+  const F rx = fmsub(cy, d[2], cz * d[1]), ry = fmsub(cz, d[0], cx * d[2]), rz = fmsub(cx, d[1], cy * d[0]);
+  const F n0 = nrm(0), n1 = nrm(1), n2 = nrm(2);
+  const F den = fmadd(n2, d[2], fmadd(n1, d[1], n0 * d[0]));
+  absden = vabs(den);
+  U = xorsign(fmadd(rz, tri(2, 2), fmadd(ry, tri(2, 1), rx * tri(2, 0))), den);
+  V = xorsign(fmadd(rz, tri(1, 2), fmadd(ry, tri(1, 1), rx * tri(1, 0))), den);
+  const F zero(0.0f);
+  const M edge = (den != zero) & (U >= zero) & (V >= zero) & (U + V <= absden);
+  if (none(edge)) return edge;
+  T = xorsign(fmadd(n2, cz, fmadd(n1, cy, n0 * cx)), den);
+  return edge & (T >= absden * tnear) & (T <= absden * tfar);
+}
+
+}  // namespace rs
