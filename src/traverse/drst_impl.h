@@ -186,11 +186,7 @@ void drst_chunk(const Bvh8& bvh, DrstScratch& sc, uint32_t n, TraversalStats& st
     }
     // other leaves and small ranges: single-ray traversal of the subtree
     if (!is_inner(e.ref) || k < Tn.min_rays) {
-      const uint64_t visits = st.node_visits;
-      for (uint32_t i = 0; i < k; ++i) {
-        lane_finish_single<T, Any, Stats>(bvh, sc, sc.live[i], e.ref, st);
-      }
-      if constexpr (Stats) st.node_groups += st.node_visits - visits;
+      for (uint32_t i = 0; i < k; ++i) lane_finish_single<T, Any, Stats>(bvh, sc, sc.live[i], e.ref, st);
       continue;
     }
     drst_split<W, T, Tn, Any, Stats>(bvh, bvh.nodes[node_index(e.ref)], sc, k, e.begin + e.count, st);

@@ -165,9 +165,7 @@ void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t* ids, uint32_t count,
       continue;
     }
     // small groups: single-ray traversal of the subtree
-    const uint64_t visits = st.node_visits;
     for (uint32_t i = 0; i < k; ++i) lane_finish_single<T, Any, Stats>(bvh, sc, ids[i], e.ref, st);
-    if constexpr (Stats) st.node_groups += st.node_visits - visits;
   }
 }
 

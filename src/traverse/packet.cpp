@@ -4,6 +4,7 @@
 // triangle_test.h); children are visited in the order of the first active lane's octant; once
 // few lanes remain on a subtree it is finished ray by ray with the single-ray kernel (Embree's
 // hybrid switch).
+#include <limits>
 #include "traverse/kernel_table.h"
 #include "traverse/single_ray.h"
 
@@ -169,7 +170,7 @@ struct PacketTracer {
     alignas(64) float stack_dist[cap][W];
     int sp = 0;
     stack_ref[0] = make_inner_ref(0);
-    select(active, p.tnear, F(inf)).storeu(stack_dist[0]);
+    select(active, p.tnear, F(std::numeric_limits<float>::quiet_NaN())).storeu(stack_dist[0]);
     sp = 1;
     const uint32_t octant = [&] {
       const int i = __builtin_ctz(movemask(active));
@@ -191,7 +192,7 @@ struct PacketTracer {
       if (is_inner(ref)) {
         // test the 8 children; push hits far to near so the nearest is popped next
         const Bvh8Node& n = bvh.nodes[node_index(ref)];
-        if constexpr (Stats) st.node_visits += popcount(m);
+        if constexpr (Stats) st.node_visits += popcount(m), ++st.node_groups;
         const uint32_t order = n.order[octant];
         for (int j = 7; j >= 0; --j) {
           const int c = (order >> (4 * j)) & 7;
@@ -201,7 +202,8 @@ struct PacketTracer {
           if (none(hit)) continue;
           RS_CHECK(sp < cap, "BVH8 deeper than the packet traversal stack");
           stack_ref[sp] = n.child[c];
-          select(hit, tn, F(inf)).storeu(stack_dist[sp]);
+          // NaN for the lanes that missed the box: NaN <= tfar is false even for tfar = inf
+          select(hit, tn, F(std::numeric_limits<float>::quiet_NaN())).storeu(stack_dist[sp]);
           ++sp;
         }
         continue;

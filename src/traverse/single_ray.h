@@ -190,7 +190,7 @@ RS_INLINE bool traverse1(const Bvh8& bvh, const Ray1& r, NodeRef root, float& tf
     // descend inner nodes, nearest child first
     while (is_inner(ref)) {
       const Bvh8Node& n = nodes[node_index(ref)];
-      if constexpr (Stats) ++st.node_visits;
+      if constexpr (Stats) ++st.node_visits, ++st.node_groups;
       vfloat8 tn;
       const uint32_t bits = node_hits<Exact>(n, r, tfar, tn);
       if (bits == 0) goto next;

@@ -51,9 +51,10 @@ struct TraversalStats {
   uint64_t node_visits = 0;  ///< (ray, inner node) box tests of 8 children
   uint64_t leaf_visits = 0;  ///< (ray, leaf) visits
   uint64_t tri_tests = 0;    ///< (ray, valid triangle) intersection tests
-  /// Stream kernels (drst, orst): node fetches, each testing a group of rays (single-ray
-  /// fallback visits count one each); node_visits / node_groups is the average number of
-  /// active rays per node visit, the SIMD utilization of stream traversal. 0 for the others.
+  /// Node fetches, each testing a group of rays against the node's children: one per visit
+  /// for single-ray traversal (and the stream kernels' single-ray fallback), one per packet or
+  /// stream group visit otherwise. node_visits / node_groups is the average number of active
+  /// rays per node fetch, the SIMD utilization of packet and stream traversal.
   uint64_t node_groups = 0;
 
   TraversalStats& operator+=(const TraversalStats& o) {
@@ -67,8 +68,8 @@ struct TraversalStats {
   double nodes_per_ray() const { return rays ? double(node_visits) / double(rays) : 0.0; }
   double leaves_per_ray() const { return rays ? double(leaf_visits) / double(rays) : 0.0; }
   double tris_per_ray() const { return rays ? double(tri_tests) / double(rays) : 0.0; }
-  /// Active rays per node visit (1 for kernels that do not count node_groups).
-  double rays_per_node_visit() const { return node_groups ? double(node_visits) / double(node_groups) : 1.0; }
+  /// Active rays per node fetch (0 without any).
+  double rays_per_node_visit() const { return node_groups ? double(node_visits) / double(node_groups) : 0.0; }
 };
 
 /// Closest hit of one ray, with the BVH's triangle test (Bvh8::triangle_test). Thread-safe;

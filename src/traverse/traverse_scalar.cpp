@@ -72,7 +72,7 @@ bool traverse(const Bvh8& bvh, const ScalarRay& r, float tfar, Hit& hit, Travers
     if (dist > tfar) continue;
     if (is_inner(ref)) {
       const Bvh8Node& n = bvh.nodes[node_index(ref)];
-      ++st.node_visits;
+      ++st.node_visits, ++st.node_groups;
       std::pair<float, NodeRef> hits[8];
       int k = 0;
       for (int c = 0; c < 8; ++c) {

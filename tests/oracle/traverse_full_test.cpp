@@ -46,9 +46,11 @@ INSTANTIATE_TEST_SUITE_P(Scenes, SharedSceneVsEmbree, ::testing::ValuesIn(scene_
 
 TEST(ClosedMeshVsEmbree, GeneratedMeshesAgreeOnAllRaySets) {
   const TriangleMesh sphere = test::closed_sphere(256, 128);
-  test::run_oracle_suite("sphere", sphere, nullptr, test::bounds_camera(test::mesh_bounds(sphere)), full_rays, 102, 0.0);
+  test::run_oracle_suite("sphere", sphere, nullptr, test::bounds_camera(test::mesh_bounds(sphere)), full_rays, 102, 0.0, true,
+                         test::kernel_variants(), /*closed=*/true);
   const TriangleMesh box = test::closed_box(16, {-1, -2, -0.5f}, {2, 1, 0.5f});
-  test::run_oracle_suite("box", box, nullptr, test::bounds_camera(test::mesh_bounds(box)), full_rays, 103, 0.0);
+  test::run_oracle_suite("box", box, nullptr, test::bounds_camera(test::mesh_bounds(box)), full_rays, 103, 0.0, true,
+                         test::kernel_variants(), /*closed=*/true);
 }
 
 TEST(ClosedMeshVsEmbree, TenMillionRaysNeverLeak) {

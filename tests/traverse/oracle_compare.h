@@ -1,6 +1,7 @@
 // Test helper: runs every traversal kernel variant on a ray set and compares it ray by ray with
 // Embree (robust mode). Agreement: same hit/miss, t within 1e-5 relative, the same triangle
-// unless two triangles tie at that t (re-intersected in double). The only tolerated hit/miss
+// unless two triangles tie at that t (re-intersected in double), and on the same triangle the
+// same barycentrics (u, v) within what rounding of the hit point allows (uv_tolerance). The only tolerated hit/miss
 // differences are exact boundary ties (hit point on a triangle's outer boundary within
 // rounding, or t on tnear/tfar within 1e-5); they are counted and reported. Exceptions where
 // Embree is the one off the exact (double-precision) intersection and ours is on it: its t on
@@ -14,37 +15,97 @@
 #include <string>
 #include <vector>
 #include <tbb/parallel_for.h>
+#include "bvh/builder.h"
 #include "bvh/bvh8.h"
+#include "traverse/research.h"
 #include "traverse/embree_oracle.h"
 #include "traverse/ray_sets.h"
 #include "traverse/traverse.h"
 
 namespace rs::test {
 
+/// One kernel to check: a production kernel (traverse.h) on one ISA with the triangle test its
+/// BVH is built for, or a research tuning of a stream kernel (traverse/research.h).
 struct KernelVariant {
   std::string name;
   Kernel kernel;
   Isa isa;
+  TriangleTest triangle = TriangleTest::watertight;
+  IntersectStreamFn research_intersect = nullptr;  ///< set for research tunings only
+  OccludedStreamFn research_occluded = nullptr;
   /// The ray-stream kernels (drst, orst): traced in streams of 256..16K rays with an id list.
   bool is_stream() const { return kernel == Kernel::drst || kernel == Kernel::orst; }
+  bool watertight() const { return triangle == TriangleTest::watertight; }
+  void intersect(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t count, const HitSoA& hits,
+                 TraversalStats* stats = nullptr) const {
+    if (research_intersect) research_intersect(bvh, rays, ids, count, hits, stats);
+    else intersect_stream(kernel, isa, bvh, rays, ids, count, hits, stats);
+  }
+  void occluded(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t count, uint8_t* occ,
+                TraversalStats* stats = nullptr) const {
+    if (research_occluded) research_occluded(bvh, rays, ids, count, occ, stats);
+    else occluded_stream(kernel, isa, bvh, rays, ids, count, occ, stats);
+  }
 };
 
-/// scalar single, avx2 single/packet8/drst/orst, avx512 single/packet8/packet16/drst/orst,
-/// where the CPU has them.
-inline std::vector<KernelVariant> kernel_variants(bool with_scalar = true, bool with_stream = true) {
-  std::vector<KernelVariant> all = {{"single-avx2", Kernel::single, Isa::avx2},
-                                    {"single-avx512", Kernel::single, Isa::avx512},
-                                    {"packet8-avx2", Kernel::packet8, Isa::avx2},
-                                    {"packet8-avx512", Kernel::packet8, Isa::avx512},
-                                    {"packet16-avx512", Kernel::packet16, Isa::avx512},
-                                    {"drst-avx2", Kernel::drst, Isa::avx2},
-                                    {"drst-avx512", Kernel::drst, Isa::avx512},
-                                    {"orst-avx2", Kernel::orst, Isa::avx2},
-                                    {"orst-avx512", Kernel::orst, Isa::avx512}};
-  if (with_scalar) all.insert(all.begin(), {"single-scalar", Kernel::single, Isa::scalar});
+/// A mesh's BVH for each triangle test: a variant runs on the one laid out for its test.
+struct TestBvhs {
+  Bvh8 watertight, moller;
+  explicit TestBvhs(const TriangleMesh& m) : watertight(build(m, TriangleTest::watertight)), moller(build(m, TriangleTest::moller)) {}
+  const Bvh8& operator[](const KernelVariant& kv) const { return kv.watertight() ? watertight : moller; }
+  static Bvh8 build(const TriangleMesh& m, TriangleTest t) {
+    BuildConfig c;
+    c.triangle_test = t;
+    return build_bvh8(m, c);
+  }
+};
+
+/// Every production kernel x ISA (scalar single, avx2 single/packet8/drst/orst, avx512
+/// single/packet8/packet16/drst/orst) x triangle test this CPU runs, watertight first. Names:
+/// "single-avx2", "single-avx2-moller". Variants the CPU lacks are left out here and named by
+/// missing_variants() (a visible GTEST_SKIP in traverse_test.cpp).
+inline std::vector<KernelVariant> all_kernel_variants(bool with_scalar = true, bool with_stream = true) {
+  const std::pair<const char*, Kernel> kernels[] = {{"single", Kernel::single}, {"packet8", Kernel::packet8},
+                                                    {"packet16", Kernel::packet16}, {"drst", Kernel::drst},
+                                                    {"orst", Kernel::orst}};
   std::vector<KernelVariant> out;
-  for (auto& v : all)
-    if (kernel_available(v.kernel, v.isa) && (with_stream || !v.is_stream())) out.push_back(v);
+  for (TriangleTest t : {TriangleTest::watertight, TriangleTest::moller})
+    for (Isa isa : {Isa::scalar, Isa::avx2, Isa::avx512})
+      for (const auto& [kname, k] : kernels) {
+        if (isa == Isa::scalar && (k != Kernel::single || !with_scalar)) continue;
+        if (isa != Isa::avx512 && k == Kernel::packet16) continue;
+        KernelVariant v{std::string(kname) + "-" + isa_name(isa) + (t == TriangleTest::moller ? "-moller" : ""), k, isa, t};
+        if (!with_stream && v.is_stream()) continue;
+        out.push_back(v);
+      }
+  return out;
+}
+inline std::vector<KernelVariant> kernel_variants(bool with_scalar = true, bool with_stream = true) {
+  std::vector<KernelVariant> out;
+  for (const KernelVariant& v : all_kernel_variants(with_scalar, with_stream))
+    if (kernel_available(v.kernel, v.isa)) out.push_back(v);
+  return out;
+}
+/// Names of the variants kernel_variants() leaves out on this CPU ("" if none).
+inline std::string missing_variants() {
+  std::string s;
+  for (const KernelVariant& v : all_kernel_variants())
+    if (!kernel_available(v.kernel, v.isa)) s += (s.empty() ? "" : ", ") + v.name;
+  return s;
+}
+
+/// The research tunings of DRST and ORST (traverse/research.h) on this CPU's ISAs; `extremes`:
+/// only each kernel's first two, which take every path (no stream fallback at all; nothing but
+/// the fallback, no prefetch, scalar partition).
+inline std::vector<KernelVariant> research_kernel_variants(bool extremes, TriangleTest t = TriangleTest::watertight) {
+  std::vector<KernelVariant> out;
+  int seen[2][3] = {};
+  for (const research::StreamVariant& r : research::stream_variants()) {
+    int& n = seen[r.kernel == Kernel::orst][int(r.isa)];
+    if (extremes && n >= 2) continue;
+    ++n;
+    out.push_back({r.name + (t == TriangleTest::moller ? " moller" : ""), r.kernel, r.isa, t, r.intersect, r.occluded});
+  }
   return out;
 }
 
@@ -54,6 +115,8 @@ struct TriCheck {
   bool parallel = true;
   double t = 0, edge_dist = -1e300, scale = 0;
   double cos_dir = 0;  ///< |cos| between the ray direction (in t units) and the plane normal, times |dir|
+  double alt1 = 0, alt2 = 0;  ///< altitudes onto v1 and v2 (barycentric u, v = distance / altitude)
+  double u = 0, v = 0;        ///< barycentrics of v1 and v2 at the exact hit point
 };
 
 inline TriCheck check_triangle(const TriangleMesh& m, uint32_t prim, const Ray& r) {
@@ -81,7 +144,11 @@ inline TriCheck check_triangle(const TriangleMesh& m, uint32_t prim, const Ray& 
     const D3 a = pts[(i + 1) % 3], b = pts[(i + 2) % 3];
     const double bary = dt(crs(sub(b, a), sub(x, a)), n) / (area2 * area2);
     c.edge_dist = std::min(c.edge_dist, bary * area2 / len(sub(b, a)));
+    if (i == 1) c.u = bary;
+    if (i == 2) c.v = bary;
   }
+  c.alt1 = area2 / len(sub(p2, p0));
+  c.alt2 = area2 / len(sub(p1, p0));
   double s = std::max({std::fabs(o.x), std::fabs(o.y), std::fabs(o.z), std::fabs(x.x), std::fabs(x.y), std::fabs(x.z)});
   for (const D3& p : pts) s = std::max({s, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
   c.scale = s;
@@ -97,7 +164,7 @@ struct SetReport {
   /// Kinds of closest-hit mismatch: hit/miss, another triangle, t out of tolerance on the same
   /// triangle; for the last, the largest relative error of kernel and Embree t against the
   /// double-precision plane intersection.
-  size_t mism_hit = 0, mism_prim = 0, mism_t = 0;
+  size_t mism_hit = 0, mism_prim = 0, mism_t = 0, mism_uv = 0;
   double worst_t_kernel = 0, worst_t_embree = 0;
   /// Embree off the exact (double) result where ours is on it: its t on the same triangle, or
   /// a nearer triangle it missed (compare_hits).
@@ -131,6 +198,11 @@ inline double t_tolerance(double t, const Ray&, const TriCheck& c) {
 inline double edge_tolerance(const Ray& r, const TriCheck& c) {
   return 1e-5 * c.scale + t_tolerance(c.t, r, c) * double(length(r.dir));
 }
+/// Barycentric tolerance: 1e-5, plus how far u (or v) moves when the hit point moves by twice
+/// the edge tolerance across an altitude (tiny or thin triangles far from the origin).
+inline double uv_tolerance(const Ray& r, const TriCheck& c, double altitude) {
+  return 1e-5 + 2.0 * edge_tolerance(r, c) / std::max(1e-300, altitude);
+}
 inline bool boundary_tie(const TriCheck& c, const Ray& r) {
   return !c.parallel && std::fabs(c.edge_dist) <= edge_tolerance(r, c);
 }
@@ -138,8 +210,9 @@ inline bool near_bounds(double t, const Ray& r, const TriCheck& c) {
   return std::fabs(t - r.tnear) <= t_tolerance(t, r, c) || std::fabs(t - r.tfar) <= t_tolerance(t, r, c);
 }
 inline std::string describe_check(const TriCheck& c) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "[double: t %.9g edge_dist %.3g scale %.3g cos %.3g]", c.t, c.edge_dist, c.scale, c.cos_dir);
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "[double: t %.9g u %.6g v %.6g edge_dist %.3g scale %.3g cos %.3g]", c.t, c.u, c.v,
+                c.edge_dist, c.scale, c.cos_dir);
   return buf;
 }
 
@@ -152,6 +225,7 @@ inline void merge_report(SetReport& a, const SetReport& b) {
   a.mism_hit += b.mism_hit;
   a.mism_prim += b.mism_prim;
   a.mism_t += b.mism_t;
+  a.mism_uv += b.mism_uv;
   a.embree_t_off += b.embree_t_off;
   if (a.first_embree_t_off.empty()) a.first_embree_t_off = b.first_embree_t_off;
   a.worst_t_kernel = std::max(a.worst_t_kernel, b.worst_t_kernel);
@@ -175,7 +249,8 @@ inline SetReport compare_hits(const std::vector<Ray>& rays, const HitBatch& ours
       // Fast path for the common agreement (both miss, or the same triangle with t within
       // 1e-5 relative): t_tolerance below is never smaller, so this decides nothing differently.
       if (o.hit() == e.hit() &&
-          (!o.hit() || (o.prim == e.prim && std::fabs(double(o.t) - double(e.t)) <= 1e-5 * std::fabs(double(e.t)))))
+          (!o.hit() || (o.prim == e.prim && std::fabs(double(o.t) - double(e.t)) <= 1e-5 * std::fabs(double(e.t)) &&
+                        std::fabs(double(o.u) - double(e.u)) <= 1e-5 && std::fabs(double(o.v) - double(e.v)) <= 1e-5)))
         continue;
       bool ok = true, tie = false;
       std::string detail;
@@ -225,7 +300,21 @@ inline SetReport compare_hits(const std::vector<Ray>& rays, const HitBatch& ours
             ok = true;
             embree_off(" " + describe_check(ce));
           }
-          if (!ok) {
+          // the barycentrics of the same triangle, within what the hit point's rounding allows;
+          // as for t, Embree off the exact ones where ours are on them is an exception (its
+          // Plucker products underflow to 0 on triangles of 1e-5 size)
+          const auto uv_near = [&](const Hit& h) {
+            return std::fabs(double(h.u) - ce.u) <= uv_tolerance(r, ce, ce.alt1) &&
+                   std::fabs(double(h.v) - ce.v) <= uv_tolerance(r, ce, ce.alt2);
+          };
+          const bool uv_ok = std::fabs(double(o.u) - double(e.u)) <= uv_tolerance(r, ce, ce.alt1) &&
+                             std::fabs(double(o.v) - double(e.v)) <= uv_tolerance(r, ce, ce.alt2);
+          if (ok && !uv_ok && uv_near(o) && !uv_near(e)) {
+            embree_off(" barycentrics " + describe_check(ce));
+          } else if (ok && !uv_ok) {
+            ok = false;
+            ++rep.mism_uv;
+          } else if (!ok) {
             ++rep.mism_t;
             rep.worst_t_kernel = std::max(rep.worst_t_kernel, std::fabs(double(o.t) - co.t) / std::fabs(co.t));
             rep.worst_t_embree = std::max(rep.worst_t_embree, std::fabs(double(e.t) - ce.t) / std::fabs(ce.t));

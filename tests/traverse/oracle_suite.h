@@ -59,9 +59,9 @@ inline void trace_hits(const KernelVariant& kv, const Bvh8& bvh, const RayBatch&
   parallel_chunks(rb.size(), [&](size_t b, size_t e) {
     if (kv.is_stream()) {
       const std::vector<uint32_t> ids = stream_ids(b, e);
-      intersect_stream(kv.kernel, kv.isa, bvh, rs, ids.data(), ids.size(), hs);
+      kv.intersect(bvh, rs, ids.data(), ids.size(), hs);
     } else {
-      intersect_stream(kv.kernel, kv.isa, bvh, offset(rs, b), nullptr, e - b, offset(hs, b));
+      kv.intersect(bvh, offset(rs, b), nullptr, e - b, offset(hs, b));
     }
   }, call);
 }
@@ -72,9 +72,9 @@ inline void trace_occluded(const KernelVariant& kv, const Bvh8& bvh, const RayBa
   parallel_chunks(rb.size(), [&](size_t b, size_t e) {
     if (kv.is_stream()) {
       const std::vector<uint32_t> ids = stream_ids(b, e);
-      occluded_stream(kv.kernel, kv.isa, bvh, rs, ids.data(), ids.size(), occ.data());
+      kv.occluded(bvh, rs, ids.data(), ids.size(), occ.data());
     } else {
-      occluded_stream(kv.kernel, kv.isa, bvh, offset(rs, b), nullptr, e - b, occ.data() + b);
+      kv.occluded(bvh, offset(rs, b), nullptr, e - b, occ.data() + b);
     }
   }, call);
 }
@@ -85,7 +85,7 @@ inline Hit closest_with(const KernelVariant& kv, const Bvh8& bvh, const Ray& r) 
   rb.rays = {r};
   rb.finish();
   HitBatch hb(1);
-  intersect_stream(kv.kernel, kv.isa, bvh, rb.soa(), nullptr, 1, hb.soa());
+  kv.intersect(bvh, rb.soa(), nullptr, 1, hb.soa());
   return hb.at(0);
 }
 
@@ -127,13 +127,16 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 /// Checks every kernel variant (or those given) against Embree on every set. max_tie_fraction
-/// bounds the boundary ties of the camera, diffuse and shadow sets (0 for closed meshes).
+/// bounds the boundary ties of the camera, diffuse and shadow sets for the watertight test;
+/// closed: the mesh is closed, so no watertight variant may tie there at all. The Moller test
+/// is not watertight (a ray may slip through an edge, which is why the other test exists): its
+/// ties are bounded by 1e-3 of the rays on any mesh.
 inline void run_oracle_suite(const std::string& label, const TriangleMesh& mesh, const Scene* scene, const Camera& cam,
                              size_t n, uint64_t seed, double max_tie_fraction = 1e-3, bool adversarial = true,
-                             const std::vector<KernelVariant>& variants = kernel_variants()) {
+                             const std::vector<KernelVariant>& variants = kernel_variants(), bool closed = false) {
   using clock = std::chrono::steady_clock;
   const auto t_start = clock::now();
-  const Bvh8 bvh = build_bvh8(mesh);
+  const TestBvhs bvhs(mesh);
   const double t_bvh = seconds_since(t_start);
   auto t0 = clock::now();
   const EmbreeScene emb(mesh, /*robust=*/true);
@@ -160,6 +163,7 @@ inline void run_oracle_suite(const std::string& label, const TriangleMesh& mesh,
     t_ref += seconds_since(t0);
     for (size_t vi = 0; vi < variants.size(); ++vi) {
       const KernelVariant& kv = variants[vi];
+      const Bvh8& bvh = bvhs[kv];
       const size_t call = call_rays(kv, si + vi);
       t0 = clock::now();
       HitBatch hb(rb.size());
@@ -173,12 +177,12 @@ inline void run_oracle_suite(const std::string& label, const TriangleMesh& mesh,
       const SetReport ro = compare_occluded(rb.rays, occ, ref_occ, mesh, emb,
                                             [&](const Ray& r) { return closest_with(kv, bvh, r); });
       t_compare += seconds_since(t0);
-      std::printf("[oracle] %-16s %-12s %-15s S=%-5zu %7zu rays hits %7zu same-t %5zu ties %4zu mism %zu | occl %7zu ties %4zu mism %zu | %.2f s\n",
+      std::printf("[oracle] %-16s %-12s %-22s S=%-5zu %7zu rays hits %7zu same-t %5zu ties %4zu mism %zu | occl %7zu ties %4zu mism %zu | %.2f s\n",
                   label.c_str(), set.name.c_str(), kv.name.c_str(), call, rh.rays, rh.hits, rh.prim_ties, rh.ties,
                   rh.mismatches, ro.hits, ro.ties, ro.mismatches, t_kv);
       if (rh.mismatches)
-        std::printf("  intersect mismatches: %zu hit/miss, %zu triangle, %zu t (max rel. t error vs double: kernel %.2g, embree %.2g)\n",
-                    rh.mism_hit, rh.mism_prim, rh.mism_t, rh.worst_t_kernel, rh.worst_t_embree);
+        std::printf("  intersect mismatches: %zu hit/miss, %zu triangle, %zu t, %zu barycentrics (max rel. t error vs double: kernel %.2g, embree %.2g)\n",
+                    rh.mism_hit, rh.mism_prim, rh.mism_t, rh.mism_uv, rh.worst_t_kernel, rh.worst_t_embree);
       if (rh.embree_t_off)
         std::printf("  %zu rays where Embree is off the exact (double) hit and ours is not; first: %s\n",
                     rh.embree_t_off, rh.first_embree_t_off.c_str());
@@ -190,10 +194,12 @@ inline void run_oracle_suite(const std::string& label, const TriangleMesh& mesh,
       EXPECT_EQ(rh.mismatches, 0u) << where << " intersect: " << rh.first;
       EXPECT_EQ(ro.mismatches, 0u) << where << " occluded: " << ro.first;
       // Adversarial sets touch silhouette vertices/edges and run inside face planes on purpose:
-      // there hit/miss is decided by rounding for every algorithm, so ties are only reported.
+      // there hit/miss is decided by rounding for every algorithm, so ties are only reported
+      // (count_leaks checks rays that cross a closed mesh at its vertices and edges).
+      const double tie_limit = kv.watertight() ? (closed ? 0.0 : max_tie_fraction) : std::max(max_tie_fraction, 1e-3);
       if (set.name == "camera" || set.name == "diffuse" || set.name == "shadow") {
-        EXPECT_LE(double(rh.ties), max_tie_fraction * double(rh.rays)) << where << ": " << rh.first_tie;
-        EXPECT_LE(double(ro.ties), max_tie_fraction * double(ro.rays)) << where << ": " << ro.first_tie;
+        EXPECT_LE(double(rh.ties), tie_limit * double(rh.rays)) << where << ": " << rh.first_tie;
+        EXPECT_LE(double(ro.ties), tie_limit * double(ro.rays)) << where << ": " << ro.first_tie;
       }
     }
   }
@@ -205,15 +211,21 @@ inline void run_oracle_suite(const std::string& label, const TriangleMesh& mesh,
 }
 
 /// Closed-mesh leak check: rays from random points inside `inside` (a box strictly inside the
-/// closed mesh) in random directions, and rays from outside aimed at such points, must all
-/// hit, for every kernel variant. Returns the number of leaks (and reports the first).
+/// closed, convex mesh) in random directions, rays from outside aimed at such points, and rays
+/// from outside aimed at them through a vertex or an edge point of the mesh, must all hit, for
+/// every watertight kernel variant (or those given). No tie exemption: each ray's line goes
+/// from outside to inside. Returns the number of leaks (and
+/// reports the first).
 inline size_t count_leaks(const std::string& label, const TriangleMesh& mesh, const Bbox3& inside, size_t n,
-                          uint64_t seed) {
+                          uint64_t seed, std::vector<KernelVariant> variants = {}) {
   const auto t_start = std::chrono::steady_clock::now();
-  const Bvh8 bvh = build_bvh8(mesh);
+  const Bvh8 bvh = TestBvhs::build(mesh, TriangleTest::watertight);
   const Bbox3 b = mesh_bounds(mesh);
   const float diag = length(b.extent());
-  const std::vector<KernelVariant> variants = kernel_variants();
+  // the watertight test only: leaking through shared edges is what the Moller test may do
+  if (variants.empty())
+    for (const KernelVariant& kv : kernel_variants())
+      if (kv.watertight()) variants.push_back(kv);
   std::vector<size_t> kv_leaks(variants.size(), 0);
   constexpr size_t batch = 1 << 20;
   // Batch-major: each batch of rays is made once and traced by every variant.
@@ -226,11 +238,20 @@ inline size_t count_leaks(const std::string& label, const TriangleMesh& mesh, co
         TestRng rng(seed * 0x100000000ull + base + i);
         const Vec3 e = inside.extent();
         const Vec3 p{inside.lo.x + rng.uniform() * e.x, inside.lo.y + rng.uniform() * e.y, inside.lo.z + rng.uniform() * e.z};
-        if (i & 1) {
+        if (i % 4 == 1) {
           rb.rays[i] = Ray{p, 0.0f, rng.unit_vector(), inf};
-        } else {
+        } else if (i % 4 == 3) {
           const Vec3 o = b.center() + rng.unit_vector() * diag * 2.0f;
           rb.rays[i] = Ray{o, 0.0f, p - o, inf};
+        } else {
+          // from outside through a vertex (i % 4 == 0) or an edge point of the (convex) mesh
+          // towards p: the line enters the interior there, so the ray cannot miss the surface
+          const uint32_t t = rng.below(uint32_t(mesh.triangle_count()));
+          const int k = int(rng.below(3));
+          const Vec3 a = mesh.vertex(t, k), c = mesh.vertex(t, (k + 1) % 3);
+          const Vec3 s = i % 4 == 0 ? a : a + (c - a) * rng.uniform();
+          const Vec3 d = p - s;
+          rb.rays[i] = Ray{s - d * (0.5f + rng.uniform()), 0.0f, d, inf};
         }
       }
     });

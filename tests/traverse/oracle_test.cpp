@@ -22,12 +22,14 @@ TriangleMesh scaled(TriangleMesh m, float s, Vec3 offset) {
 
 TEST(TraverseVsEmbree, ClosedSphere) {
   const TriangleMesh m = test::closed_sphere(48, 24);
-  test::run_oracle_suite("sphere", m, nullptr, test::bounds_camera(test::mesh_bounds(m)), unit_rays, 11, 0.0, true, no_stream());
+  test::run_oracle_suite("sphere", m, nullptr, test::bounds_camera(test::mesh_bounds(m)), unit_rays, 11, 0.0, true, no_stream(),
+                         /*closed=*/true);
 }
 
 TEST(TraverseVsEmbree, ClosedBox) {
   const TriangleMesh m = test::closed_box(4, {-1, -2, -0.5f}, {2, 1, 0.5f});
-  test::run_oracle_suite("box", m, nullptr, test::bounds_camera(test::mesh_bounds(m)), unit_rays, 12, 0.0, true, no_stream());
+  test::run_oracle_suite("box", m, nullptr, test::bounds_camera(test::mesh_bounds(m)), unit_rays, 12, 0.0, true, no_stream(),
+                         /*closed=*/true);
 }
 
 TEST(TraverseVsEmbree, HugeAndTinyCoordinates) {
@@ -35,7 +37,7 @@ TEST(TraverseVsEmbree, HugeAndTinyCoordinates) {
   for (auto [s, o] : {std::pair{1e5f, Vec3{3e5f, -1e5f, 2e5f}}, std::pair{1e-5f, Vec3{1e-5f, 2e-5f, -1e-5f}}}) {
     const TriangleMesh m = scaled(base, s, o);
     test::run_oracle_suite(s > 1 ? "sphere-huge" : "sphere-tiny", m, nullptr, test::bounds_camera(test::mesh_bounds(m)),
-                           unit_rays / 4, 13, 0.0);
+                           unit_rays / 4, 13, 0.0, true, test::kernel_variants(), /*closed=*/true);
   }
 }
 

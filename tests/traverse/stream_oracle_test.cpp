@@ -19,39 +19,30 @@ using test::RayBatch;
 
 constexpr size_t stream_sizes[] = {256, 1024, 2048, 4096, 8192, 16384};
 
+/// The production stream kernels (both triangle tests) and the research tunings' extremes.
 std::vector<KernelVariant> stream_variants() {
   std::vector<KernelVariant> out;
   for (const KernelVariant& kv : test::kernel_variants(false))
     if (kv.is_stream()) out.push_back(kv);
+  for (const KernelVariant& kv : test::research_kernel_variants(true)) out.push_back(kv);
   return out;
 }
 
+/// The single-ray kernel of kv's ISA, the reference kv must match.
+KernelVariant single_of(const KernelVariant& kv) { return {"single", Kernel::single, kv.isa, kv.triangle}; }
+
 using test::stream_ids;
 
-void trace_hits(Kernel k, Isa isa, const Bvh8& bvh, const RayBatch& rb, HitBatch& hb, size_t stream,
-                TraversalStats* stats = nullptr) {
-  const RaySoA rs = rb.soa();
-  const HitSoA hs = hb.soa();
-  if (stats) {  // one thread, so one stats object
-    for (size_t b = 0; b < rb.size(); b += stream) {
-      const std::vector<uint32_t> ids = stream_ids(b, std::min(rb.size(), b + stream));
-      intersect_stream(k, isa, bvh, rs, ids.data(), ids.size(), hs, stats);
-    }
-    return;
-  }
-  test::parallel_chunks(rb.size(), [&](size_t b, size_t e) {
-    const std::vector<uint32_t> ids = stream_ids(b, e);
-    intersect_stream(k, isa, bvh, rs, ids.data(), ids.size(), hs);
-  }, stream);
-}
+using test::trace_hits;
+using test::trace_occluded;
 
-void trace_occluded(Kernel k, Isa isa, const Bvh8& bvh, const RayBatch& rb, std::vector<uint8_t>& occ, size_t stream) {
-  const RaySoA rs = rb.soa();
-  occ.assign(rb.size(), 2);
-  test::parallel_chunks(rb.size(), [&](size_t b, size_t e) {
-    const std::vector<uint32_t> ids = stream_ids(b, e);
-    occluded_stream(k, isa, bvh, rs, ids.data(), ids.size(), occ.data());
-  }, stream);
+/// trace_hits on one thread in calls of `stream` rays, summing the statistics.
+void trace_hits_stats(const KernelVariant& kv, const Bvh8& bvh, const RayBatch& rb, HitBatch& hb, size_t stream,
+                      TraversalStats& stats) {
+  for (size_t b = 0; b < rb.size(); b += stream) {
+    const std::vector<uint32_t> ids = stream_ids(b, std::min(rb.size(), b + stream));
+    kv.intersect(bvh, rb.soa(), ids.data(), ids.size(), hb.soa(), &stats);
+  }
 }
 
 /// Rays where the stream kernel disagrees with the single-ray kernel: hit/miss or occlusion
@@ -78,8 +69,9 @@ size_t count_vs_single(const std::vector<Ray>& rays, const HitBatch& got, const 
 /// Every stream variant on every oracle ray set of the mesh, against Embree and single-ray;
 /// the stream size rotates over stream_sizes across sets and variants.
 void run_stream_suite(const std::string& label, const TriangleMesh& mesh, const Scene* scene, const Camera& cam,
-                      size_t n, uint64_t seed, double max_tie_fraction = 1e-3, bool adversarial = true) {
-  const Bvh8 bvh = build_bvh8(mesh);
+                      size_t n, uint64_t seed, double max_tie_fraction = 1e-3, bool adversarial = true,
+                      bool closed = false) {
+  const test::TestBvhs bvhs(mesh);
   const test::EmbreeScene emb(mesh, /*robust=*/true);
   const std::vector<KernelVariant> variants = stream_variants();
   ASSERT_FALSE(variants.empty()) << "no AVX2 on this CPU";
@@ -98,13 +90,14 @@ void run_stream_suite(const std::string& label, const TriangleMesh& mesh, const 
       }
     });
     for (const KernelVariant& kv : variants) {
+      const Bvh8& bvh = bvhs[kv];
       const size_t stream = stream_sizes[round++ % std::size(stream_sizes)];
       HitBatch hb(rb.size()), single(rb.size());
       std::vector<uint8_t> occ, single_occ;
-      trace_hits(kv.kernel, kv.isa, bvh, rb, hb, stream);
-      trace_occluded(kv.kernel, kv.isa, bvh, rb, occ, stream);
-      trace_hits(Kernel::single, kv.isa, bvh, rb, single, 4096);
-      trace_occluded(Kernel::single, kv.isa, bvh, rb, single_occ, 4096);
+      trace_hits(kv, bvh, rb, hb, stream);
+      trace_occluded(kv, bvh, rb, occ, stream);
+      trace_hits(single_of(kv), bvh, rb, single, 4096);
+      trace_occluded(single_of(kv), bvh, rb, single_occ, 4096);
       const test::SetReport rh = test::compare_hits(rb.rays, hb, ref, mesh);
       const test::SetReport ro = test::compare_occluded(rb.rays, occ, ref_occ, mesh, emb,
                                                         [&](const Ray& r) { return intersect1(kv.isa, bvh, r); });
@@ -117,9 +110,11 @@ void run_stream_suite(const std::string& label, const TriangleMesh& mesh, const 
       EXPECT_EQ(rh.mismatches, 0u) << where << " intersect: " << rh.first;
       EXPECT_EQ(ro.mismatches, 0u) << where << " occluded: " << ro.first;
       EXPECT_EQ(vs_single, 0u) << where << " vs single-ray: " << first_single;
+      // as run_oracle_suite: no watertight ties on closed meshes
+      const double tie_limit = kv.watertight() ? (closed ? 0.0 : max_tie_fraction) : std::max(max_tie_fraction, 1e-3);
       if (set.name == "camera" || set.name == "diffuse" || set.name == "shadow") {
-        EXPECT_LE(double(rh.ties), max_tie_fraction * double(rh.rays)) << where << ": " << rh.first_tie;
-        EXPECT_LE(double(ro.ties), max_tie_fraction * double(ro.rays)) << where << ": " << ro.first_tie;
+        EXPECT_LE(double(rh.ties), tie_limit * double(rh.rays)) << where << ": " << rh.first_tie;
+        EXPECT_LE(double(ro.ties), tie_limit * double(ro.rays)) << where << ": " << ro.first_tie;
       }
     }
   }
@@ -144,12 +139,12 @@ constexpr size_t unit_rays = 4096;
 
 TEST(StreamVsEmbree, ClosedSphere) {
   const TriangleMesh m = test::closed_sphere(48, 24);
-  run_stream_suite("sphere", m, nullptr, test::bounds_camera(test::mesh_bounds(m)), unit_rays, 31, 0.0);
+  run_stream_suite("sphere", m, nullptr, test::bounds_camera(test::mesh_bounds(m)), unit_rays, 31, 0.0, true, true);
 }
 
 TEST(StreamVsEmbree, ClosedBox) {
   const TriangleMesh m = test::closed_box(4, {-1, -2, -0.5f}, {2, 1, 0.5f});
-  run_stream_suite("box", m, nullptr, test::bounds_camera(test::mesh_bounds(m)), unit_rays, 32, 0.0);
+  run_stream_suite("box", m, nullptr, test::bounds_camera(test::mesh_bounds(m)), unit_rays, 32, 0.0, true, true);
 }
 
 TEST(StreamVsEmbree, RandomSoup) {
@@ -171,7 +166,7 @@ TEST(StreamVsEmbree, SharedCornellBox) {
 TEST(StreamTraversal, MatchesSingleRayAtEveryStreamSize) {
   // Long streams (up to 16K, and 20000 = a 16K chunk plus a tail) on a soup, camera + diffuse.
   const TriangleMesh m = random_soup(20000, 36);
-  const Bvh8 bvh = build_bvh8(m);
+  const test::TestBvhs bvhs(m);
   const test::EmbreeScene emb(m, true);
   const std::vector<test::NamedRays> sets =
       test::make_ray_sets(m, nullptr, test::bounds_camera(test::mesh_bounds(m)), emb, 20000, 36, false);
@@ -180,15 +175,16 @@ TEST(StreamTraversal, MatchesSingleRayAtEveryStreamSize) {
     rb.rays = sets[si].rays;
     rb.finish();
     for (const KernelVariant& kv : stream_variants()) {
+      const Bvh8& bvh = bvhs[kv];
       HitBatch single(rb.size());
       std::vector<uint8_t> single_occ;
-      trace_hits(Kernel::single, kv.isa, bvh, rb, single, 4096);
-      trace_occluded(Kernel::single, kv.isa, bvh, rb, single_occ, 4096);
+      trace_hits(single_of(kv), bvh, rb, single, 4096);
+      trace_occluded(single_of(kv), bvh, rb, single_occ, 4096);
       for (size_t stream : {size_t(8192), size_t(16384), rb.size()}) {
         HitBatch hb(rb.size());
         std::vector<uint8_t> occ;
-        trace_hits(kv.kernel, kv.isa, bvh, rb, hb, stream);
-        trace_occluded(kv.kernel, kv.isa, bvh, rb, occ, stream);
+        trace_hits(kv, bvh, rb, hb, stream);
+        trace_occluded(kv, bvh, rb, occ, stream);
         std::string first;
         EXPECT_EQ(count_vs_single(rb.rays, hb, single, occ, single_occ, m, first), 0u)
             << sets[si].name << " / " << kv.name << " / stream " << stream << ": " << first;
@@ -198,34 +194,16 @@ TEST(StreamTraversal, MatchesSingleRayAtEveryStreamSize) {
 }
 
 TEST(StreamTraversal, LeavesNoRayThroughClosedSphere) {
-  const TriangleMesh m = test::closed_sphere(96, 48);
-  const Bvh8 bvh = build_bvh8(m);
-  RayBatch rb;
-  test::TestRng rng(37);
-  for (size_t i = 0; i < 20000; ++i) {
-    const Vec3 p{rng.uniform() - 0.5f, rng.uniform() - 0.5f, rng.uniform() - 0.5f};
-    if (i & 1) {
-      rb.rays.push_back(Ray{p, 0.0f, rng.unit_vector(), inf});
-    } else {
-      const Vec3 o = rng.unit_vector() * 4.0f;
-      rb.rays.push_back(Ray{o, 0.0f, p - o, inf});
-    }
-  }
-  rb.finish();
-  for (const KernelVariant& kv : stream_variants()) {
-    HitBatch hb(rb.size());
-    std::vector<uint8_t> occ;
-    trace_hits(kv.kernel, kv.isa, bvh, rb, hb, 4096);
-    trace_occluded(kv.kernel, kv.isa, bvh, rb, occ, 2048);
-    size_t leaks = 0;
-    for (size_t i = 0; i < rb.size(); ++i) leaks += hb.prim[i] == invalid_prim || !occ[i];
-    EXPECT_EQ(leaks, 0u) << kv.name;
-  }
+  std::vector<KernelVariant> watertight;  // leaking through shared edges is what the Moller test may do
+  for (const KernelVariant& kv : stream_variants())
+    if (kv.watertight()) watertight.push_back(kv);
+  EXPECT_EQ(test::count_leaks("sphere", test::closed_sphere(96, 48), Bbox3{{-0.5f, -0.5f, -0.5f}, {0.5f, 0.5f, 0.5f}},
+                              20000, 37, watertight), 0u);
 }
 
 TEST(StreamTraversal, EmptyTinyAndInactiveStreams) {
   const TriangleMesh m = test::closed_box(2, {-1, -1, -1}, {1, 1, 1});
-  const Bvh8 bvh = build_bvh8(m);
+  const test::TestBvhs bvhs(m);
   RayBatch rb;
   rb.rays.push_back(Ray{{0, 0, 5}, 0.0f, {0, 0, -1}, inf});     // hits z = 1 at t = 4
   rb.rays.push_back(Ray{{0, 0, 5}, 4.5f, {0, 0, -1}, inf});     // tnear past the front face: t = 6
@@ -234,11 +212,12 @@ TEST(StreamTraversal, EmptyTinyAndInactiveStreams) {
   rb.rays.push_back(Ray{{0.5f, 0.5f, 0}, 0.0f, {1, 0, 0}, inf});  // zero components, inside: t = 0.5
   rb.finish();
   for (const KernelVariant& kv : stream_variants()) {
+    const Bvh8& bvh = bvhs[kv];
     HitBatch hb(rb.size());
-    intersect_stream(kv.kernel, kv.isa, bvh, rb.soa(), nullptr, 0, hb.soa());  // nothing to do
-    intersect_stream(kv.kernel, kv.isa, bvh, rb.soa(), nullptr, rb.size(), hb.soa());
+    kv.intersect(bvh, rb.soa(), nullptr, 0, hb.soa());  // nothing to do
+    kv.intersect(bvh, rb.soa(), nullptr, rb.size(), hb.soa());
     std::vector<uint8_t> occ(rb.size(), 2);
-    occluded_stream(kv.kernel, kv.isa, bvh, rb.soa(), nullptr, rb.size(), occ.data());
+    kv.occluded(bvh, rb.soa(), nullptr, rb.size(), occ.data());
     EXPECT_FLOAT_EQ(hb.t[0], 4.0f) << kv.name;
     EXPECT_FLOAT_EQ(hb.t[1], 6.0f) << kv.name;
     EXPECT_EQ(hb.prim[2], invalid_prim) << kv.name;
@@ -251,21 +230,25 @@ TEST(StreamTraversal, EmptyTinyAndInactiveStreams) {
 
 TEST(StreamTraversal, StatsCountRaysPerNodeVisit) {
   const TriangleMesh m = test::closed_sphere(96, 48);
-  const Bvh8 bvh = build_bvh8(m);
+  const test::TestBvhs bvhs(m);
   RayBatch rb;
   rb.rays = test::camera_rays(test::bounds_camera(test::mesh_bounds(m)), 4096, 38);
   rb.finish();
-  TraversalStats single;
-  HitBatch hs(rb.size());
-  trace_hits(Kernel::single, Isa::avx2, bvh, rb, hs, 4096, &single);
-  EXPECT_EQ(single.rays_per_node_visit(), 1.0);
   for (const KernelVariant& kv : stream_variants()) {
+    const Bvh8& bvh = bvhs[kv];
+    TraversalStats single;
+    HitBatch hs(rb.size());
+    trace_hits_stats(single_of(kv), bvh, rb, hs, 4096, single);
+    // a single-ray visit is a fetch of its own
+    EXPECT_EQ(single.node_groups, single.node_visits) << kv.name;
+    EXPECT_EQ(single.rays_per_node_visit(), 1.0) << kv.name;
     TraversalStats st;
     HitBatch hb(rb.size());
-    trace_hits(kv.kernel, kv.isa, bvh, rb, hb, 4096, &st);
+    trace_hits_stats(kv, bvh, rb, hb, 4096, st);
     EXPECT_EQ(st.rays, rb.size()) << kv.name;
-    // a coherent 4K stream shares node fetches among many rays ...
-    EXPECT_GT(st.rays_per_node_visit(), 8.0) << kv.name;
+    // a coherent 4K stream shares node fetches among many rays (the fallback-only tuning, with
+    // 64 rays needed to stay in the stream, still shares the top levels) ...
+    EXPECT_GT(st.rays_per_node_visit(), kv.research_intersect ? 1.5 : 8.0) << kv.name;
     // ... and does about the per-ray work of single-ray traversal
     EXPECT_LT(st.nodes_per_ray(), 1.5 * single.nodes_per_ray()) << kv.name;
     EXPECT_GT(st.tris_per_ray(), 0.5 * single.tris_per_ray()) << kv.name;

@@ -20,6 +20,7 @@ TriangleMesh one_triangle() {
   return m;
 }
 
+/// The ISAs this CPU runs (the others are named by Traverse.VariantsThisCpuLacks, a skip).
 std::vector<Isa> isas() {
   std::vector<Isa> out;
   for (Isa i : {Isa::scalar, Isa::avx2, Isa::avx512})
@@ -27,23 +28,47 @@ std::vector<Isa> isas() {
   return out;
 }
 
+/// (ISA, BVH) for every ISA and both triangle tests, with a printable name.
+struct IsaBvh {
+  Isa isa;
+  const Bvh8& bvh;
+  std::string name() const {
+    return std::string(isa_name(isa)) + (bvh.triangle_test == TriangleTest::moller ? "-moller" : "");
+  }
+};
+std::vector<IsaBvh> isa_bvhs(const test::TestBvhs& b) {
+  std::vector<IsaBvh> out;
+  for (const Bvh8* bvh : {&b.watertight, &b.moller})
+    for (Isa isa : isas()) out.push_back({isa, *bvh});
+  return out;
+}
+
+// Every variant this CPU lacks, by name: the tests below run the others only.
+TEST(Traverse, VariantsThisCpuLacks) {
+  const std::string missing = test::missing_variants();
+  if (!missing.empty()) GTEST_SKIP() << "not run on this CPU: " << missing;
+  EXPECT_EQ(test::kernel_variants().size(), test::all_kernel_variants().size());
+}
+
 TEST(Traverse, SingleTriangleHitGivesTAndEmbreeBarycentrics) {
-  const Bvh8 bvh = build_bvh8(one_triangle());
-  for (Isa isa : isas()) {
+  const test::TestBvhs bvhs(one_triangle());
+  for (const IsaBvh& ib : isa_bvhs(bvhs)) {
     Ray r{{0.25f, 0.5f, 2.0f}, 0.0f, {0, 0, -1}, inf};
-    Hit h = intersect1(isa, bvh, r);
-    ASSERT_TRUE(h.hit()) << isa_name(isa);
+    Hit h = intersect1(ib.isa, ib.bvh, r);
+    ASSERT_TRUE(h.hit()) << ib.name();
     EXPECT_EQ(h.prim, 0u);
-    EXPECT_FLOAT_EQ(h.t, 2.0f);
-    EXPECT_FLOAT_EQ(h.u, 0.25f);  // weight of vertex 1
-    EXPECT_FLOAT_EQ(h.v, 0.5f);   // weight of vertex 2
-    EXPECT_TRUE(occluded1(isa, bvh, r));
+    EXPECT_FLOAT_EQ(h.t, 2.0f) << ib.name();
+    EXPECT_FLOAT_EQ(h.u, 0.25f) << ib.name();  // weight of vertex 1
+    EXPECT_FLOAT_EQ(h.v, 0.5f) << ib.name();   // weight of vertex 2
+    EXPECT_TRUE(occluded1(ib.isa, ib.bvh, r)) << ib.name();
   }
 }
 
 TEST(Traverse, HitCountsOnlyWithinTnearTfarInclusive) {
-  const Bvh8 bvh = build_bvh8(one_triangle());
-  for (Isa isa : isas()) {
+  const test::TestBvhs bvhs(one_triangle());
+  for (const IsaBvh& ib : isa_bvhs(bvhs)) {
+    const Isa isa = ib.isa;
+    const Bvh8& bvh = ib.bvh;
     Ray r{{0.25f, 0.25f, 2.0f}, 0.0f, {0, 0, -1}, 2.0f};
     EXPECT_TRUE(intersect1(isa, bvh, r).hit()) << "t == tfar counts";
     r.tnear = 2.0f;
@@ -60,9 +85,9 @@ TEST(Traverse, HitCountsOnlyWithinTnearTfarInclusive) {
 }
 
 TEST(Traverse, MissReportsInfAndInvalidPrim) {
-  const Bvh8 bvh = build_bvh8(one_triangle());
-  for (Isa isa : isas()) {
-    Hit h = intersect1(isa, bvh, Ray{{2, 2, 2}, 0.0f, {0, 0, -1}, inf});
+  const test::TestBvhs bvhs(one_triangle());
+  for (const IsaBvh& ib : isa_bvhs(bvhs)) {
+    Hit h = intersect1(ib.isa, ib.bvh, Ray{{2, 2, 2}, 0.0f, {0, 0, -1}, inf});
     EXPECT_EQ(h.prim, invalid_prim);
     EXPECT_EQ(h.t, inf);
     EXPECT_EQ(h.u, 0.0f);
@@ -73,7 +98,7 @@ TEST(Traverse, MissReportsInfAndInvalidPrim) {
 TEST(Traverse, AxisAlignedRayThroughSharedEdgeHitsOnce) {
   // two triangles sharing the diagonal of the unit square; the ray hits the diagonal exactly
   TriangleMesh m = test::closed_box(1, {0, 0, 0}, {1, 1, 1});
-  const Bvh8 bvh = build_bvh8(m);
+  const Bvh8 bvh = build_bvh8(m);  // watertight: the property under test
   for (Isa isa : isas()) {
     for (float s : {0.0f, 0.25f, 0.5f, 1.0f}) {
       Ray r{{s, s, -1.0f}, 0.0f, {0, 0, 1}, inf};
@@ -86,7 +111,7 @@ TEST(Traverse, AxisAlignedRayThroughSharedEdgeHitsOnce) {
 
 TEST(Traverse, StreamWritesResultsAtRayIds) {
   const TriangleMesh m = test::closed_sphere(16, 8);
-  const Bvh8 bvh = build_bvh8(m);
+  const test::TestBvhs bvhs(m);
   test::RayBatch rb;
   for (int i = 0; i < 37; ++i)  // not a multiple of 8 or 16: tail lanes
     rb.rays.push_back(Ray{{0.03f * float(i) - 0.5f, 0.1f, 5.0f}, 0.0f, {0, 0, -1}, i % 5 == 0 ? 1.0f : inf});
@@ -94,11 +119,12 @@ TEST(Traverse, StreamWritesResultsAtRayIds) {
   std::vector<uint32_t> ids;
   for (uint32_t i = 0; i < 37; i += 2) ids.push_back(36 - i);  // every other ray, reversed
   for (const test::KernelVariant& kv : test::kernel_variants()) {
+    const Bvh8& bvh = bvhs[kv];
     test::HitBatch hb(rb.size());
     std::fill(hb.prim.begin(), hb.prim.end(), 12345u);
     std::vector<uint8_t> occ(rb.size(), 7);
-    intersect_stream(kv.kernel, kv.isa, bvh, rb.soa(), ids.data(), ids.size(), hb.soa());
-    occluded_stream(kv.kernel, kv.isa, bvh, rb.soa(), ids.data(), ids.size(), occ.data());
+    kv.intersect(bvh, rb.soa(), ids.data(), ids.size(), hb.soa());
+    kv.occluded(bvh, rb.soa(), ids.data(), ids.size(), occ.data());
     for (uint32_t i = 0; i < 37; ++i) {
       const bool traced = (36 - i) % 2 == 0;
       if (!traced) {
@@ -116,19 +142,55 @@ TEST(Traverse, StreamWritesResultsAtRayIds) {
   }
 }
 
+// Counts known by construction: 8 clusters of 3 triangles, far apart, so the root's 8 children
+// are one-block leaves. A ray down onto one cluster visits the root, that leaf and its 3
+// triangles; a ray between the clusters visits the root only. Every kernel must count exactly
+// that per ray (stream kernels too: their rays take the same visits).
 TEST(Traverse, StatsCountRaysNodesAndTriangles) {
-  const Bvh8 bvh = build_bvh8(test::closed_sphere(64, 32));
-  test::RayBatch rb;
-  rb.rays = test::camera_rays(test::bounds_camera(test::mesh_bounds(test::closed_sphere(64, 32))), 256, 1);
-  rb.finish();
+  TriangleMesh m;
+  for (int c = 0; c < 8; ++c) {
+    const Vec3 base{10.0f * float(c), 0.0f, 0.0f};
+    for (int t = 0; t < 3; ++t) {
+      const uint32_t v = uint32_t(m.positions.size());
+      const float z = 0.1f * float(t);  // stacked, so a ray through the cluster meets all three
+      m.positions.insert(m.positions.end(), {base + Vec3{-1, -1, z}, base + Vec3{1, -1, z}, base + Vec3{0, 1, z}});
+      m.indices.insert(m.indices.end(), {v, v + 1, v + 2});
+      m.material.push_back(0);
+      m.valid.push_back(1);
+    }
+  }
+  const test::TestBvhs bvhs(m);
+  for (const Bvh8* b : {&bvhs.watertight, &bvhs.moller}) {
+    ASSERT_EQ(b->nodes.size(), 1u);  // the construction this test relies on
+    for (NodeRef r : b->nodes[0].child) ASSERT_TRUE(is_leaf(r) && leaf_block_count(r) == 1);
+  }
+  test::RayBatch hit_rays, miss_rays;
+  for (int i = 0; i < 64; ++i) {
+    hit_rays.rays.push_back(Ray{{10.0f * float(i % 8) + 0.04f * float(i / 8), 0.0f, 5.0f}, 0.0f, {0, 0, -1}, inf});
+    miss_rays.rays.push_back(Ray{{10.0f * float(i % 7) + 5.0f, 0.0f, 5.0f}, 0.0f, {0, 0, -1}, inf});
+  }
+  hit_rays.finish();
+  miss_rays.finish();
   for (const test::KernelVariant& kv : test::kernel_variants()) {
-    TraversalStats st;
-    test::HitBatch hb(rb.size());
-    intersect_stream(kv.kernel, kv.isa, bvh, rb.soa(), nullptr, rb.size(), hb.soa(), &st);
-    EXPECT_EQ(st.rays, 256u) << kv.name;
-    EXPECT_GE(st.nodes_per_ray(), 1.0) << kv.name;
-    EXPECT_GT(st.tris_per_ray(), 0.0) << kv.name;
-    EXPECT_GT(st.leaves_per_ray(), 0.0) << kv.name;
+    for (const auto* rb : {&hit_rays, &miss_rays}) {
+      const bool hits = rb == &hit_rays;
+      TraversalStats st, so;
+      test::HitBatch hb(rb->size());
+      std::vector<uint8_t> occ(rb->size());
+      kv.intersect(bvhs[kv], rb->soa(), nullptr, rb->size(), hb.soa(), &st);
+      kv.occluded(bvhs[kv], rb->soa(), nullptr, rb->size(), occ.data(), &so);
+      EXPECT_EQ(st.rays, 64u) << kv.name;
+      EXPECT_EQ(so.rays, 64u) << kv.name;
+      EXPECT_EQ(st.node_visits, 64u) << kv.name << (hits ? " hit" : " miss");
+      EXPECT_EQ(st.leaf_visits, hits ? 64u : 0u) << kv.name;
+      EXPECT_EQ(st.tri_tests, hits ? 3u * 64u : 0u) << kv.name;
+      // any hit stops at the first hit: one to three of the cluster's triangles
+      EXPECT_EQ(so.node_visits, 64u) << kv.name;
+      EXPECT_EQ(so.leaf_visits, hits ? 64u : 0u) << kv.name;
+      EXPECT_GE(so.tri_tests, hits ? 64u : 0u) << kv.name;
+      EXPECT_LE(so.tri_tests, hits ? 3u * 64u : 0u) << kv.name;
+      for (size_t i = 0; i < rb->size(); ++i) EXPECT_EQ(occ[i], hits ? 1 : 0) << kv.name;
+    }
   }
 }
 
@@ -153,10 +215,10 @@ TEST(Traverse, KernelNamesRoundTrip) {
 TEST(Traverse, EmptyMeshAlwaysMisses) {
   TriangleMesh m = one_triangle();
   m.valid[0] = 0;
-  const Bvh8 bvh = build_bvh8(m);
-  for (Isa isa : isas()) {
-    EXPECT_FALSE(intersect1(isa, bvh, Ray{{0.2f, 0.2f, 1}, 0, {0, 0, -1}, inf}).hit());
-    EXPECT_FALSE(occluded1(isa, bvh, Ray{{0.2f, 0.2f, 1}, 0, {0, 0, -1}, inf}));
+  const test::TestBvhs bvhs(m);
+  for (const IsaBvh& ib : isa_bvhs(bvhs)) {
+    EXPECT_FALSE(intersect1(ib.isa, ib.bvh, Ray{{0.2f, 0.2f, 1}, 0, {0, 0, -1}, inf}).hit()) << ib.name();
+    EXPECT_FALSE(occluded1(ib.isa, ib.bvh, Ray{{0.2f, 0.2f, 1}, 0, {0, 0, -1}, inf})) << ib.name();
   }
 }
 
@@ -165,7 +227,7 @@ TEST(Traverse, EmptyMeshAlwaysMisses) {
 // their line (4548 nodes per ray here, against 8.4 for the scalar kernel).
 TEST(Traverse, AxisAlignedRaysCullOnTheirZeroAxes) {
   const TriangleMesh m = test::closed_sphere(256, 128);
-  const Bvh8 bvh = build_bvh8(m);
+  const test::TestBvhs bvhs(m);
   test::RayBatch rb;
   test::TestRng rng(5);
   for (int i = 0; i < 512; ++i) {
@@ -174,16 +236,17 @@ TEST(Traverse, AxisAlignedRaysCullOnTheirZeroAxes) {
     rb.rays.push_back(Ray{o, 1e-6f, Vec3{0.0f, 0.0f, -1.0f}, inf});
   }
   rb.finish();
-  TraversalStats ref;
-  for (const Ray& r : rb.rays) (void)intersect1(Isa::scalar, bvh, r, &ref);
   for (const test::KernelVariant& kv : test::kernel_variants()) {
+    const Bvh8& bvh = bvhs[kv];
+    TraversalStats ref;
+    for (const Ray& r : rb.rays) (void)intersect1(Isa::scalar, bvh, r, &ref);
     TraversalStats st;
     test::HitBatch hb(rb.size());
-    intersect_stream(kv.kernel, kv.isa, bvh, rb.soa(), nullptr, rb.size(), hb.soa(), &st);
+    kv.intersect(bvh, rb.soa(), nullptr, rb.size(), hb.soa(), &st);
     EXPECT_LT(st.nodes_per_ray(), 3.0 * ref.nodes_per_ray() + 4.0) << kv.name;
     TraversalStats so;
     std::vector<uint8_t> occ(rb.size());
-    occluded_stream(kv.kernel, kv.isa, bvh, rb.soa(), nullptr, rb.size(), occ.data(), &so);
+    kv.occluded(bvh, rb.soa(), nullptr, rb.size(), occ.data(), &so);
     EXPECT_LT(so.nodes_per_ray(), 3.0 * ref.nodes_per_ray() + 4.0) << kv.name;
   }
 }
@@ -224,7 +287,7 @@ struct TAccuracy {
 };
 TAccuracy t_accuracy(const test::KernelVariant& kv, const Bvh8& bvh, const ExactTScene& sc, uint32_t rays_per_tri) {
   test::HitBatch hb(sc.rays.size());
-  intersect_stream(kv.kernel, kv.isa, bvh, sc.rays.soa(), nullptr, sc.rays.size(), hb.soa(), nullptr);
+  kv.intersect(bvh, sc.rays.soa(), nullptr, sc.rays.size(), hb.soa());
   TAccuracy acc;
   for (size_t i = 0; i < sc.rays.size(); ++i) {
     if (hb.prim[i] == invalid_prim) ++acc.missed;
@@ -261,8 +324,11 @@ TEST(Traverse, NearlyCollinearTrianglesGiveAccurateT) {
     }
   }
   sc.rays.finish();
+  // The watertight test's exact-t paths; the Moller test makes no such promise (its t comes
+  // from float edges and normal, as Embree's).
   const Bvh8 bvh = build_bvh8(sc.mesh);
   for (const test::KernelVariant& kv : test::kernel_variants()) {
+    if (!kv.watertight()) continue;
     const TAccuracy acc = t_accuracy(kv, bvh, sc, 64);
     EXPECT_EQ(acc.other_prim, 0) << kv.name;
     EXPECT_EQ(acc.bad, 0) << kv.name << ": worst relative t error " << acc.worst;
@@ -293,8 +359,9 @@ TEST(Traverse, GrazingRaysGiveAccurateT) {
     }
   }
   sc.rays.finish();
-  const Bvh8 bvh = build_bvh8(sc.mesh);
+  const Bvh8 bvh = build_bvh8(sc.mesh);  // watertight, as above
   for (const test::KernelVariant& kv : test::kernel_variants()) {
+    if (!kv.watertight()) continue;
     // rounding moves a grazing ray's plane crossing far along the plane: score only the hits
     const TAccuracy acc = t_accuracy(kv, bvh, sc, 64);
     EXPECT_EQ(acc.bad, 0) << kv.name << ": worst relative t error " << acc.worst;
