@@ -51,6 +51,7 @@ CLI::App* add_render(CLI::App& app, RenderArgs& a) {
       ->check(CLI::IsMember({"single", "packet", "stream"}))->capture_default_str();
   c->add_option("--traversal", a.traversal, "Stream-mode extension-ray traversal: single | drst | orst")
       ->check(CLI::IsMember({"single", "drst", "orst"}))->capture_default_str();
+  add_triangle_option(c, a.triangle);
   c->add_option("--simd", a.simd, "Packet / stream SIMD width: 8 or 16 (default: widest available)")
       ->check(CLI::IsMember({0, 8, 16}));
   c->add_option("--stream-size", a.stream_size, "Rays per local stream (256..16384)")
@@ -154,6 +155,7 @@ static void write_stats(const std::string& path, const RenderArgs& a, const Rend
   j["scene"] = a.scene;
   j["mode"] = mode_name(s.mode);
   j["traversal"] = s.mode == RenderMode::stream ? traversal_name(s.traversal) : (s.mode == RenderMode::packet ? "packet" : "single");
+  j["triangle"] = a.triangle;
   j["simd_width"] = st.simd_width;
   j["width"] = s.width;
   j["height"] = s.height;
@@ -216,7 +218,9 @@ int run_render(const RenderArgs& a) {
   require_memory(scene.mesh.triangle_count() * bvh_bytes_per_triangle,
                  "render: the BVH of " + std::to_string(scene.mesh.triangle_count()) + " triangles");
   if (interrupt.interrupted()) return interrupted_exit_code;  // nothing rendered yet: nothing to write
-  Bvh8 bvh = build_bvh8(scene.mesh);
+  BuildConfig build;
+  build.triangle_test = parse_triangle_test(a.triangle);
+  Bvh8 bvh = build_bvh8(scene.mesh, build);
   if (interrupt.interrupted()) return interrupted_exit_code;
 
   Progress progress(!a.quiet);
@@ -234,7 +238,7 @@ int run_render(const RenderArgs& a) {
   PartHeader part;
   part.scene = a.scene;
   part.mode = mode_name(s.mode);
-  part.scene_hash = frame_hash(a.scene, a.camera, s);
+  part.scene_hash = frame_hash(a.scene, a.camera, s, build.triangle_test);
   part.seed = s.seed;
   part.full_width = s.width;
   part.full_height = s.height;

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
+#include "bvh/bvh8.h"
 #include "integrator/render.h"
 
 namespace rs::cli {
@@ -13,6 +14,7 @@ struct RenderArgs {
   std::string res = "640x360";
   std::string camera;
   std::string mode = "stream", traversal = "single", tonemap = "aces";
+  std::string triangle = "watertight";
   std::string region, sample_range;
   int spp = 16, max_depth = 8, threads = 0, simd = 0, stream_size = 2048;
   uint32_t seed = 0;
@@ -41,9 +43,15 @@ struct InfoArgs {
 struct TraceArgs {
   std::string scene, rays, out, stats;
   std::string kernel = "single";
+  std::string triangle = "watertight";
   bool occluded = false;
   int threads = 0, repeat = 1;
 };
+
+/// The `--triangle watertight|moller` option of render and trace: the ray/triangle test the
+/// BVH's leaves are laid out for (bvh/bvh8.h).
+void add_triangle_option(CLI::App* c, std::string& value);
+TriangleTest parse_triangle_test(const std::string& name);
 
 CLI::App* add_render(CLI::App& app, RenderArgs& a);
 CLI::App* add_info(CLI::App& app, InfoArgs& a);

@@ -55,4 +55,18 @@ Camera parse_camera(const std::string& s) {
   return c;
 }
 
+void add_triangle_option(CLI::App* c, std::string& value) {
+  c->add_option("--triangle", value,
+                "Ray/triangle test: watertight (Woop et al. 2013, no ray slips through shared edges) | moller "
+                "(Moller-Trumbore on precomputed edges, Embree's default; fewer operations, not watertight)")
+      ->check(CLI::IsMember({"watertight", "moller"}))
+      ->capture_default_str();
+}
+
+TriangleTest parse_triangle_test(const std::string& name) {
+  if (name == "moller") return TriangleTest::moller;
+  if (name == "watertight") return TriangleTest::watertight;
+  throw InputError("--triangle " + name + ": expected watertight or moller");
+}
+
 }  // namespace rs::cli

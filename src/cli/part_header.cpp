@@ -31,7 +31,8 @@ void add_file(Fnv1a& f, const std::string& path) {
 
 }  // namespace
 
-std::string frame_hash(const std::string& scene_spec, const std::string& camera, const RenderSettings& s) {
+std::string frame_hash(const std::string& scene_spec, const std::string& camera, const RenderSettings& s,
+                       TriangleTest triangle) {
   Fnv1a f;
   if (scene_spec.rfind("builtin:", 0) == 0)
     f.add(scene_spec);
@@ -45,6 +46,9 @@ std::string frame_hash(const std::string& scene_spec, const std::string& camera,
   f.add_value(s.seed);
   f.add_value(s.max_depth);
   f.add_value(int(s.mode));
+  // the Moller test's hits differ from the watertight test's at shared edges; the default
+  // leaves the hash of older parts unchanged
+  if (triangle != TriangleTest::watertight) f.add_value(int(triangle));
   return f.hex();
 }
 

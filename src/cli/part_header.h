@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 #include "image/exr_io.h"
+#include "bvh/bvh8.h"
 #include "integrator/render.h"
 
 namespace rs::cli {
@@ -40,6 +41,7 @@ struct Fnv1a {
 /// Hash of the frame a render belongs to: the scene file's bytes (or the builtin name), the
 /// camera override, environment map bytes and scale, resolution, seed, max depth and mode.
 /// Parts with equal hashes sample the same image, so their samples may be combined.
-std::string frame_hash(const std::string& scene_spec, const std::string& camera, const RenderSettings& s);
+std::string frame_hash(const std::string& scene_spec, const std::string& camera, const RenderSettings& s,
+                       TriangleTest triangle = TriangleTest::watertight);
 
 }  // namespace rs::cli
