@@ -367,6 +367,7 @@ Bvh8 build_bvh8(const TriangleMesh& mesh, const BuildConfig& cfg) {
   Bvh8 bvh;
   bvh.bounds = root.geom.to_bbox();
   bvh.triangle_test = cfg.triangle_test;
+  for (int a = 0; a < 3; ++a) bvh.reach = std::max({bvh.reach, std::fabs(bvh.bounds.lo[a]), std::fabs(bvh.bounds.hi[a])});
   if (root.size() == 0) {
     bvh.nodes.push_back(empty_bvh8_node());
     return bvh;

@@ -81,6 +81,7 @@ struct Bvh8 {
   aligned_vector<Bvh8Node> nodes;
   aligned_vector<TriBlock4> blocks;
   Bbox3 bounds;
+  float reach = 0.0f;  ///< largest |coordinate| of bounds (the box test's overflow check)
   TriangleTest triangle_test = TriangleTest::watertight;  ///< the layout of blocks
 
   size_t node_bytes() const { return nodes.size() * sizeof(Bvh8Node); }

@@ -76,7 +76,7 @@ RS_INLINE void drst_split(const Bvh8& bvh, const Bvh8Node& n, DrstScratch& sc, u
 
   // test and order: sort keys are the entry distance's bits (t >= 0) with the slot in the
   // low 3 bits, so ties and near-ties (3 mantissa bits) fall back to slot order.
-  for_each_lane_ray_box_hits<W>(n, rays, octant, live, k, [&](uint32_t i, uint32_t bits, const float* tn) {
+  for_each_lane_ray_box_hits<W, robust_boxes(T)>(n, rays, octant, live, k, [&](uint32_t i, uint32_t bits, const float* tn) {
     if (bits == 0) return;
     const uint32_t c = uint32_t(std::popcount(bits));
     uint32_t ord = 0;

@@ -3,8 +3,10 @@
 // and "W rays x 1 box" (F = vfloat<W>, one ray per lane, a child's planes broadcast); W = 1 is
 // the scalar kernel. Every shape computes the same per-(ray, box) arithmetic.
 //
-// Robustness (Woop et al. 2013, 4.1; Embree's robust mode): a box the ray truly meets within
-// [tnear, tfar] is never rejected, so the watertight triangle test inside it is never skipped.
+// Robustness (Woop et al. 2013, 4.1; Embree's robust mode), for the watertight test's BVHs: a
+// box the ray truly meets within [tnear, tfar] is never rejected, so the watertight triangle
+// test inside it is never skipped. (The Moller test's BVHs take the plain fast form, as
+// Embree's default kernels do: that test lets rays through edges anyway.)
 // Two forms, chosen once per ray (slab_exact):
 //  - fast: t = fma(plane, rdir, c) per plane with c = -org * rdir (Embree's form: 6 fma, then a
 //    tree of 3 max and 3 min). Its error is at most 2 eps |t| + 1.01 eps |org * rdir| (eps =
@@ -32,18 +34,19 @@ constexpr float slab_scale_near = 1.0f - slab_pad, slab_scale_far = 1.0f + slab_
 
 /// Whether a ray needs the exact slab form: a direction component of zero, or so small that
 /// plane * (1 / dir) could overflow for the scene's coordinates (`reach`: max |coordinate| of
-/// the BVH bounds and the origin).
+/// the BVH bounds and the origin, slab_reach). Plain compares: std::fmin is a libm call.
 RS_INLINE bool slab_exact(Vec3 dir, float reach) {
-  const float m = std::fmin(std::fabs(dir.x), std::fmin(std::fabs(dir.y), std::fabs(dir.z)));
+  const float ax = std::fabs(dir.x), ay = std::fabs(dir.y), az = std::fabs(dir.z);
+  const float m = ax < ay ? (ax < az ? ax : az) : (ay < az ? ay : az);
   return !(m * 0x1p100f > reach);  // also true for NaN
 }
 
-/// Largest |coordinate| the box test of this ray multiplies by 1 / dir.
-RS_INLINE float slab_reach(const Bbox3& bounds, Vec3 org) {
-  float r = 0.0f;
-  for (int a = 0; a < 3; ++a)
-    r = std::fmax(r, std::fmax(std::fabs(org[a]), std::fmax(std::fabs(bounds.lo[a]), std::fabs(bounds.hi[a]))));
-  return r;
+/// Largest |coordinate| the box test of this ray multiplies by 1 / dir: the origin's and the
+/// BVH's (Bvh8::reach).
+RS_INLINE float slab_reach(const Bvh8& bvh, Vec3 org) {
+  const float ax = std::fabs(org.x), ay = std::fabs(org.y), az = std::fabs(org.z);
+  const float m = ax > ay ? (ax > az ? ax : az) : (ay > az ? ay : az);
+  return m > bvh.reach ? m : bvh.reach;
 }
 
 /// Slab constants of one ray (scalar; broadcast or gathered into lanes by the kernels). Fast
@@ -59,7 +62,7 @@ RS_INLINE SlabRay slab_ray(Vec3 org, Vec3 dir, bool exact) {
     r.rdir[a] = 1.0f / dir[a];  // +-inf for dir = 0 (exact form only)
     const float q = org[a] * r.rdir[a];
     r.c[a] = exact ? org[a] : -q;
-    qmax = std::fmax(qmax, std::fabs(q));
+    qmax = std::fabs(q) > qmax ? std::fabs(q) : qmax;
   }
   r.e = exact ? 0.0f : qmax * slab_pad;
   return r;
@@ -72,17 +75,24 @@ RS_INLINE uint32_t dir_octant(Vec3 dir) {
 }
 
 /// The slab test of one (ray, box) pair per lane: entry and exit planes pn, pf per axis, the
-/// ray's constants (SlabRay in lanes), and [tnear, tfar]. Returns the lanes whose widened
-/// interval is not empty; tn gets its lower end, a lower bound of the true entry distance.
-template <bool Exact, class F>
+/// ray's constants (SlabRay in lanes), and [tnear, tfar]. Returns the lanes whose interval is
+/// not empty; tn gets its lower end. Robust (the watertight test's BVHs): the interval is
+/// widened as the file comment says, so tn is a lower bound of the true entry distance.
+/// Otherwise (the Moller test's, like Embree's default kernels) the plain fma form.
+template <bool Exact, bool Robust, class F>
 RS_INLINE auto slab_test(const F (&pn)[3], const F (&pf)[3], const F (&rdir)[3], const F (&c)[3], F e, F tnear,
                          F tfar, F& tn) {
   if constexpr (!Exact) {
     // trees of max/min: two levels of latency instead of three
     const F a = vmax(vmax(fmadd(pn[0], rdir[0], c[0]), fmadd(pn[1], rdir[1], c[1])), vmax(fmadd(pn[2], rdir[2], c[2]), tnear));
     const F b = vmin(vmin(fmadd(pf[0], rdir[0], c[0]), fmadd(pf[1], rdir[1], c[1])), vmin(fmadd(pf[2], rdir[2], c[2]), tfar));
-    tn = fmsub(a, F(slab_scale_near), e);
-    return tn <= fmadd(b, F(slab_scale_far), e);
+    if constexpr (!Robust) {
+      tn = a;
+      return a <= b;
+    } else {
+      tn = fmsub(a, F(slab_scale_near), e);
+      return tn <= fmadd(b, F(slab_scale_far), e);
+    }
   } else {
     // NaN-able terms first in each max/min (see the file comment)
     const F a = vmax((pn[0] - c[0]) * rdir[0], vmax((pn[1] - c[1]) * rdir[1], vmax((pn[2] - c[2]) * rdir[2], tnear)));
@@ -91,5 +101,8 @@ RS_INLINE auto slab_test(const F (&pn)[3], const F (&pf)[3], const F (&rdir)[3],
     return tn <= b * F(slab_scale_far);
   }
 }
+
+/// Whether BVHs for triangle test t get the widened (robust) box test.
+constexpr bool robust_boxes(TriangleTest t) { return t == TriangleTest::watertight; }
 
 }  // namespace rs

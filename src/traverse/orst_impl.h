@@ -43,7 +43,7 @@ inline OrstScratch& orst_scratch() {
 
 /// Frames of the k rays ids[0, k) at n, one ray (or two, AVX-512) per instruction over the
 /// children. Returns the children hit by any of them.
-template <bool Wide>
+template <bool Wide, bool Robust>
 RS_INLINE uint32_t orst_test_rays(const Bvh8Node& n, uint32_t octant, const LaneRay* rays, const uint32_t* ids, uint32_t k,
                                   uint8_t* frame) {
   uint32_t any_hit = 0, i = 0;
@@ -51,7 +51,7 @@ RS_INLINE uint32_t orst_test_rays(const Bvh8Node& n, uint32_t octant, const Lane
   if constexpr (Wide)
     for (; i + 1 < k; i += 2) {
       vfloat16 tn;
-      const uint32_t bits = ray_box_hits2(n, rays[ids[i]], rays[ids[i + 1]], octant, octant, tn);
+      const uint32_t bits = ray_box_hits2<Robust>(n, rays[ids[i]], rays[ids[i + 1]], octant, octant, tn);
       frame[ids[i]] = uint8_t(bits);
       frame[ids[i + 1]] = uint8_t(bits >> 8);
       any_hit |= bits;
@@ -59,7 +59,7 @@ RS_INLINE uint32_t orst_test_rays(const Bvh8Node& n, uint32_t octant, const Lane
 #endif
   for (; i < k; ++i) {
     vfloat8 tn;
-    const uint32_t bits = ray_box_hits(n, rays[ids[i]], octant, tn);
+    const uint32_t bits = ray_box_hits<Robust>(n, rays[ids[i]], octant, tn);
     frame[ids[i]] = uint8_t(bits);
     any_hit |= bits;
   }
@@ -68,13 +68,13 @@ RS_INLINE uint32_t orst_test_rays(const Bvh8Node& n, uint32_t octant, const Lane
 
 /// Tests the k active rays ids[0, k) against the children of n (a level-d node), records their
 /// hit frames and pushes the children hit by any of them, farthest in `order` first.
-template <int W, OrstTuning Tn, bool Any, bool Stats>
+template <int W, TriangleTest T, OrstTuning Tn, bool Any, bool Stats>
 RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32_t octant, OrstScratch& sc, const uint32_t* ids,
                           uint32_t k, uint32_t stream_n, TraversalStats& st) {
   // + 4 bytes: orst_partition16 gathers 32-bit words
   if (sc.frames.size() < size_t(d + 1) * stream_n + 4) sc.frames.resize(size_t(d + 2) * stream_n + 4);
   uint8_t* frame = sc.frames.data() + size_t(d) * stream_n;
-  const uint32_t any_hit = orst_test_rays<(W > 8)>(n, octant, sc.rays.data(), ids, k, frame);
+  const uint32_t any_hit = orst_test_rays<(W > 8), robust_boxes(T)>(n, octant, sc.rays.data(), ids, k, frame);
   if constexpr (Stats) {
     st.node_visits += k;
     ++st.node_groups;
@@ -131,7 +131,7 @@ template <int W, TriangleTest T, OrstTuning Tn, bool Any, bool Stats>
 void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t* ids, uint32_t count, uint32_t octant, uint32_t stream_n,
                 TraversalStats& st) {
   sc.stack.clear();
-  orst_visit<W, Tn, Any, Stats>(bvh, bvh.nodes[0], 0, octant, sc, ids, count, stream_n, st);
+  orst_visit<W, T, Tn, Any, Stats>(bvh, bvh.nodes[0], 0, octant, sc, ids, count, stream_n, st);
   const uint8_t* occluded = sc.occluded.data();
   while (!sc.stack.empty()) {
     const OrstEntry e = sc.stack.back();
@@ -161,7 +161,7 @@ void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t* ids, uint32_t count,
         continue;
       }
     } else if (k >= Tn.min_rays) {
-      orst_visit<W, Tn, Any, Stats>(bvh, bvh.nodes[node_index(e.ref)], e.depth + 1, octant, sc, ids, k, stream_n, st);
+      orst_visit<W, T, Tn, Any, Stats>(bvh, bvh.nodes[node_index(e.ref)], e.depth + 1, octant, sc, ids, k, stream_n, st);
       continue;
     }
     // small groups: single-ray traversal of the subtree

@@ -54,7 +54,7 @@ RS_INLINE void gather_packet(const Bvh8& bvh, const RaySoA& rs, const int32_t* i
     const uint32_t id = uint32_t(idx[i]);
     Ray& r = p.ray[i];
     r = Ray{{rs.org_x[id], rs.org_y[id], rs.org_z[id]}, rs.tnear[id], {rs.dir_x[id], rs.dir_y[id], rs.dir_z[id]}, rs.tfar[id]};
-    exact = exact || slab_exact(r.dir, slab_reach(bvh.bounds, r.org));
+    exact = exact || slab_exact(r.dir, slab_reach(bvh, r.org));
   }
   for (int i = 0; i < W; ++i) {
     const Ray& r = p.ray[i];
@@ -91,14 +91,14 @@ RS_INLINE void gather_packet(const Bvh8& bvh, const RaySoA& rs, const int32_t* i
 
 /// Lanes of `active` whose widened slab interval of child c meets [tnear, tfar]; tn gets the
 /// entry distances.
-template <int W, bool Exact>
+template <int W, bool Exact, bool Robust>
 RS_INLINE vmask<W> packet_box(const Bvh8Node& n, int c, const PacketRays<W>& p, vfloat<W> tfar, vmask<W> active,
                               vfloat<W>& tn) {
   using F = vfloat<W>;
   const F lo[3] = {F(n.lo_x[c]), F(n.lo_y[c]), F(n.lo_z[c])}, hi[3] = {F(n.hi_x[c]), F(n.hi_y[c]), F(n.hi_z[c])};
   F pn[3], pf[3];
   for (int a = 0; a < 3; ++a) pn[a] = select(p.neg[a], hi[a], lo[a]), pf[a] = select(p.neg[a], lo[a], hi[a]);
-  return active & slab_test<Exact>(pn, pf, p.rdir, p.c, p.e, p.tnear, tfar, tn);
+  return active & slab_test<Exact, Robust>(pn, pf, p.rdir, p.c, p.e, p.tnear, tfar, tn);
 }
 
 /// Triangle s of block b against all lanes of `active`: hit lanes with t and the barycentrics.
@@ -198,7 +198,7 @@ struct PacketTracer {
           const int c = (order >> (4 * j)) & 7;
           if (n.child[c] == bvh8_empty) continue;
           F tn;
-          const M hit = packet_box<W, Exact>(n, c, p, vtfar, m, tn);
+          const M hit = packet_box<W, Exact, robust_boxes(T)>(n, c, p, vtfar, m, tn);
           if (none(hit)) continue;
           RS_CHECK(sp < cap, "BVH8 deeper than the packet traversal stack");
           stack_ref[sp] = n.child[c];

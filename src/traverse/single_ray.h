@@ -55,14 +55,14 @@ RS_INLINE vfloat8 node_plane(const Bvh8Node& n, uint32_t byte_offset) {
 
 /// Bits of the children of n whose padded slab interval meets [tnear, tfar]; tn gets their
 /// entry distances.
-template <bool Exact>
+template <bool Exact, bool Robust>
 RS_INLINE uint32_t node_hits(const Bvh8Node& n, const Ray1& r, float tfar, vfloat8& tn) {
   const vfloat8 pn[3] = {node_plane(n, r.near[0]), node_plane(n, r.near[1]), node_plane(n, r.near[2])};
   const vfloat8 pf[3] = {node_plane(n, r.near[0] ^ 32u), node_plane(n, r.near[1] ^ 32u), node_plane(n, r.near[2] ^ 32u)};
   const SlabRay& s = r.slab;
   const vfloat8 rdir[3] = {vfloat8(s.rdir[0]), vfloat8(s.rdir[1]), vfloat8(s.rdir[2])};
   const vfloat8 c[3] = {vfloat8(s.c[0]), vfloat8(s.c[1]), vfloat8(s.c[2])};
-  return movemask(slab_test<Exact>(pn, pf, rdir, c, vfloat8(s.e), vfloat8(r.tnear), vfloat8(tfar), tn));
+  return movemask(slab_test<Exact, Robust>(pn, pf, rdir, c, vfloat8(s.e), vfloat8(r.tnear), vfloat8(tfar), tn));
 }
 
 /// Lane i of the result = child slot of nibble 7 - i of `order`: far-to-near.
@@ -192,7 +192,7 @@ RS_INLINE bool traverse1(const Bvh8& bvh, const Ray1& r, NodeRef root, float& tf
       const Bvh8Node& n = nodes[node_index(ref)];
       if constexpr (Stats) ++st.node_visits, ++st.node_groups;
       vfloat8 tn;
-      const uint32_t bits = node_hits<Exact>(n, r, tfar, tn);
+      const uint32_t bits = node_hits<Exact, robust_boxes(T)>(n, r, tfar, tn);
       if (bits == 0) goto next;
       if ((bits & (bits - 1)) == 0) {
         ref = n.child[__builtin_ctz(bits)];
@@ -274,7 +274,7 @@ RS_INLINE bool traverse1(const Bvh8& bvh, const Ray1& r, NodeRef root, float& tf
 template <TriangleTest T, bool Stats>
 RS_INLINE void intersect1_with(const Bvh8& bvh, const Ray& ray, Hit& hit, TraversalStats& st) {
   hit = Hit{};
-  const bool exact = slab_exact(ray.dir, slab_reach(bvh.bounds, ray.org));
+  const bool exact = slab_exact(ray.dir, slab_reach(bvh, ray.org));
   const Ray1 r = make_ray1<T>(ray, exact);
   float tfar = ray.tfar;
   HitAcc acc;
@@ -286,7 +286,7 @@ RS_INLINE void intersect1_with(const Bvh8& bvh, const Ray& ray, Hit& hit, Traver
 
 template <TriangleTest T, bool Stats>
 RS_INLINE bool occluded1_with(const Bvh8& bvh, const Ray& ray, TraversalStats& st) {
-  const bool exact = slab_exact(ray.dir, slab_reach(bvh.bounds, ray.org));
+  const bool exact = slab_exact(ray.dir, slab_reach(bvh, ray.org));
   const Ray1 r = make_ray1<T>(ray, exact);
   float tfar = ray.tfar;
   HitAcc acc;

@@ -79,7 +79,7 @@ RS_INLINE uint32_t load_lanes(const Bvh8& bvh, LaneScratch& sc, const RaySoA& rs
     const size_t j = first + i;
     const uint32_t id = ids ? ids[j] : uint32_t(j);
     const Vec3 o{rs.org_x[id], rs.org_y[id], rs.org_z[id]}, d{rs.dir_x[id], rs.dir_y[id], rs.dir_z[id]};
-    if (RS_UNLIKELY(slab_exact(d, slab_reach(bvh.bounds, o)))) {
+    if (RS_UNLIKELY(slab_exact(d, slab_reach(bvh, o)))) {
       sc.exact.push_back(id);
       continue;
     }
@@ -110,7 +110,7 @@ RS_INLINE uint32_t load_lanes(const Bvh8& bvh, LaneScratch& sc, const RaySoA& rs
 /// fallback of small groups); closest hit starts from (tfar, acc).
 template <TriangleTest T, bool Any, bool Stats>
 RS_INLINE bool trace_single(const Bvh8& bvh, const Ray& ray, NodeRef root, float& tfar, HitAcc& acc, TraversalStats& st) {
-  const bool exact = slab_exact(ray.dir, slab_reach(bvh.bounds, ray.org));
+  const bool exact = slab_exact(ray.dir, slab_reach(bvh, ray.org));
   const Ray1 r = make_ray1<T>(ray, exact);
   return exact ? traverse1<T, Any, true, Stats>(bvh, r, root, tfar, acc, st)
                : traverse1<T, Any, false, Stats>(bvh, r, root, tfar, acc, st);
@@ -171,6 +171,7 @@ RS_INLINE vint<W> lane_records(const uint32_t* ids) {
 
 /// Child hit bits of local ray s (octant `octant`) at node n, entry distances in tn: the
 /// single-ray kernel's "1 ray x 8 children" test on the ray's record.
+template <bool Robust>
 RS_INLINE uint32_t ray_box_hits(const Bvh8Node& n, const LaneRay& s, uint32_t octant, vfloat8& tn) {
   vfloat8 pn[3], pf[3];
   for (int a = 0; a < 3; ++a) {
@@ -180,7 +181,7 @@ RS_INLINE uint32_t ray_box_hits(const Bvh8Node& n, const LaneRay& s, uint32_t oc
   }
   const vfloat8 rdir[3] = {vfloat8(s.rdir[0]), vfloat8(s.rdir[1]), vfloat8(s.rdir[2])};
   const vfloat8 c[3] = {vfloat8(s.c[0]), vfloat8(s.c[1]), vfloat8(s.c[2])};
-  return movemask(slab_test<false>(pn, pf, rdir, c, vfloat8(s.e), vfloat8(s.tnear), vfloat8(s.tfar), tn));
+  return movemask(slab_test<false, Robust>(pn, pf, rdir, c, vfloat8(s.e), vfloat8(s.tnear), vfloat8(s.tfar), tn));
 }
 
 #if defined(RS_ISA_avx512)
@@ -197,6 +198,7 @@ RS_INLINE __m512i near_index(bool neg_a, bool neg_b) {
 /// ray_box_hits of two rays (octants oa, ob) in one 16-wide op (bits 0..7: a, 8..15: b),
 /// bit-identical to two ray_box_hits calls. A node's lo and hi planes of an axis are one
 /// 64-byte line, so each axis is one load and two permutes.
+template <bool Robust>
 RS_INLINE uint32_t ray_box_hits2(const Bvh8Node& n, const LaneRay& a, const LaneRay& b, uint32_t oa, uint32_t ob,
                                  vfloat16& tn) {
   const __m512i eight = _mm512_set1_epi32(8);
@@ -210,14 +212,14 @@ RS_INLINE uint32_t ray_box_hits2(const Bvh8Node& n, const LaneRay& a, const Lane
     rdir[k] = pair_lanes(a.rdir[k], b.rdir[k]);
     c[k] = pair_lanes(a.c[k], b.c[k]);
   }
-  return movemask(slab_test<false>(pn, pf, rdir, c, pair_lanes(a.e, b.e), pair_lanes(a.tnear, b.tnear),
+  return movemask(slab_test<false, Robust>(pn, pf, rdir, c, pair_lanes(a.e, b.e), pair_lanes(a.tnear, b.tnear),
                                    pair_lanes(a.tfar, b.tfar), tn));
 }
 #endif
 
 /// Child hit bits of local rays with their octants: f(i, bits, tn) for rays rays[idx[i]],
 /// i < count, W / 8 rays per box-test instruction.
-template <int W, class F>
+template <int W, bool Robust, class F>
 RS_INLINE void for_each_lane_ray_box_hits(const Bvh8Node& n, const LaneRay* rays, const uint8_t* octant, const uint32_t* idx,
                                           uint32_t count, F&& f) {
   uint32_t i = 0;
@@ -227,7 +229,7 @@ RS_INLINE void for_each_lane_ray_box_hits(const Bvh8Node& n, const LaneRay* rays
     for (; i + 1 < count; i += 2) {
       vfloat16 t;
       const uint32_t a = idx[i], b = idx[i + 1];
-      const uint32_t bits = ray_box_hits2(n, rays[a], rays[b], octant[a], octant[b], t);
+      const uint32_t bits = ray_box_hits2<Robust>(n, rays[a], rays[b], octant[a], octant[b], t);
       t.store(tn);
       f(i, bits & 0xFFu, tn);
       f(i + 1, bits >> 8, tn + 8);
@@ -237,7 +239,7 @@ RS_INLINE void for_each_lane_ray_box_hits(const Bvh8Node& n, const LaneRay* rays
   alignas(32) float tn[8];
   for (; i < count; ++i) {
     vfloat8 t;
-    const uint32_t bits = ray_box_hits(n, rays[idx[i]], octant[idx[i]], t);
+    const uint32_t bits = ray_box_hits<Robust>(n, rays[idx[i]], octant[idx[i]], t);
     t.store(tn);
     f(i, bits, tn);
   }

@@ -20,7 +20,7 @@ struct ScalarRay {
   WatertightSetup w;
 };
 
-template <bool Exact>
+template <bool Exact, bool Robust>
 bool box_hit(const Bvh8Node& n, int c, const ScalarRay& r, float tfar, float& dist) {
   const float* lo[3] = {n.lo_x, n.lo_y, n.lo_z};
   const float* hi[3] = {n.hi_x, n.hi_y, n.hi_z};
@@ -30,7 +30,7 @@ bool box_hit(const Bvh8Node& n, int c, const ScalarRay& r, float tfar, float& di
     pn[a] = (neg ? hi : lo)[a][c];
     pf[a] = (neg ? lo : hi)[a][c];
   }
-  return slab_test<Exact>(pn, pf, r.slab.rdir, r.slab.c, r.slab.e, r.tnear, tfar, dist);
+  return slab_test<Exact, Robust>(pn, pf, r.slab.rdir, r.slab.c, r.slab.e, r.tnear, tfar, dist);
 }
 
 /// Triangle s of block b; on a hit within [tnear, tfar] sets t and the barycentrics.
@@ -77,7 +77,7 @@ bool traverse(const Bvh8& bvh, const ScalarRay& r, float tfar, Hit& hit, Travers
       int k = 0;
       for (int c = 0; c < 8; ++c) {
         float d;
-        if (n.child[c] != bvh8_empty && box_hit<Exact>(n, c, r, tfar, d)) hits[k++] = {d, n.child[c]};
+        if (n.child[c] != bvh8_empty && box_hit<Exact, robust_boxes(T)>(n, c, r, tfar, d)) hits[k++] = {d, n.child[c]};
       }
       // insertion sort far-to-near, so the nearest is popped first
       for (int i = 1; i < k; ++i)
@@ -107,7 +107,7 @@ bool traverse(const Bvh8& bvh, const ScalarRay& r, float tfar, Hit& hit, Travers
 
 template <bool Any>
 bool trace(const Bvh8& bvh, const Ray& ray, Hit& hit, TraversalStats* stats) {
-  const bool exact = slab_exact(ray.dir, slab_reach(bvh.bounds, ray.org));
+  const bool exact = slab_exact(ray.dir, slab_reach(bvh, ray.org));
   ScalarRay r;
   r.slab = slab_ray(ray.org, ray.dir, exact);
   r.octant = dir_octant(ray.dir);
