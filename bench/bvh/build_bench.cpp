@@ -1,6 +1,7 @@
 // Build-time benchmark: build_bvh8 versus Embree 3 rtcCommitScene at MEDIUM and HIGH on the
 // same valid triangles, for 1 and 2 threads; median of repeats. Prints a Markdown table.
-//   bench_bvh_build [--repeats N] [--threads 1,2] [--soup N] [--no-embree] [SCENE...]
+//   bench_bvh_build [--repeats N] [--threads 1,2] [--soup N] [--no-embree] [--no-spatial] [SCENE...]
+// --no-spatial: only our object-split build and Embree MEDIUM (the SBVH and HIGH columns read 0).
 // SCENE is anything rs::load_scene accepts; without SCENE, the shared scenes and
 // builtin:materials-100 are used (unloadable ones are reported and skipped).
 #include <embree3/rtcore.h>
@@ -90,7 +91,8 @@ void run_embree(RTCDevice dev, const TriangleMesh& m, const std::vector<uint32_t
 /// Medians for ours, Embree MEDIUM, Embree HIGH and ours with spatial splits. The three builders run interleaved,
 /// repeat by repeat, in one process and one Embree device ("threads=N" limits TBB globally
 /// while the device lives), so warm-up effects (allocator, page cache) hit all alike.
-void time_all(const TriangleMesh& m, int threads, int repeats, bool embree, Timing out[4], Bvh8Stats stats[2]) {
+void time_all(const TriangleMesh& m, int threads, int repeats, bool embree, bool spatial, Timing out[4],
+              Bvh8Stats stats[2]) {
   std::vector<uint32_t> idx;
   for (size_t t = 0; t < m.indices.size() / 3; ++t)
     if (t >= m.valid.size() || m.valid[t]) idx.insert(idx.end(), &m.indices[3 * t], &m.indices[3 * t] + 3);
@@ -102,10 +104,10 @@ void time_all(const TriangleMesh& m, int threads, int repeats, bool embree, Timi
   sbvh.spatial_splits = true;
   for (int r = 0; r < repeats; ++r) {
     run_ours(m, {}, arena, t[0], c[0], r == 0 ? &stats[0] : nullptr);
-    run_ours(m, sbvh, arena, t[3], c[3], r == 0 ? &stats[1] : nullptr);
+    if (spatial) run_ours(m, sbvh, arena, t[3], c[3], r == 0 ? &stats[1] : nullptr);
     if (!dev) continue;
     run_embree(dev, m, idx, RTC_BUILD_QUALITY_MEDIUM, t[1], c[1]);
-    run_embree(dev, m, idx, RTC_BUILD_QUALITY_HIGH, t[2], c[2]);
+    if (spatial) run_embree(dev, m, idx, RTC_BUILD_QUALITY_HIGH, t[2], c[2]);
   }
   if (dev) rtcReleaseDevice(dev);
   for (int k = 0; k < 4; ++k) out[k] = t[k].empty() ? Timing{} : Timing{median(t[k]), median(c[k])};
@@ -128,7 +130,7 @@ int main(int argc, char** argv) {
   std::vector<int> thread_counts{1, 2};
   std::vector<std::string> scenes;
   size_t soup = 0;
-  bool embree = true;
+  bool embree = true, spatial = true;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--repeats" && i + 1 < argc) {
@@ -142,6 +144,8 @@ int main(int argc, char** argv) {
       }
     } else if (a == "--no-embree") {
       embree = false;
+    } else if (a == "--no-spatial") {
+      spatial = false;
     } else if (a == "--soup" && i + 1 < argc) {
       soup = std::strtoull(argv[++i], nullptr, 10);
     } else {
@@ -157,7 +161,7 @@ int main(int argc, char** argv) {
     for (int th : thread_counts) {
       Bvh8Stats st[2];
       Timing tm[4];
-      time_all(mesh, th, repeats, embree, tm, st);
+      time_all(mesh, th, repeats, embree, spatial, tm, st);
       const Timing &ours = tm[0], &med = tm[1], &high = tm[2], &sbvh = tm[3];
       std::printf(
           "| %s | %zu | %d | %.2f | %.2f | %.2f | %.2f | %.1f / %.1f | %.2f | %.2f | %.2f | %.2f (%.2f) | %zu | %zu (%zu) | %.1f |\n",
