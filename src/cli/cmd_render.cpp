@@ -4,7 +4,6 @@
 #include <unistd.h>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include "bvh/builder.h"
 #include "cli/commands.h"
@@ -15,6 +14,7 @@
 #include "core/error.h"
 #include "core/timer.h"
 #include "image/exr_io.h"
+#include "image/output_file.h"
 #include "image/png_io.h"
 #include "scene/load_scene.h"
 #include "simd/isa.h"
@@ -36,8 +36,8 @@ CLI::App* add_render(CLI::App& app, RenderArgs& a) {
       "passes done (rs.spp in the EXR header) and exits with code 130; a second Ctrl-C quits at once.");
   c->add_option("scene", a.scene, "Scene file (.gltf, .glb, .obj) or builtin:NAME (cornell, default, materials-N)")
       ->capture_default_str();
-  c->add_option("-o,--output", a.exr_out, "Output EXR file (a .png name writes PNG instead)");
-  c->add_option("--png", a.png_out, "Also (or only) write an 8-bit sRGB PNG here");
+  c->add_option("-o,--output", a.exr_out, "Output EXR file (a .png name writes PNG instead; - is standard output)");
+  c->add_option("--png", a.png_out, "Also (or only) write an 8-bit sRGB PNG here (- is standard output)");
   CLI::Option* spp = c->add_option("--spp", a.spp, "Samples per pixel")
                          ->check(CLI::Range(1, max_spp))
                          ->capture_default_str()
@@ -63,13 +63,13 @@ CLI::App* add_render(CLI::App& app, RenderArgs& a) {
               "Stream mode: shade each partial SIMD batch in the stage it occurs instead of keeping it in the "
               "stream for the next stage's hits (with --no-tail-merge: the paper's scheme)");
   c->add_option("--env", a.env, "Equirectangular EXR environment light (+y up; importance-sampled)");
-  c->add_option("--env-scale", a.env_scale, "Environment radiance scale (also of the white default without lights)")
+  add_number(c, "--env-scale", a.env_scale, "Environment radiance scale (also of the white default without lights)")
       ->capture_default_str();
   c->add_option("--tonemap", a.tonemap, "PNG tonemapping: aces | clamp")
       ->check(CLI::IsMember({"aces", "clamp"}))->capture_default_str();
-  c->add_option("--exposure", a.exposure, "PNG exposure in stops")->capture_default_str();
+  add_number(c, "--exposure", a.exposure, "PNG exposure in stops")->capture_default_str();
   c->add_flag("--half", a.half, "Write the EXR as 16-bit half floats");
-  c->add_option("--stats", a.stats_out, "Write render statistics as JSON here");
+  c->add_option("--stats", a.stats_out, "Write render statistics as JSON here (- is standard output)");
   c->add_flag("-q,--quiet", a.quiet, "No progress bar or summary");
   c->add_option("--region", a.region,
                 "Render only the crop x0,y0,x1,y1 of the full frame (pixels, x1 and y1 exclusive); the EXR keeps "
@@ -77,7 +77,7 @@ CLI::App* add_render(CLI::App& app, RenderArgs& a) {
   c->add_option("--sample-range", a.sample_range,
                 "Render samples S0..S1-1 of every pixel (S0,S1; instead of --spp): slices merge into one render")
       ->excludes(spp);
-  c->add_option("--time-limit", a.time_limit,
+  add_number(c, "--time-limit", a.time_limit,
                 "Render passes until SECONDS have passed (and at most --spp, default unbounded), then write the "
                 "passes done")
       ->check(CLI::PositiveNumber);
@@ -177,9 +177,7 @@ static void write_stats(const std::string& path, const RenderArgs& a, const Rend
   j["samples_accumulated"] = st.samples_accumulated;
   j["dropped_samples"] = st.dropped_samples;
   j["extension_batches"] = st.trace_batches;
-  std::ofstream out(path);
-  if (!out) throw InputError(path + ": cannot open for writing");
-  out << j.dump(2) << "\n";
+  write_output(path, [&](std::ostream& os, bool) { os << j.dump(2) << "\n"; });
 }
 
 /// Bytes a render of `pixels` pixels holds at once: the float sum and film (12 B each), the half
@@ -197,6 +195,8 @@ int run_render(const RenderArgs& a) {
   if (!exr.empty() && std::filesystem::path(exr).extension() == ".png" && png.empty()) std::swap(exr, png);
   if (exr.empty() && png.empty())
     throw InputError("render: no output named (use -o out.exr and/or --png out.png)");
+  if ((exr == "-") + (png == "-") + (a.stats_out == "-") > 1)
+    throw InputError("render: only one of -o, --png and --stats can be - (standard output)");
   RenderSettings s = make_settings(a);
   const Region region = s.region.value_or(Region{0, 0, s.width, s.height});
   require_memory(framebuffer_bytes(size_t(region.width()) * size_t(region.height()), a.half, !png.empty()),

@@ -1,7 +1,9 @@
 // The raystream subcommands: option structs, CLI11 registration, and their run functions.
 #pragma once
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <string>
+#include <type_traits>
 #include <vector>
 #include "integrator/render.h"
 
@@ -55,6 +57,26 @@ int run_render(const RenderArgs& a);
 int run_info(const InfoArgs& a);
 int run_trace(const TraceArgs& a);
 int run_merge(const MergeArgs& a);
+
+/// The check of every floating-point option: a finite number of type T ("nan", "inf" and values
+/// that overflow T are refused with a one-line usage error).
+template <class T>
+CLI::Validator finite_number() {
+  static_assert(std::is_floating_point_v<T>);
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        T x{};
+        if (!CLI::detail::lexical_cast(s, x) || !std::isfinite(x)) return "'" + s + "' is not a finite number";
+        return {};
+      },
+      "FINITE");
+}
+
+/// Adds a floating-point option with the finite_number check.
+template <class T>
+CLI::Option* add_number(CLI::App* c, const std::string& name, T& value, const std::string& description) {
+  return c->add_option(name, value, description)->check(finite_number<T>());
+}
 
 /// Parses "WxH" (both in 1..16384).
 void parse_resolution(const std::string& s, int& w, int& h);

@@ -5,14 +5,31 @@
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
+#include <ImfStdIO.h>
 #include <ImfStringAttribute.h>
 #include <half.h>
 #include <filesystem>
 #include <vector>
 #include "core/error.h"
-#include "image/atomic_file.h"
+#include "image/output_file.h"
 
 namespace rs {
+
+namespace {
+
+/// OpenEXR output onto a seekable std::ostream (OpenEXR seeks back to fill in the line offsets).
+class ExrOStream : public Imf::OStream {
+ public:
+  ExrOStream(std::ostream& os, const std::string& name) : Imf::OStream(name.c_str()), os_(os) {}
+  void write(const char c[], int n) override { os_.write(c, n); }
+  uint64_t tellp() override { return uint64_t(os_.tellp()); }
+  void seekp(uint64_t pos) override { os_.seekp(std::streamoff(pos)); }
+
+ private:
+  std::ostream& os_;
+};
+
+}  // namespace
 
 void write_exr(const std::string& path, const Film& film, const ExrMetadata& meta, bool half_float,
                const ExrWindow& window) {
@@ -44,10 +61,21 @@ void write_exr(const std::string& path, const Film& film, const ExrMetadata& met
   for (int c = 0; c < 3; ++c)
     fb.insert(names[c], Imf::Slice(type, const_cast<char*>(base + c * elem - origin * 3 * long(elem)), 3 * elem,
                                    3 * elem * size_t(film.width)));
-  write_atomically(path, [&](const std::string& tmp) {
-    Imf::OutputFile file(tmp.c_str(), header);
+  const auto encode = [&](Imf::OStream& os) {
+    Imf::OutputFile file(os, header);
     file.setFrameBuffer(fb);
     file.writePixels(film.height);
+  };
+  write_output(path, [&](std::ostream& os, bool seekable) {
+    if (seekable) {
+      ExrOStream exr(os, path);
+      encode(exr);
+    } else {  // a pipe or device: encode in memory first
+      Imf::StdOSStream mem;
+      encode(mem);
+      const std::string bytes = mem.str();
+      os.write(bytes.data(), std::streamsize(bytes.size()));
+    }
   });
 }
 

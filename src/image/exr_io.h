@@ -19,9 +19,9 @@ struct ExrWindow {
   int x0 = 0, y0 = 0;
 };
 
-/// Writes film as RGB EXR (32-bit float, or half when half_float) to path, through a temporary
-/// file renamed into place so an interrupted write never leaves a corrupt file. Throws
-/// InputError if the file cannot be written.
+/// Writes film as RGB EXR (32-bit float, or half when half_float) to path as write_output does
+/// ("-" is standard output; a regular file is replaced through a temporary, so an interrupted
+/// write never leaves a corrupt file). Throws InputError if it cannot be written.
 void write_exr(const std::string& path, const Film& film, const ExrMetadata& meta = {}, bool half_float = false,
                const ExrWindow& window = {});
 

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 #include "core/error.h"
-#include "image/atomic_file.h"
+#include "image/output_file.h"
 
 namespace rs {
 
@@ -39,9 +39,12 @@ void write_png(const std::string& path, const Film& film, Tonemap op, float expo
     Vec3 c = tonemap_pixel({film.rgb[3 * i], film.rgb[3 * i + 1], film.rgb[3 * i + 2]}, op, exposure);
     for (int k = 0; k < 3; ++k) px[3 * i + k] = uint8_t(std::lround(c[k] * 255.0f));
   }
-  write_atomically(path, [&](const std::string& tmp) {
-    if (!stbi_write_png(tmp.c_str(), film.width, film.height, 3, px.data(), film.width * 3))
-      throw InputError(path + ": cannot write PNG");
+  write_output(path, [&](std::ostream& os, bool) {
+    const auto put = [](void* ctx, void* data, int size) {
+      static_cast<std::ostream*>(ctx)->write(static_cast<const char*>(data), size);
+    };
+    if (!stbi_write_png_to_func(put, &os, film.width, film.height, 3, px.data(), film.width * 3))
+      throw InputError(path + ": cannot encode PNG");
   });
 }
 

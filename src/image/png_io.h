@@ -14,7 +14,8 @@ Vec3 tonemap_pixel(Vec3 linear, Tonemap op, float exposure);
 float linear_to_srgb(float v);
 float srgb_to_linear(float v);
 
-/// Writes film as an 8-bit RGB PNG (atomically, via a temporary file). Throws InputError on failure.
+/// Writes film as an 8-bit RGB PNG to path as write_output does ("-" is standard output; a
+/// regular file is replaced through a temporary). Throws InputError on failure.
 void write_png(const std::string& path, const Film& film, Tonemap op = Tonemap::aces, float exposure = 0.0f);
 
 }  // namespace rs

@@ -9,14 +9,12 @@
 #include "bvh/stats.h"
 #include "bvh/validate.h"
 #include "scene/load_scene.h"
+#include "support/shared_scenes.h"
 
 namespace rs::test {
 
-/// Path of a shared scene's .glb, or "" when RS_SCENES_DIR is absent.
-inline std::string shared_scene(const std::string& name) {
-  if (!std::filesystem::is_directory(RS_SCENES_DIR)) return "";
-  return std::string(RS_SCENES_DIR) + "/" + name + "/" + name + ".glb";
-}
+/// Path of a shared scene's .glb (check it with RS_NEED_SHARED_SCENE).
+inline std::string shared_scene(const std::string& name) { return shared_scene_path(name); }
 
 /// validate() passes, every valid triangle is referenced once, the SAH cost (per block) is
 /// below a median-split build's, and 1 and 2 threads give byte-identical trees.

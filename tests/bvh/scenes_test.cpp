@@ -9,13 +9,13 @@ TEST(Bvh8Scenes, BuiltinCornellIsValid) { test::check_scene_bvh(load_scene("buil
 
 TEST(Bvh8Scenes, SharedCornellBoxIsValid) {
   std::string path = test::shared_scene("cornell-box");
-  if (path.empty()) GTEST_SKIP() << "no " << RS_SCENES_DIR;
+  RS_NEED_SHARED_SCENE(path);
   test::check_scene_bvh(load_scene(path), true);
 }
 
 TEST(Bvh8Scenes, SharedModernHallIsValid) {
   std::string path = test::shared_scene("modern-hall");
-  if (path.empty()) GTEST_SKIP() << "no " << RS_SCENES_DIR;
+  RS_NEED_SHARED_SCENE(path);
   test::check_scene_bvh(load_scene(path), false);
 }
 

@@ -1,4 +1,5 @@
-// EXR and PNG round trips (read back with OpenEXR and stb), tonemapping, atomic writes.
+// EXR and PNG round trips (read back with OpenEXR and stb), tonemapping. (Writing to every
+// kind of target: output_file_test.cpp.)
 #include <gtest/gtest.h>
 #include <stb_image.h>
 #include <filesystem>
@@ -111,16 +112,6 @@ TEST(Png, ExposureAndAcesBehave) {
 
 TEST(Srgb, TransferCurveRoundTrips) {
   for (float v = 0.0f; v <= 1.0f; v += 0.01f) EXPECT_NEAR(srgb_to_linear(linear_to_srgb(v)), v, 1e-5f);
-}
-
-TEST(AtomicWrite, FailedWriteLeavesTheOldFileAndNoTemporary) {
-  const std::string p = temp_path("keep.exr");
-  write_exr(p, gradient(8, 8));
-  const auto before = std::filesystem::file_size(p);
-  EXPECT_THROW(write_png(p + ".dir/x.png", gradient(2, 2)), InputError);
-  EXPECT_EQ(std::filesystem::file_size(p), before);
-  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(p).parent_path()))
-    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
 }
 
 }  // namespace

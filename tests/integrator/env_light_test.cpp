@@ -3,6 +3,7 @@
 // noisy at equal spp; the three modes agree under an environment map.
 #include <gtest/gtest.h>
 #include "integrator/film_compare.h"
+#include "integrator/mode_variants.h"
 #include <cmath>
 #include <filesystem>
 #include <vector>
@@ -177,37 +178,33 @@ TEST(EnvironmentNee, RenderWithAnExrMapMatchesAnalyticIrradiance) {
   EXPECT_NEAR(red, expected, 0.02 * expected);
 }
 
-TEST(EnvironmentNee, ModesAgreeUnderAnEnvironmentMap) {
-  if (!cpu_supports(Isa::avx2)) GTEST_SKIP() << "needs AVX2";
+class EnvironmentNeeModes : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(EnvironmentNeeModes, AgreeWithSingleModeUnderAnEnvironmentMap) {
   // materials-16 has area lights too: light selection mixes the environment and the lights.
-  const Scene sc = load_scene("builtin:materials-16");
-  const Bvh8 bvh = build_bvh8(sc.mesh);
   RenderSettings base;
   base.width = 48;
   base.height = 32;
   base.spp = 4;
   base.seed = 5;
-  base.env_map = write_patch_exr("rs_env_modes.exr");
   base.env_scale = 0.05f;
+  const RenderSettings v = test::mode_variant(base, GetParam());
+  if (const std::string why = test::why_unavailable(GetParam(), v); !why.empty()) GTEST_SKIP() << why;
+  const Scene sc = load_scene("builtin:materials-16");
+  const Bvh8 bvh = build_bvh8(sc.mesh);
+  base.env_map = write_patch_exr(std::string("rs_env_modes_") + GetParam() + ".exr");
   RenderSettings single = base;
   single.mode = RenderMode::single;
   const RenderOutput ref = render(sc, bvh, single);
   EXPECT_GT(ref.film.mean(), 0.0);
-  std::vector<RenderSettings> variants;
-  RenderSettings packet = base;
-  packet.mode = RenderMode::packet;
-  variants.push_back(packet);
-  RenderSettings stream = base;
-  stream.mode = RenderMode::stream;
-  variants.push_back(stream);
-  stream.regenerate = true;
-  variants.push_back(stream);
-  for (const RenderSettings& v : variants) {
-    const RenderOutput out = render(sc, bvh, v);
-    EXPECT_LT(mismatch_fraction(ref.film, out.film, 2e-3), 0.01) << mode_name(v.mode) << " regenerate " << v.regenerate;
-  }
+  RenderSettings s = v;
+  s.env_map = base.env_map;
+  const RenderOutput out = render(sc, bvh, s);
+  EXPECT_LT(mismatch_fraction(ref.film, out.film, 2e-3), 0.01);
   std::filesystem::remove(base.env_map);
 }
+
+INSTANTIATE_TEST_SUITE_P(Variants, EnvironmentNeeModes, ::testing::Values("packet", "stream_single", "stream_regenerate"));
 
 }  // namespace
 }  // namespace rs

@@ -2,8 +2,11 @@
 // thread count, the estimator converges and matches analytic scenes, streams stay compact.
 #include <gtest/gtest.h>
 #include "integrator/film_compare.h"
+#include "integrator/mode_variants.h"
 #include <tbb/task_arena.h>
 #include <cmath>
+#include <map>
+#include <memory>
 #include "bvh/builder.h"
 #include "core/error.h"
 #include "integrator/render.h"
@@ -41,48 +44,45 @@ struct Loaded {
   Loaded(Scene s) : scene(std::move(s)), bvh(build_bvh8(scene.mesh)) {}
 };
 
-class SameImageAcrossModes : public ::testing::TestWithParam<const char*> {};
-
-TEST_P(SameImageAcrossModes, AgreesPerPixel) {
-  if (!cpu_supports(Isa::avx2)) GTEST_SKIP() << "needs AVX2";
-  Loaded l(GetParam());
-  const RenderOutput ref = render(l.scene, l.bvh, small(RenderMode::single, 48, 32, 4));
-  std::vector<RenderSettings> variants;
-  variants.push_back(small(RenderMode::packet, 48, 32, 4));
-  for (StreamTraversal t : {StreamTraversal::single, StreamTraversal::drst, StreamTraversal::orst}) {
-    RenderSettings s = small(RenderMode::stream, 48, 32, 4);
-    s.traversal = t;
-    const Kernel k = t == StreamTraversal::drst ? Kernel::drst : t == StreamTraversal::orst ? Kernel::orst : Kernel::single;
-    if (kernel_available(k, active_isa())) variants.push_back(s);
-    s.regenerate = true;
-    if (t == StreamTraversal::single) variants.push_back(s);
-  }
-  {
-    RenderSettings s = small(RenderMode::stream, 48, 32, 4);
-    s.merge_tails = false;
-    variants.push_back(s);
-    s.defer_tails = false;
-    variants.push_back(s);
-  }
-  if (cpu_supports(Isa::avx512)) {
-    RenderSettings s = small(RenderMode::packet, 48, 32, 4);
-    s.simd_width = 8;
-    variants.push_back(s);
-  }
-  for (const RenderSettings& s : variants) {
-    const RenderOutput out = render(l.scene, l.bvh, s);
-    // Same random decisions for the same path: only float rounding differs, which can very
-    // rarely flip a Russian-roulette or lobe choice and change one sample of a pixel.
-    EXPECT_LT(mismatch_fraction(ref.film, out.film, 2e-3), 0.01)
-        << GetParam() << " mode " << mode_name(s.mode) << " traversal " << traversal_name(s.traversal)
-        << " regenerate " << s.regenerate << " merge tails " << s.merge_tails << " defer tails " << s.defer_tails;
-    // (No check of the image means: one diverged path through glass can be a firefly that
-    // moves the mean of a 4-spp image by a percent; the per-pixel count above is the test.)
-    EXPECT_EQ(out.stats.camera_rays, ref.stats.camera_rays);
-  }
+/// One loaded scene per name, shared by the tests of this file.
+const Loaded& cached(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<Loaded>> scenes;
+  std::unique_ptr<Loaded>& l = scenes[name];
+  if (!l) l = std::make_unique<Loaded>(name);
+  return *l;
 }
 
-INSTANTIATE_TEST_SUITE_P(Builtins, SameImageAcrossModes, ::testing::Values("builtin:cornell", "builtin:materials-16"));
+class SameImageAcrossModes : public ::testing::TestWithParam<std::tuple<const char*, const char*>> {};
+
+TEST_P(SameImageAcrossModes, AgreesPerPixel) {
+  const auto [scene, variant] = GetParam();
+  const RenderSettings s = test::mode_variant(small(RenderMode::stream, 48, 32, 4), variant);
+  if (const std::string why = test::why_unavailable(variant, s); !why.empty()) GTEST_SKIP() << why;
+  const Loaded& l = cached(scene);
+  static std::map<std::string, RenderOutput> refs;
+  if (!refs.count(scene)) refs[scene] = render(l.scene, l.bvh, small(RenderMode::single, 48, 32, 4));
+  const RenderOutput& ref = refs[scene];
+  const RenderOutput out = render(l.scene, l.bvh, s);
+  // Same random decisions for the same path: only float rounding differs, which can very
+  // rarely flip a Russian-roulette or lobe choice and change one sample of a pixel.
+  EXPECT_LT(mismatch_fraction(ref.film, out.film, 2e-3), 0.01);
+  // (No check of the image means: one diverged path through glass can be a firefly that
+  // moves the mean of a 4-spp image by a percent; the per-pixel count above is the test.)
+  EXPECT_EQ(out.stats.camera_rays, ref.stats.camera_rays);
+}
+
+std::string variant_test_name(const ::testing::TestParamInfo<std::tuple<const char*, const char*>>& info) {
+  std::string name = std::string(std::get<0>(info.param)).substr(8) + "_" + std::get<1>(info.param);  // no "builtin:"
+  std::replace(name.begin(), name.end(), '-', '_');
+  return name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Builtins, SameImageAcrossModes,
+                         ::testing::Combine(::testing::Values("builtin:cornell", "builtin:materials-16"),
+                                            ::testing::Values("packet", "packet8", "stream_single", "stream_drst",
+                                                              "stream_orst", "stream_regenerate", "stream_no_merge",
+                                                              "stream_no_merge_no_defer")),
+                         variant_test_name);
 
 TEST(Render, StreamIsBitIdenticalForOneAndTwoThreads) {
   Loaded l("builtin:materials-16");
@@ -219,11 +219,12 @@ TEST(Render, RegenerationKeepsStreamsFuller) {
 }
 
 TEST(Render, StreamShadingUtilizationBeatsPacketAndSingleIsOneOverWidth) {
-  if (!cpu_supports(Isa::avx2)) GTEST_SKIP() << "needs AVX2";
+  const RenderSettings packet_settings = small(RenderMode::packet, 32, 32, 8);
+  if (const std::string why = test::why_unavailable("packet", packet_settings); !why.empty()) GTEST_SKIP() << why;
   Loaded l("builtin:materials-16");
   const auto util = [](const RenderStats& st) { return double(st.lanes_active) / double(st.lanes_executed); };
   const RenderStats st = render(l.scene, l.bvh, small(RenderMode::stream, 32, 32, 8)).stats;
-  const RenderStats packet = render(l.scene, l.bvh, small(RenderMode::packet, 32, 32, 8)).stats;
+  const RenderStats packet = render(l.scene, l.bvh, packet_settings).stats;
   // A 32x32 image gives short material runs per stream; full-size renders reach > 90%
   // (bench/RESULTS.md). Sorting must still beat packet shading by far.
   EXPECT_GT(util(st), 0.7);
@@ -233,18 +234,22 @@ TEST(Render, StreamShadingUtilizationBeatsPacketAndSingleIsOneOverWidth) {
 }
 
 TEST(Render, MergingRemaindersPerShaderKindRaisesUtilizationOnly) {
-  if (!cpu_supports(Isa::avx2)) GTEST_SKIP() << "needs AVX2";
+  if (!cpu_supports(Isa::avx2)) GTEST_SKIP() << "stream shading needs AVX2, which this CPU lacks";
   Loaded l("builtin:materials-16");
   RenderSettings s = small(RenderMode::stream, 48, 48, 8);
   s.defer_tails = false;  // deferral alone fills most partial batches (next test)
   const RenderOutput merged = render(l.scene, l.bvh, s);
   s.merge_tails = false;
   const RenderOutput plain = render(l.scene, l.bvh, s);
-  const auto util = [](const RenderStats& st) { return double(st.lanes_active) / double(st.lanes_executed); };
   EXPECT_GT(merged.stats.merged_batches, 0u);
   EXPECT_EQ(plain.stats.merged_batches, 0u);
   EXPECT_LT(merged.stats.shading_batches, plain.stats.shading_batches);
-  EXPECT_GT(util(merged.stats), util(plain.stats) + 0.02);
+  // Merging removes partly empty calls, so it cuts the idle lanes by a share that does not
+  // depend on the width; the utilization gain does, since the idle share shrinks with the width
+  // (measured here, seed 7: idle lanes 7036 -> 5980 at 16 lanes, utilization 0.772 -> 0.799;
+  // 3164 -> 2708 at 8 lanes, 0.883 -> 0.898).
+  const auto idle = [](const RenderStats& st) { return double(st.lanes_executed - st.lanes_active); };
+  EXPECT_LT(idle(merged.stats), 0.9 * idle(plain.stats)) << "width " << merged.stats.simd_width;
   // The same paths, each shaded with the same per-lane arithmetic and summed in sample order.
   // (Bit-identical with GCC 12 here; two inlined copies of the shader may contract to FMA
   // differently elsewhere, so only rounding-level differences are allowed.)
@@ -254,7 +259,7 @@ TEST(Render, MergingRemaindersPerShaderKindRaisesUtilizationOnly) {
 }
 
 TEST(Render, DeferringPartialBatchesRaisesUtilizationOnly) {
-  if (!cpu_supports(Isa::avx2)) GTEST_SKIP() << "needs AVX2";
+  if (!cpu_supports(Isa::avx2)) GTEST_SKIP() << "stream shading needs AVX2, which this CPU lacks";
   Loaded l("builtin:materials-16");
   for (bool merge : {true, false}) {
     RenderSettings s = small(RenderMode::stream, 64, 48, 8);  // 12 tiles in jobs of 4

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include "scene/load_scene.h"
+#include "support/shared_scenes.h"
 
 namespace rs {
 namespace {
@@ -35,7 +36,7 @@ std::vector<std::string> shared_scene_files() {
 class SharedScenes : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SharedScenes, CountsMatchMetaJson) {
-  if (GetParam().empty()) GTEST_SKIP() << "no shared scenes at " << RS_SCENES_DIR;
+  if (GetParam().empty()) RS_SHARED_SCENES_MISSING(std::string("no shared scene files in ") + RS_SCENES_DIR);
   const fs::path file = GetParam();
   std::ifstream in(file.parent_path() / "meta.json");
   const nlohmann::json meta = nlohmann::json::parse(in);

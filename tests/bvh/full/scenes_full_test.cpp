@@ -10,7 +10,7 @@ class Bvh8SharedScene : public testing::TestWithParam<const char*> {};
 
 TEST_P(Bvh8SharedScene, IsValidAndThreadCountIndependent) {
   std::string path = test::shared_scene(GetParam());
-  if (path.empty()) GTEST_SKIP() << "no " << RS_SCENES_DIR;
+  RS_NEED_SHARED_SCENE(path);
   test::check_scene_bvh(load_scene(path), true);
 }
 
