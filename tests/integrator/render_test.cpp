@@ -152,7 +152,14 @@ TEST(Render, WhiteFurnaceReturnsTheEnvironment) {
   s.max_depth = 16;
   const RenderOutput out = render(l.scene, l.bvh, s);
   EXPECT_TRUE(out.stats.env_default_white);
-  EXPECT_NEAR(out.film.mean(), 1.0, 0.01);
+  // The exact value is 1 (the rendering equation with L_env = 1 and albedo 1). The tolerance
+  // is 5 standard errors of the image mean, from the spread of its pixels (independent pixel
+  // estimates; the background's are exactly 1), plus float rounding.
+  double sum = 0, sum2 = 0;
+  const size_t n = out.film.rgb.size();
+  for (float v : out.film.rgb) sum += v, sum2 += double(v) * v;
+  const double mean = sum / double(n), sigma = std::sqrt(std::max(0.0, sum2 / double(n) - mean * mean) / double(n));
+  EXPECT_NEAR(out.film.mean(), 1.0, 5.0 * sigma + 1e-5);
 }
 
 TEST(Render, DiffusePlaneMatchesAnalyticIrradiance) {

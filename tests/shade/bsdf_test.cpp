@@ -66,9 +66,10 @@ Sampled sample_histogram(const Bsdf<1>& b, Vec3 wo, int n, uint32_t seed, bool* 
     h.counts[bin_of(wi)] += 1.0;
     // the sample's f and pdf are eval() and pdf() at the sampled direction
     float pe = b.pdf_local(v1(wo), v1(wi));
-    Vec3 fe = b.eval_local(v1(wo), v1(wi)).lane3(0);
-    if (std::fabs(pe - s.pdf) > 2e-3f * std::max(pe, 1.0f) || std::fabs(fe.x - s.f.x) > 2e-3f * std::max(fe.x, 1.0f))
-      *consistent = false;
+    Vec3 fe = b.eval_local(v1(wo), v1(wi)).lane3(0), fs = s.f.lane3(0);
+    bool same = std::fabs(pe - s.pdf) <= 2e-3f * std::max(pe, 1.0f);
+    for (int c = 0; c < 3; ++c) same &= std::fabs(fe[c] - fs[c]) <= 2e-3f * std::max(fe[c], 1.0f);
+    if (!same) *consistent = false;
   }
   return h;
 }
@@ -144,12 +145,18 @@ TEST(BsdfEval, ReciprocalForReflection) {
 }
 
 namespace {
+
+/// Mean and standard error of a Monte Carlo estimate.
+struct Estimate {
+  double mean = 0, sigma = 0;
+};
+
 /// Directional albedo by Monte Carlo over sample(): mean of f*cos/pdf. For refraction the
 /// radiance scaling 1/eta'^2 is undone so the result is the energy fraction.
-double albedo(const Bsdf<1>& b, Vec3 wo, int n, uint32_t seed) {
+Estimate albedo(const Bsdf<1>& b, Vec3 wo, int n, uint32_t seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> U(0.0f, 1.0f);
-  double sum = 0;
+  double sum = 0, sum2 = 0;
   for (int i = 0; i < n; ++i) {
     BsdfSample<1> s = b.sample(v1(wo), U(rng), U(rng), U(rng));
     if (!s.valid) continue;
@@ -159,9 +166,62 @@ double albedo(const Bsdf<1>& b, Vec3 wo, int n, uint32_t seed) {
       w *= etap * etap;
     }
     sum += w;
+    sum2 += w * w;
   }
-  return sum / n;
+  const double mean = sum / n;
+  return {mean, std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n)};
 }
+
+/// The same energy fraction as a deterministic integral, independent of sample(): the
+/// midpoint rule over the sphere of eval()'s f*|cos wi|, refracted directions weighted by
+/// eta'^2. The cells (cos x phi, equal solid angle) have their pole on the y axis, away from
+/// the plane of incidence: the lobes about -z and z (narrow in transmission) would fall in the
+/// polar cells of a z-pole grid. sigma is the change from a grid of half the resolution.
+Estimate quadrature_albedo(const Bsdf<1>& b, Vec3 wo) {
+  const auto rule = [&](int nc) {
+    const int np = 2 * nc;
+    const double dc = 2.0 / nc, dp = 2.0 * M_PI / np;
+    const double etap = wo.z > 0.0f ? b.ior : 1.0 / b.ior;
+    double sum = 0;
+    for (int i = 0; i < nc; ++i) {
+      const double c = -1.0 + (i + 0.5) * dc, sn = std::sqrt(std::max(0.0, 1.0 - c * c));
+      for (int j = 0; j < np; ++j) {
+        const double ph = (j + 0.5) * dp;
+        const Vec3 wi{float(sn * std::cos(ph)), float(c), float(sn * std::sin(ph))};
+        double f = b.eval_local(v1(wo), v1(wi)).x;
+        if (wi.z * wo.z < 0.0f && b.type == MaterialType::dielectric) f *= etap * etap;
+        sum += f;
+      }
+    }
+    return sum * dc * dp;
+  };
+  const double fine = rule(512), coarse = rule(256);
+  return {fine, std::fabs(fine - coarse)};
+}
+
+/// White-furnace albedo of a GGX mirror with F = 1 from the textbook formulas in double
+/// precision (Heitz 2014: D = a^2 / (pi ((a^2 - 1) cos^2 + 1)^2), height-correlated Smith
+/// G2 = 1 / (1 + Lambda(wo) + Lambda(wi)), f cos = D G2 / (4 cos_o)), midpoint rule over the
+/// hemisphere; no code of the renderer involved.
+double ggx_albedo_reference(double alpha, Vec3 wo) {
+  const double a2 = alpha * alpha;
+  const auto lambda = [&](double c) { return 0.5 * (std::sqrt(1.0 + a2 * (1.0 - c * c) / (c * c)) - 1.0); };
+  const int nc = 1024, np = 2048;
+  const double dc = 1.0 / nc, dp = 2.0 * M_PI / np, co = wo.z;
+  double sum = 0;
+  for (int i = 0; i < nc; ++i) {
+    const double ci = (i + 0.5) * dc, sn = std::sqrt(1.0 - ci * ci);
+    for (int j = 0; j < np; ++j) {
+      const double ph = (j + 0.5) * dp;
+      const double hx = sn * std::cos(ph) + wo.x, hy = sn * std::sin(ph) + wo.y, hz = ci + co;
+      const double ch2 = hz * hz / (hx * hx + hy * hy + hz * hz);
+      const double q = (a2 - 1.0) * ch2 + 1.0, d = a2 / (M_PI * q * q);
+      sum += d / (1.0 + lambda(co) + lambda(ci)) / (4.0 * co);
+    }
+  }
+  return sum * dc * dp;
+}
+
 }  // namespace
 
 TEST(BsdfEnergy, WhiteFurnace) {
@@ -170,29 +230,45 @@ TEST(BsdfEnergy, WhiteFurnace) {
   for (float th : thetas) {
     Vec3 wo = spherical(th, 0.3f);
     // non-absorbing, lossless lobes reflect (or transmit) everything
-    EXPECT_NEAR(albedo(make_test_bsdf<1>({"lambert", MT::diffuse, false, false, 1, 1.5f, Vec3(1.0f)}), wo, 2000, 1), 1.0,
-                1e-5);
-    EXPECT_NEAR(albedo(make_test_bsdf<1>({"mirror", MT::conductor, true, false, 0, 1.5f, Vec3(1), Vec3(1.0f)}), wo, 2000, 2),
+    EXPECT_NEAR(albedo(make_test_bsdf<1>({"lambert", MT::diffuse, false, false, 1, 1.5f, Vec3(1.0f)}), wo, 2000, 1).mean,
                 1.0, 1e-5);
-    EXPECT_NEAR(albedo(make_test_bsdf<1>({"glass", MT::dielectric, true, false, 0, 1.5f, Vec3(1.0f)}), wo, 2000, 3), 1.0,
-                1e-4);
-    Vec3 inside = {wo.x, wo.y, -wo.z};
-    EXPECT_NEAR(albedo(make_test_bsdf<1>({"glass", MT::dielectric, true, false, 0, 1.5f, Vec3(1.0f)}), inside, 2000, 4),
+    EXPECT_NEAR(
+        albedo(make_test_bsdf<1>({"mirror", MT::conductor, true, false, 0, 1.5f, Vec3(1), Vec3(1.0f)}), wo, 2000, 2).mean,
+        1.0, 1e-5);
+    EXPECT_NEAR(albedo(make_test_bsdf<1>({"glass", MT::dielectric, true, false, 0, 1.5f, Vec3(1.0f)}), wo, 2000, 3).mean,
                 1.0, 1e-4);
-    // single-scattering microfacet lobes lose a little energy, never gain
+    Vec3 inside = {wo.x, wo.y, -wo.z};
+    EXPECT_NEAR(
+        albedo(make_test_bsdf<1>({"glass", MT::dielectric, true, false, 0, 1.5f, Vec3(1.0f)}), inside, 2000, 4).mean,
+        1.0, 1e-4);
+    // Lobes that lose energy (single-scattering microfacets, the plastic base): sampling
+    // agrees with the integral of eval() within 5 standard errors (+ the integral's error),
+    // and neither exceeds 1. The GGX mirror is also held to the textbook integral.
     const int n = 40000;
-    double rc = albedo(make_test_bsdf<1>({"rough_mirror", MT::conductor, false, false, 0.3f, 1.5f, Vec3(1), Vec3(1.0f)}),
-                       wo, n, 5);
-    EXPECT_LE(rc, 1.01) << th;
-    EXPECT_GE(rc, 0.8) << th;  // GGX alpha 0.3 single scattering: ~0.88 at normal incidence
-    double rg = albedo(make_test_bsdf<1>({"rough_glass", MT::dielectric, false, false, 0.3f, 1.5f, Vec3(1.0f)}), wo, n, 6);
-    EXPECT_LE(rg, 1.01) << th;
-    EXPECT_GE(rg, 0.85) << th;
-    for (bool smooth : {false, true}) {
-      double rp = albedo(make_test_bsdf<1>({"plastic", MT::plastic, smooth, false, 0.2f, 1.5f, Vec3(1.0f), Vec3(0.04f)}),
-                         wo, n, 7);
-      EXPECT_LE(rp, 1.01) << th << " smooth " << smooth;
-      EXPECT_GE(rp, th < 1.2f ? 0.75 : 0.45) << th << " smooth " << smooth;  // the base fades at grazing
+    struct Case {
+      BsdfConfig c;
+      double delta;  ///< albedo of a delta lobe, which eval() leaves out
+    };
+    const double schlick = 0.04 + 0.96 * std::pow(1.0 - double(wo.z), 5.0);  // smooth plastic's coat
+    const Case cases[] = {
+        {{"rough_mirror", MT::conductor, false, false, 0.3f, 1.5f, Vec3(1), Vec3(1.0f)}, 0.0},
+        {{"rough_glass", MT::dielectric, false, false, 0.3f, 1.5f, Vec3(1.0f)}, 0.0},
+        {{"plastic", MT::plastic, false, false, 0.2f, 1.5f, Vec3(1.0f), Vec3(0.04f)}, 0.0},
+        {{"plastic_smooth", MT::plastic, true, false, 0.2f, 1.5f, Vec3(1.0f), Vec3(0.04f)}, schlick},
+    };
+    uint32_t seed = 5;
+    for (const Case& k : cases) {
+      SCOPED_TRACE(k.c.name + " theta " + std::to_string(th));
+      const Bsdf<1> b = make_test_bsdf<1>(k.c);
+      const Estimate mc = albedo(b, wo, n, seed++);
+      const Estimate q = quadrature_albedo(b, wo);
+      const double ref = q.mean + k.delta;
+      EXPECT_NEAR(mc.mean, ref, 5.0 * mc.sigma + q.sigma + 1e-5);
+      EXPECT_LE(ref, 1.0 + q.sigma);
+      EXPECT_LE(mc.mean, 1.0 + 5.0 * mc.sigma);
+      if (k.c.name == "rough_mirror") {
+        EXPECT_NEAR(q.mean, ggx_albedo_reference(0.3, wo), q.sigma + 1e-4);
+      }
     }
   }
 }

@@ -38,9 +38,12 @@ double polygon_irradiance(Vec3 p, const std::vector<Vec3>& poly, double le) {
   return 0.5 * le * std::fabs(sum);
 }
 
+class ShadeDirectLight : public PerIsa {};
+INSTANTIATE_TEST_SUITE_P(Isa, ShadeDirectLight, RS_ALL_ISAS, isa_param_name);
+
 }  // namespace
 
-TEST(ShadeDirectLight, NeeAndBsdfSamplingWithMisMatchAnalytic) {
+TEST_P(ShadeDirectLight, NeeAndBsdfSamplingWithMisMatchAnalytic) {
   std::vector<Material> mats(1);
   mats[0].base_color = Vec3(0.5f);
   Scene scene = make_material_scene(mats, 2);  // floor [-1, 1]^2 at y = 0, light [-1, 1]^2 at y = 3
@@ -54,56 +57,54 @@ TEST(ShadeDirectLight, NeeAndBsdfSamplingWithMisMatchAnalytic) {
   uint32_t prim;
   float b1, b2;
   ASSERT_TRUE(locate(scene, x, 0, ntri - 2, prim, b1, b2));
-  for (Isa isa : {Isa::scalar, Isa::avx2, Isa::avx512}) {
-    if (!cpu_supports(isa)) continue;
-    RayHitBuffers cam;
-    PathBuffers paths;
-    cam.resize(n);
-    paths.resize(n);
-    for (size_t i = 0; i < n; ++i) {  // camera rays straight down onto x
-      cam.org[0][i] = x.x, cam.org[1][i] = 1.0f, cam.org[2][i] = x.z;
-      cam.dir[0][i] = 0.0f, cam.dir[1][i] = -1.0f, cam.dir[2][i] = 0.0f;
-      cam.t[i] = 1.0f, cam.u[i] = b1, cam.v[i] = b2, cam.prim[i] = prim, cam.path[i] = uint32_t(i);
-      for (int c = 0; c < 3; ++c) paths.throughput[c][i] = 1.0f, paths.radiance[c][i] = 0.0f;
-      paths.pixel[i] = 7, paths.sample[i] = uint32_t(i), paths.bounce[i] = 0, paths.prev_pdf[i] = 0.0f;
-    }
-    ShadeConfig cfg;
-    cfg.max_depth = 1;
-    ShadeOutBuffers out;
-    out.resize(n);
-    ShadeStats stats;
-    std::vector<uint32_t> ids(n);
-    for (size_t i = 0; i < n; ++i) ids[i] = uint32_t(i);
-    PathStateSoA pv = paths.view();
-    shade(isa, ctx, cfg, 0, ids.data(), n, cam.view(), pv, out.out, stats);
-    // shadow rays are never occluded here
-    const ShadowStreamOut& sh = out.out.shadow;
-    for (size_t i = 0; i < sh.count; ++i)
-      for (int c = 0; c < 3; ++c) paths.radiance[c][sh.path[i]] += sh.contrib[c][i];
-    // "trace" the extension rays against the light plane
-    const RayStreamOut& ex = out.out.ext;
-    RayHitBuffers hits;
-    hits.resize(ex.count);
-    std::vector<uint32_t> hit_ids;
-    for (size_t i = 0; i < ex.count; ++i) {
-      Vec3 o{ex.org[0][i], ex.org[1][i], ex.org[2][i]}, d{ex.dir[0][i], ex.dir[1][i], ex.dir[2][i]};
-      if (d.y <= 0.0f) continue;
-      float t = (3.0f - o.y) / d.y;
-      Vec3 q = o + d * t;
-      uint32_t lp;
-      float l1, l2;
-      if (!locate(scene, q, ntri - 2, ntri, lp, l1, l2)) continue;
-      size_t k = hit_ids.size();
-      for (int c = 0; c < 3; ++c) hits.org[c][k] = o[c], hits.dir[c][k] = d[c];
-      hits.t[k] = t, hits.u[k] = l1, hits.v[k] = l2, hits.prim[k] = lp, hits.path[k] = ex.path[i];
-      hit_ids.push_back(uint32_t(k));
-    }
-    ShadeOutBuffers out2;
-    out2.resize(hit_ids.size());
-    shade(isa, ctx, cfg, ctx.material_count - 1, hit_ids.data(), hit_ids.size(), hits.view(), pv, out2.out, stats);
-    EXPECT_EQ(out2.out.ext.count, 0u) << "max_depth 1 ends at the light";
-    double sum = 0;
-    for (size_t i = 0; i < n; ++i) sum += paths.radiance[0][i];
-    EXPECT_NEAR(sum / n, expected, 0.02 * expected) << isa_name(isa);
+  const Isa isa = GetParam();
+  RayHitBuffers cam;
+  PathBuffers paths;
+  cam.resize(n);
+  paths.resize(n);
+  for (size_t i = 0; i < n; ++i) {  // camera rays straight down onto x
+    cam.org[0][i] = x.x, cam.org[1][i] = 1.0f, cam.org[2][i] = x.z;
+    cam.dir[0][i] = 0.0f, cam.dir[1][i] = -1.0f, cam.dir[2][i] = 0.0f;
+    cam.t[i] = 1.0f, cam.u[i] = b1, cam.v[i] = b2, cam.prim[i] = prim, cam.path[i] = uint32_t(i);
+    for (int c = 0; c < 3; ++c) paths.throughput[c][i] = 1.0f, paths.radiance[c][i] = 0.0f;
+    paths.pixel[i] = 7, paths.sample[i] = uint32_t(i), paths.bounce[i] = 0, paths.prev_pdf[i] = 0.0f;
   }
+  ShadeConfig cfg;
+  cfg.max_depth = 1;
+  ShadeOutBuffers out;
+  out.resize(n);
+  ShadeStats stats;
+  std::vector<uint32_t> ids(n);
+  for (size_t i = 0; i < n; ++i) ids[i] = uint32_t(i);
+  PathStateSoA pv = paths.view();
+  shade(isa, ctx, cfg, 0, ids.data(), n, cam.view(), pv, out.out, stats);
+  // shadow rays are never occluded here
+  const ShadowStreamOut& sh = out.out.shadow;
+  for (size_t i = 0; i < sh.count; ++i)
+    for (int c = 0; c < 3; ++c) paths.radiance[c][sh.path[i]] += sh.contrib[c][i];
+  // "trace" the extension rays against the light plane
+  const RayStreamOut& ex = out.out.ext;
+  RayHitBuffers hits;
+  hits.resize(ex.count);
+  std::vector<uint32_t> hit_ids;
+  for (size_t i = 0; i < ex.count; ++i) {
+    Vec3 o{ex.org[0][i], ex.org[1][i], ex.org[2][i]}, d{ex.dir[0][i], ex.dir[1][i], ex.dir[2][i]};
+    if (d.y <= 0.0f) continue;
+    float t = (3.0f - o.y) / d.y;
+    Vec3 q = o + d * t;
+    uint32_t lp;
+    float l1, l2;
+    if (!locate(scene, q, ntri - 2, ntri, lp, l1, l2)) continue;
+    size_t k = hit_ids.size();
+    for (int c = 0; c < 3; ++c) hits.org[c][k] = o[c], hits.dir[c][k] = d[c];
+    hits.t[k] = t, hits.u[k] = l1, hits.v[k] = l2, hits.prim[k] = lp, hits.path[k] = ex.path[i];
+    hit_ids.push_back(uint32_t(k));
+  }
+  ShadeOutBuffers out2;
+  out2.resize(hit_ids.size());
+  shade(isa, ctx, cfg, ctx.material_count - 1, hit_ids.data(), hit_ids.size(), hits.view(), pv, out2.out, stats);
+  EXPECT_EQ(out2.out.ext.count, 0u) << "max_depth 1 ends at the light";
+  double sum = 0;
+  for (size_t i = 0; i < n; ++i) sum += paths.radiance[0][i];
+  EXPECT_NEAR(sum / n, expected, 0.02 * expected) << isa_name(isa);
 }

@@ -8,16 +8,9 @@
 #include "shade/path_state.h"
 #include "shade/shade.h"
 #include "simd/isa.h"
+#include "support/isa_variants.h"
 
 namespace rs::test {
-
-/// The shading ISAs this CPU runs: scalar, then AVX2 and AVX-512 where available.
-inline std::vector<Isa> isas() {
-  std::vector<Isa> v{Isa::scalar};
-  if (cpu_supports(Isa::avx2)) v.push_back(Isa::avx2);
-  if (cpu_supports(Isa::avx512)) v.push_back(Isa::avx512);
-  return v;
-}
 
 /// One shading run's path state, output streams and counters.
 struct ShadeRun {

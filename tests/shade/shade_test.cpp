@@ -1,4 +1,4 @@
-// Batch shading: every ISA produces the same streams and path updates, masked / unrelated
+// Batch shading: every SIMD ISA produces the same streams as scalar and path updates, masked / unrelated
 // lanes stay untouched, the mixed-material (packet) mode equals the sorted mode, and emission
 // and depth limits follow shade.h.
 #include <gtest/gtest.h>
@@ -33,7 +33,12 @@ void expect_near_vec(const float* a, const float* b, size_t n, const char* what)
 
 }  // namespace
 
-TEST(Shade, EveryIsaProducesTheSameStreams) {
+class ShadePerIsa : public PerIsa {};
+class ShadeSimdIsa : public PerIsa {};
+INSTANTIATE_TEST_SUITE_P(Isa, ShadePerIsa, RS_ALL_ISAS, isa_param_name);
+INSTANTIATE_TEST_SUITE_P(Isa, ShadeSimdIsa, RS_SIMD_ISAS, isa_param_name);
+
+TEST_P(ShadeSimdIsa, ProducesTheSameStreamsAsScalar) {
   Scene scene = make_material_scene(test_materials());
   ShadingData sd(scene);
   const size_t n = 1000;
@@ -42,40 +47,37 @@ TEST(Shade, EveryIsaProducesTheSameStreams) {
   make_hits(scene, n, 1, rays, init);
   ShadeConfig cfg;
   cfg.rr_start_bounce = 2;
-  std::vector<ShadeRun> runs(isas().size());
-  for (size_t k = 0; k < runs.size(); ++k) {
-    runs[k].paths = init;
-    runs[k].out.resize(n);
-    shade_each_material(isas()[k], sd, cfg, rays, n, runs[k]);
+  const Isa isas[2] = {Isa::scalar, GetParam()};
+  ShadeRun runs[2] = {ShadeRun(init, n), ShadeRun(init, n)};
+  for (int k = 0; k < 2; ++k) {
+    SCOPED_TRACE(isa_name(isas[k]));
+    shade_each_material(isas[k], sd, cfg, rays, n, runs[k]);
     EXPECT_EQ(runs[k].stats.lanes_active, n);
     const ShadeOutputs& o = runs[k].out.out;
     EXPECT_EQ(o.ext.count + o.finished.count, n) << "every ray continues or finishes";
     EXPECT_GT(o.shadow.count, n / 4);
   }
   const ShadeOutputs& s = runs[0].out.out;
-  for (size_t k = 1; k < runs.size(); ++k) {
-    const ShadeOutputs& o = runs[k].out.out;
-    SCOPED_TRACE(isa_name(isas()[k]));
-    ASSERT_EQ(o.ext.count, s.ext.count);
-    ASSERT_EQ(o.shadow.count, s.shadow.count);
-    ASSERT_EQ(o.finished.count, s.finished.count);
-    EXPECT_TRUE(std::equal(s.ext.path, s.ext.path + s.ext.count, o.ext.path));
-    EXPECT_TRUE(std::equal(s.shadow.path, s.shadow.path + s.shadow.count, o.shadow.path));
-    EXPECT_TRUE(std::equal(s.finished.path, s.finished.path + s.finished.count, o.finished.path));
-    for (int c = 0; c < 3; ++c) {
-      expect_near_vec(s.ext.org[c], o.ext.org[c], s.ext.count, "ext org");
-      expect_near_vec(s.ext.dir[c], o.ext.dir[c], s.ext.count, "ext dir");
-      expect_near_vec(s.shadow.dir[c], o.shadow.dir[c], s.shadow.count, "shadow dir");
-      expect_near_vec(s.shadow.contrib[c], o.shadow.contrib[c], s.shadow.count, "shadow contrib");
-      expect_near_vec(runs[0].paths.throughput[c].data(), runs[k].paths.throughput[c].data(), n, "throughput");
-      expect_near_vec(runs[0].paths.radiance[c].data(), runs[k].paths.radiance[c].data(), n, "radiance");
-    }
-    expect_near_vec(s.shadow.tfar, o.shadow.tfar, s.shadow.count, "shadow tfar");
-    EXPECT_EQ(runs[0].paths.bounce, runs[k].paths.bounce);
+  const ShadeOutputs& o = runs[1].out.out;
+  ASSERT_EQ(o.ext.count, s.ext.count);
+  ASSERT_EQ(o.shadow.count, s.shadow.count);
+  ASSERT_EQ(o.finished.count, s.finished.count);
+  EXPECT_TRUE(std::equal(s.ext.path, s.ext.path + s.ext.count, o.ext.path));
+  EXPECT_TRUE(std::equal(s.shadow.path, s.shadow.path + s.shadow.count, o.shadow.path));
+  EXPECT_TRUE(std::equal(s.finished.path, s.finished.path + s.finished.count, o.finished.path));
+  for (int c = 0; c < 3; ++c) {
+    expect_near_vec(s.ext.org[c], o.ext.org[c], s.ext.count, "ext org");
+    expect_near_vec(s.ext.dir[c], o.ext.dir[c], s.ext.count, "ext dir");
+    expect_near_vec(s.shadow.dir[c], o.shadow.dir[c], s.shadow.count, "shadow dir");
+    expect_near_vec(s.shadow.contrib[c], o.shadow.contrib[c], s.shadow.count, "shadow contrib");
+    expect_near_vec(runs[0].paths.throughput[c].data(), runs[1].paths.throughput[c].data(), n, "throughput");
+    expect_near_vec(runs[0].paths.radiance[c].data(), runs[1].paths.radiance[c].data(), n, "radiance");
   }
+  expect_near_vec(s.shadow.tfar, o.shadow.tfar, s.shadow.count, "shadow tfar");
+  EXPECT_EQ(runs[0].paths.bounce, runs[1].paths.bounce);
 }
 
-TEST(Shade, UnreferencedPathsAndTailLanesUntouched) {
+TEST_P(ShadePerIsa, UnreferencedPathsAndTailLanesUntouched) {
   Scene scene = make_material_scene(test_materials());
   ShadingData sd(scene);
   const size_t n = 37, slots = 100;  // 37: a partial last batch at every width
@@ -87,28 +89,27 @@ TEST(Shade, UnreferencedPathsAndTailLanesUntouched) {
     init.bounce[i] = 99;
     init.prev_pdf[i] = -1.0f;
   }
-  for (Isa isa : isas()) {
-    ShadeRun r(init, n);
-    shade_each_material(isa, sd, ShadeConfig{}, rays, n, r);
-    for (size_t i = n; i < slots; ++i) {
-      ASSERT_EQ(r.paths.throughput[0][i], -7.0f) << isa_name(isa);
-      ASSERT_EQ(r.paths.radiance[2][i], -7.0f) << isa_name(isa);
-      ASSERT_EQ(r.paths.bounce[i], 99u) << isa_name(isa);
-      ASSERT_EQ(r.paths.prev_pdf[i], -1.0f) << isa_name(isa);
-    }
-    // each path exactly once in extension + finished
-    std::vector<int> seen(slots, 0);
-    const ShadeOutputs& o = r.out.out;
-    for (size_t i = 0; i < o.ext.count; ++i) ++seen[o.ext.path[i]];
-    for (size_t i = 0; i < o.finished.count; ++i) ++seen[o.finished.path[i]];
-    for (size_t i = 0; i < slots; ++i) ASSERT_EQ(seen[i], i < n ? 1 : 0) << isa_name(isa) << " path " << i;
-    const int w = isa_width(isa);
-    EXPECT_EQ(r.stats.lanes_active, n);
-    EXPECT_EQ(r.stats.lanes_executed % uint64_t(w), 0u);
+  const Isa isa = GetParam();
+  ShadeRun r(init, n);
+  shade_each_material(isa, sd, ShadeConfig{}, rays, n, r);
+  for (size_t i = n; i < slots; ++i) {
+    ASSERT_EQ(r.paths.throughput[0][i], -7.0f) << isa_name(isa);
+    ASSERT_EQ(r.paths.radiance[2][i], -7.0f) << isa_name(isa);
+    ASSERT_EQ(r.paths.bounce[i], 99u) << isa_name(isa);
+    ASSERT_EQ(r.paths.prev_pdf[i], -1.0f) << isa_name(isa);
   }
+  // each path exactly once in extension + finished
+  std::vector<int> seen(slots, 0);
+  const ShadeOutputs& o = r.out.out;
+  for (size_t i = 0; i < o.ext.count; ++i) ++seen[o.ext.path[i]];
+  for (size_t i = 0; i < o.finished.count; ++i) ++seen[o.finished.path[i]];
+  for (size_t i = 0; i < slots; ++i) ASSERT_EQ(seen[i], i < n ? 1 : 0) << isa_name(isa) << " path " << i;
+  const int w = isa_width(isa);
+  EXPECT_EQ(r.stats.lanes_active, n);
+  EXPECT_EQ(r.stats.lanes_executed % uint64_t(w), 0u);
 }
 
-TEST(Shade, MixedModeEqualsSortedModePerPath) {
+TEST_P(ShadePerIsa, MixedModeEqualsSortedModePerPath) {
   Scene scene = make_material_scene(test_materials());
   ShadingData sd(scene);
   const size_t n = 512;
@@ -117,27 +118,26 @@ TEST(Shade, MixedModeEqualsSortedModePerPath) {
   make_hits(scene, n, 3, rays, init);
   std::vector<uint32_t> ids(n);
   std::iota(ids.begin(), ids.end(), 0u);
-  for (Isa isa : isas()) {
-    ShadeRun a(init, n), b(init, n);
-    shade_each_material(isa, sd, ShadeConfig{}, rays, n, a);
-    shade_mixed(isa, sd.context(), ShadeConfig{}, ids.data(), n, rays.view(), b.paths.view(), b.out.out, b.stats);
-    std::map<uint32_t, size_t> ea, eb;
-    for (size_t i = 0; i < a.out.out.ext.count; ++i) ea[a.out.out.ext.path[i]] = i;
-    for (size_t i = 0; i < b.out.out.ext.count; ++i) eb[b.out.out.ext.path[i]] = i;
-    ASSERT_EQ(ea.size(), eb.size()) << isa_name(isa);
-    for (auto [p, i] : ea) {
-      ASSERT_TRUE(eb.count(p));
-      EXPECT_NEAR(a.out.out.ext.dir[1][i], b.out.out.ext.dir[1][eb[p]], 1e-5f);
-    }
-    for (int c = 0; c < 3; ++c) expect_near_vec(a.paths.throughput[c].data(), b.paths.throughput[c].data(), n, "tp");
-    EXPECT_EQ(a.out.out.shadow.count, b.out.out.shadow.count);
-    if (isa != Isa::scalar) {
-      EXPECT_GT(a.stats.utilization(), b.stats.utilization()) << isa_name(isa);
-    }
+  const Isa isa = GetParam();
+  ShadeRun a(init, n), b(init, n);
+  shade_each_material(isa, sd, ShadeConfig{}, rays, n, a);
+  shade_mixed(isa, sd.context(), ShadeConfig{}, ids.data(), n, rays.view(), b.paths.view(), b.out.out, b.stats);
+  std::map<uint32_t, size_t> ea, eb;
+  for (size_t i = 0; i < a.out.out.ext.count; ++i) ea[a.out.out.ext.path[i]] = i;
+  for (size_t i = 0; i < b.out.out.ext.count; ++i) eb[b.out.out.ext.path[i]] = i;
+  ASSERT_EQ(ea.size(), eb.size()) << isa_name(isa);
+  for (auto [p, i] : ea) {
+    ASSERT_TRUE(eb.count(p));
+    EXPECT_NEAR(a.out.out.ext.dir[1][i], b.out.out.ext.dir[1][eb[p]], 1e-5f);
+  }
+  for (int c = 0; c < 3; ++c) expect_near_vec(a.paths.throughput[c].data(), b.paths.throughput[c].data(), n, "tp");
+  EXPECT_EQ(a.out.out.shadow.count, b.out.out.shadow.count);
+  if (isa != Isa::scalar) {
+    EXPECT_GT(a.stats.utilization(), b.stats.utilization()) << isa_name(isa);
   }
 }
 
-TEST(Shade, EmissionAndDepthLimit) {
+TEST_P(ShadePerIsa, EmissionAndDepthLimit) {
   Scene scene = make_material_scene(test_materials());
   ShadingData sd(scene);
   const ShadingContext& ctx = sd.context();
@@ -156,23 +156,30 @@ TEST(Shade, EmissionAndDepthLimit) {
     paths.bounce[i] = i < 2 ? 0 : 8;  // 8 = max_depth: finish after emission
     paths.prev_pdf[i] = (i % 2) ? 0.3f : 0.0f;
   }
-  for (Isa isa : isas()) {
-    PathBuffers p = paths;
-    ShadeOutBuffers out;
-    out.resize(4);
-    ShadeStats st;
-    uint32_t ids[4] = {0, 1, 2, 3};
-    PathStateSoA pv = p.view();
-    shade(isa, ctx, ShadeConfig{}, light_mat, ids, 4, rays.view(), pv, out.out, st);
-    EXPECT_FLOAT_EQ(p.radiance[0][0], 5.0f) << "camera ray sees Le with weight 1";
-    EXPECT_GT(p.radiance[0][1], 0.0f);
-    EXPECT_LT(p.radiance[0][1], 5.0f) << "MIS weight below 1 after a BSDF bounce";
-    EXPECT_FLOAT_EQ(p.radiance[0][2], 5.0f);
-    for (size_t i = 0; i < out.out.ext.count; ++i) EXPECT_LT(out.out.ext.path[i], 2u) << "depth limit";
-    std::vector<uint32_t> fin(out.out.finished.path, out.out.finished.path + out.out.finished.count);
-    EXPECT_NE(std::find(fin.begin(), fin.end(), 2u), fin.end());
-    EXPECT_NE(std::find(fin.begin(), fin.end(), 3u), fin.end());
+  const Isa isa = GetParam();
+  PathBuffers p = paths;
+  ShadeOutBuffers out;
+  out.resize(4);
+  ShadeStats st;
+  uint32_t ids[4] = {0, 1, 2, 3};
+  PathStateSoA pv = p.view();
+  shade(isa, ctx, ShadeConfig{}, light_mat, ids, 4, rays.view(), pv, out.out, st);
+  // After a BSDF bounce of pdf 0.3 the emission is weighted by the power heuristic against
+  // light sampling, which picks a point on the one light quad (area 2 x 2) uniformly: area pdf
+  // 1/4, times distance^2 / cos at the light for the solid-angle pdf (1.193; w = 0.0595).
+  const double dist2 = 0.25 + 4.0 + 0.25, cos_l = 2.0 / std::sqrt(dist2);
+  const double pdf_light = 0.25 * dist2 / cos_l, pdf_bsdf = 0.3;
+  const double w = pdf_bsdf * pdf_bsdf / (pdf_bsdf * pdf_bsdf + pdf_light * pdf_light);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_FLOAT_EQ(p.radiance[c][0], 5.0f) << "camera ray sees Le with weight 1";
+    EXPECT_FLOAT_EQ(p.radiance[c][2], 5.0f);
+    EXPECT_NEAR(p.radiance[c][1], 5.0 * w, 5.0 * w * 1e-5) << "MIS weight after a BSDF bounce";
+    EXPECT_NEAR(p.radiance[c][3], 5.0 * w, 5.0 * w * 1e-5) << "MIS weight also on the last bounce";
   }
+  for (size_t i = 0; i < out.out.ext.count; ++i) EXPECT_LT(out.out.ext.path[i], 2u) << "depth limit";
+  std::vector<uint32_t> fin(out.out.finished.path, out.out.finished.path + out.out.finished.count);
+  EXPECT_NE(std::find(fin.begin(), fin.end(), 2u), fin.end());
+  EXPECT_NE(std::find(fin.begin(), fin.end(), 3u), fin.end());
 }
 
 TEST(Shade, ShadowRaysPointAtTheLight) {

@@ -115,6 +115,11 @@ std::map<uint32_t, uint64_t> kind_remainders(const ShadingContext& ctx, const Ma
 
 }  // namespace
 
+class ShaderKindPerIsa : public PerIsa {};
+class ShaderKindPerSimdIsa : public PerIsa {};
+INSTANTIATE_TEST_SUITE_P(Isa, ShaderKindPerIsa, RS_ALL_ISAS, isa_param_name);
+INSTANTIATE_TEST_SUITE_P(Isa, ShaderKindPerSimdIsa, RS_SIMD_ISAS, isa_param_name);
+
 TEST(ShaderKind, MaterialsThatRunTheSameCodeShareAKind) {
   const Scene scene = kind_scene();
   const ShadingData sd(scene);
@@ -144,7 +149,7 @@ TEST(ShaderKind, MaterialsThatRunTheSameCodeShareAKind) {
   }
 }
 
-TEST(ShaderKind, KindBatchEqualsShadingEachMaterialOnItsOwn) {
+TEST_P(ShaderKindPerIsa, KindBatchEqualsShadingEachMaterialOnItsOwn) {
   const Scene scene = kind_scene();
   const ShadingData sd(scene);
   const ShadingContext& ctx = sd.context();
@@ -154,32 +159,31 @@ TEST(ShaderKind, KindBatchEqualsShadingEachMaterialOnItsOwn) {
   make_hits(scene, n, 11, rays, init);
   ShadeConfig cfg;
   cfg.rr_start_bounce = 2;
-  for (Isa isa : isas()) {
-    SCOPED_TRACE(isa_name(isa));
-    for (uint32_t kind = 0; kind < ctx.kind_count; ++kind) {
-      // the kind's rays in stream order (materials interleaved), and per material
-      std::vector<uint32_t> ids;
-      std::map<uint32_t, std::vector<uint32_t>> per_material;
-      for (uint32_t i = 0; i < n; ++i) {
-        const uint32_t m = ctx.geom.material[rays.prim[i]];
-        if (ctx.material_kind[m] != kind) continue;
-        ids.push_back(i);
-        per_material[m].push_back(i);
-      }
-      if (per_material.size() < 2) continue;
-      ShadeRun merged(init, n), each(init, n);
-      PathStateSoA pm = merged.paths.view(), pe = each.paths.view();
-      shade_kind(isa, ctx, cfg, ids.data(), ids.size(), rays.view(), pm, merged.out.out, merged.stats);
-      for (const auto& [m, v] : per_material)
-        shade(isa, ctx, cfg, m, v.data(), v.size(), rays.view(), pe, each.out.out, each.stats);
-      SCOPED_TRACE("kind " + std::to_string(kind));
-      expect_same_per_path(merged, each, n);
-      const uint64_t w = uint64_t(isa_width(isa));
-      EXPECT_EQ(merged.stats.lanes_active, ids.size());
-      EXPECT_EQ(merged.stats.lanes_executed, round_up(ids.size(), w));
-      EXPECT_EQ(merged.stats.merged_batches, merged.stats.batches);
-      EXPECT_EQ(each.stats.merged_batches, 0u);
+  const Isa isa = GetParam();
+  SCOPED_TRACE(isa_name(isa));
+  for (uint32_t kind = 0; kind < ctx.kind_count; ++kind) {
+    // the kind's rays in stream order (materials interleaved), and per material
+    std::vector<uint32_t> ids;
+    std::map<uint32_t, std::vector<uint32_t>> per_material;
+    for (uint32_t i = 0; i < n; ++i) {
+      const uint32_t m = ctx.geom.material[rays.prim[i]];
+      if (ctx.material_kind[m] != kind) continue;
+      ids.push_back(i);
+      per_material[m].push_back(i);
     }
+    if (per_material.size() < 2) continue;
+    ShadeRun merged(init, n), each(init, n);
+    PathStateSoA pm = merged.paths.view(), pe = each.paths.view();
+    shade_kind(isa, ctx, cfg, ids.data(), ids.size(), rays.view(), pm, merged.out.out, merged.stats);
+    for (const auto& [m, v] : per_material)
+      shade(isa, ctx, cfg, m, v.data(), v.size(), rays.view(), pe, each.out.out, each.stats);
+    SCOPED_TRACE("kind " + std::to_string(kind));
+    expect_same_per_path(merged, each, n);
+    const uint64_t w = uint64_t(isa_width(isa));
+    EXPECT_EQ(merged.stats.lanes_active, ids.size());
+    EXPECT_EQ(merged.stats.lanes_executed, round_up(ids.size(), w));
+    EXPECT_EQ(merged.stats.merged_batches, merged.stats.batches);
+    EXPECT_EQ(each.stats.merged_batches, 0u);
   }
 }
 
@@ -205,7 +209,7 @@ TEST(ShaderKind, KindBatchRejectsMaterialsOfDifferentKinds) {
                std::logic_error);
 }
 
-TEST(ShaderKind, SortedShadingMergesRemaindersPerKind) {
+TEST_P(ShaderKindPerIsa, SortedShadingMergesRemaindersPerKind) {
   const Scene scene = kind_scene();
   const ShadingData sd(scene);
   const ShadingContext& ctx = sd.context();
@@ -216,39 +220,38 @@ TEST(ShaderKind, SortedShadingMergesRemaindersPerKind) {
     MaterialSorter sorter;
     sorter.sort(rays.prim.data(), n, ctx.geom.material, ctx.material_count, ctx.sort_rank);
     std::vector<uint32_t> scratch(n);
-    for (Isa isa : isas()) {
-      SCOPED_TRACE(std::string(isa_name(isa)) + ", " + std::to_string(n) + " rays");
-      ShadeRun merged(init, n), plain(init, n);
-      PathStateSoA pm = merged.paths.view(), pp = plain.paths.view();
-      shade_sorted(isa, ctx, ShadeConfig{}, sorter, true, scratch.data(), n, rays.view(), pm, merged.out.out,
-                   merged.stats);
-      shade_sorted(isa, ctx, ShadeConfig{}, sorter, false, scratch.data(), n, rays.view(), pp, plain.out.out,
-                   plain.stats);
-      expect_same_per_path(merged, plain, n);
-      // Lanes executed, from the sorted ranges: without merging every material rounds up to
-      // whole SIMD calls; with it, only each kind's collected remainders do.
-      const uint64_t w = uint64_t(isa_width(isa));
-      uint64_t expect_plain = 0, expect_merged = 0;
-      for (uint32_t r = 0; r < ctx.material_count; ++r) {
-        const uint64_t c = sorter.end(r) - sorter.begin(r);
-        expect_plain += round_up(c, w);
-        expect_merged += c / w * w;
-      }
-      for (auto [kind, t] : kind_remainders(ctx, sorter, w)) expect_merged += round_up(t, w);
-      EXPECT_EQ(plain.stats.lanes_active, n);
-      EXPECT_EQ(merged.stats.lanes_active, n);
-      EXPECT_EQ(plain.stats.lanes_executed, expect_plain);
-      EXPECT_EQ(merged.stats.lanes_executed, expect_merged);
-      EXPECT_EQ(plain.stats.merged_batches, 0u);
-      if (w > 1) {
-        EXPECT_LT(merged.stats.lanes_executed, plain.stats.lanes_executed);
-        EXPECT_GT(merged.stats.merged_batches, 0u);
-      }
+    const Isa isa = GetParam();
+    SCOPED_TRACE(std::string(isa_name(isa)) + ", " + std::to_string(n) + " rays");
+    ShadeRun merged(init, n), plain(init, n);
+    PathStateSoA pm = merged.paths.view(), pp = plain.paths.view();
+    shade_sorted(isa, ctx, ShadeConfig{}, sorter, true, scratch.data(), n, rays.view(), pm, merged.out.out,
+                 merged.stats);
+    shade_sorted(isa, ctx, ShadeConfig{}, sorter, false, scratch.data(), n, rays.view(), pp, plain.out.out,
+                 plain.stats);
+    expect_same_per_path(merged, plain, n);
+    // Lanes executed, from the sorted ranges: without merging every material rounds up to
+    // whole SIMD calls; with it, only each kind's collected remainders do.
+    const uint64_t w = uint64_t(isa_width(isa));
+    uint64_t expect_plain = 0, expect_merged = 0;
+    for (uint32_t r = 0; r < ctx.material_count; ++r) {
+      const uint64_t c = sorter.end(r) - sorter.begin(r);
+      expect_plain += round_up(c, w);
+      expect_merged += c / w * w;
+    }
+    for (auto [kind, t] : kind_remainders(ctx, sorter, w)) expect_merged += round_up(t, w);
+    EXPECT_EQ(plain.stats.lanes_active, n);
+    EXPECT_EQ(merged.stats.lanes_active, n);
+    EXPECT_EQ(plain.stats.lanes_executed, expect_plain);
+    EXPECT_EQ(merged.stats.lanes_executed, expect_merged);
+    EXPECT_EQ(plain.stats.merged_batches, 0u);
+    if (w > 1) {
+      EXPECT_LT(merged.stats.lanes_executed, plain.stats.lanes_executed);
+      EXPECT_GT(merged.stats.merged_batches, 0u);
     }
   }
 }
 
-TEST(ShaderKind, SortedShadingDefersOnlyThePartialLastBatch) {
+TEST_P(ShaderKindPerIsa, SortedShadingDefersOnlyThePartialLastBatch) {
   // With a deferred list, shade_sorted runs full SIMD batches only and hands back the rest; those
   // rays are untouched, and shading them afterwards gives every path what one pass gives it.
   const Scene scene = kind_scene();
@@ -261,48 +264,47 @@ TEST(ShaderKind, SortedShadingDefersOnlyThePartialLastBatch) {
     MaterialSorter sorter;
     sorter.sort(rays.prim.data(), n, ctx.geom.material, ctx.material_count, ctx.sort_rank);
     std::vector<uint32_t> scratch(n), deferred(n);
-    for (Isa isa : isas()) {
-      for (bool merge : {true, false}) {
-        SCOPED_TRACE(std::string(isa_name(isa)) + ", " + std::to_string(n) + " rays, merge " + std::to_string(merge));
-        ShadeRun later(init, n), once(init, n);
-        PathStateSoA pl = later.paths.view(), po = once.paths.view();
-        const size_t d = shade_sorted(isa, ctx, ShadeConfig{}, sorter, merge, scratch.data(), n, rays.view(), pl,
-                                      later.out.out, later.stats, deferred.data());
-        shade_sorted(isa, ctx, ShadeConfig{}, sorter, merge, scratch.data(), n, rays.view(), po, once.out.out,
-                     once.stats);
-        // Expected count from the sorted ranges: each unit's (kind's, or material's) remainder.
-        const uint64_t w = uint64_t(isa_width(isa));
-        uint64_t expect = 0;
-        if (merge)
-          for (auto [kind, t] : kind_remainders(ctx, sorter, w)) expect += t % w;
-        else
-          for (uint32_t r = 0; r < ctx.material_count; ++r) expect += (sorter.end(r) - sorter.begin(r)) % w;
-        EXPECT_EQ(d, expect);
-        EXPECT_EQ(later.stats.deferred, d);
-        EXPECT_EQ(once.stats.deferred, 0u);
-        EXPECT_EQ(later.stats.lanes_active + d, n);
-        EXPECT_EQ(later.stats.lanes_executed, later.stats.lanes_active);  // only full batches ran
-        if (w > 1 && n == 37) {
-          EXPECT_GT(d, 0u);
-        }
-        // The deferred rays are distinct and their paths untouched.
-        std::set<uint32_t> seen(deferred.begin(), deferred.begin() + d);
-        ASSERT_EQ(seen.size(), d);
-        for (size_t k = 0; k < d; ++k) {
-          const uint32_t p = rays.path[deferred[k]];
-          ASSERT_LT(deferred[k], n);
-          EXPECT_EQ(later.paths.bounce[p], init.view().bounce[p]);
-          for (int c = 0; c < 3; ++c) EXPECT_EQ(later.paths.throughput[c][p], init.view().throughput[c][p]);
-        }
-        // Shading them now (as the next stage would, with other hits) completes the same work.
-        shade_mixed(isa, ctx, ShadeConfig{}, deferred.data(), d, rays.view(), pl, later.out.out, later.stats);
-        expect_same_per_path(later, once, n);
+    const Isa isa = GetParam();
+    for (bool merge : {true, false}) {
+      SCOPED_TRACE(std::string(isa_name(isa)) + ", " + std::to_string(n) + " rays, merge " + std::to_string(merge));
+      ShadeRun later(init, n), once(init, n);
+      PathStateSoA pl = later.paths.view(), po = once.paths.view();
+      const size_t d = shade_sorted(isa, ctx, ShadeConfig{}, sorter, merge, scratch.data(), n, rays.view(), pl,
+                                    later.out.out, later.stats, deferred.data());
+      shade_sorted(isa, ctx, ShadeConfig{}, sorter, merge, scratch.data(), n, rays.view(), po, once.out.out,
+                   once.stats);
+      // Expected count from the sorted ranges: each unit's (kind's, or material's) remainder.
+      const uint64_t w = uint64_t(isa_width(isa));
+      uint64_t expect = 0;
+      if (merge)
+        for (auto [kind, t] : kind_remainders(ctx, sorter, w)) expect += t % w;
+      else
+        for (uint32_t r = 0; r < ctx.material_count; ++r) expect += (sorter.end(r) - sorter.begin(r)) % w;
+      EXPECT_EQ(d, expect);
+      EXPECT_EQ(later.stats.deferred, d);
+      EXPECT_EQ(once.stats.deferred, 0u);
+      EXPECT_EQ(later.stats.lanes_active + d, n);
+      EXPECT_EQ(later.stats.lanes_executed, later.stats.lanes_active);  // only full batches ran
+      if (w > 1 && n == 37) {
+        EXPECT_GT(d, 0u);
       }
+      // The deferred rays are distinct and their paths untouched.
+      std::set<uint32_t> seen(deferred.begin(), deferred.begin() + d);
+      ASSERT_EQ(seen.size(), d);
+      for (size_t k = 0; k < d; ++k) {
+        const uint32_t p = rays.path[deferred[k]];
+        ASSERT_LT(deferred[k], n);
+        EXPECT_EQ(later.paths.bounce[p], init.view().bounce[p]);
+        for (int c = 0; c < 3; ++c) EXPECT_EQ(later.paths.throughput[c][p], init.view().throughput[c][p]);
+      }
+      // Shading them now (as the next stage would, with other hits) completes the same work.
+      shade_mixed(isa, ctx, ShadeConfig{}, deferred.data(), d, rays.view(), pl, later.out.out, later.stats);
+      expect_same_per_path(later, once, n);
     }
   }
 }
 
-TEST(ShaderKind, RaysThatWaitedAreShadedFirst) {
+TEST_P(ShaderKindPerSimdIsa, RaysThatWaitedAreShadedFirst) {
   // Stage 1 defers some hits. Stage 2 lists W fresh hits of every material first and the
   // deferred rays after them (ids >= waited_from), as the integrator does: every material then
   // runs a full batch, so no ray that waited may be deferred again, merged or not.
@@ -317,52 +319,50 @@ TEST(ShaderKind, RaysThatWaitedAreShadedFirst) {
   make_hits(scene, n1 + fresh, 91, pool, init);
   std::set<uint32_t> hit_materials;
   for (size_t i = 0; i < n1; ++i) hit_materials.insert(ctx.geom.material[pool.prim[i]]);
-  for (Isa isa : isas()) {
-    const size_t w = size_t(isa_width(isa));
-    if (w == 1) continue;
-    for (bool merge : {true, false}) {
-      SCOPED_TRACE(std::string(isa_name(isa)) + ", merge " + std::to_string(merge));
-      MaterialSorter sorter;
-      sorter.sort(pool.prim.data(), n1, ctx.geom.material, ctx.material_count, ctx.sort_rank);
-      std::vector<uint32_t> scratch(n1 + fresh), d1(n1);
-      ShadeRun stage(init, n1);
-      PathStateSoA pv = stage.paths.view();
-      const size_t nd = shade_sorted(isa, ctx, ShadeConfig{}, sorter, merge, scratch.data(), n1, pool.view(), pv,
-                                     stage.out.out, stage.stats, d1.data());
-      ASSERT_GT(nd, 0u);
-      // Stage 2: w fresh hits per hit material, then the deferred rays.
-      RayHitBuffers second;
-      second.resize(n1 + fresh);
-      size_t n2 = 0;
-      const auto copy_ray = [&](size_t i) {
-        for (int c = 0; c < 3; ++c) {
-          second.org[c][n2] = pool.org[c][i];
-          second.dir[c][n2] = pool.dir[c][i];
-        }
-        second.t[n2] = pool.t[i], second.u[n2] = pool.u[i], second.v[n2] = pool.v[i];
-        second.prim[n2] = pool.prim[i], second.path[n2] = pool.path[i];
-        ++n2;
-      };
-      std::map<uint32_t, size_t> per_material;
-      for (size_t i = n1; i < n1 + fresh; ++i) {
-        size_t& c = per_material[ctx.geom.material[pool.prim[i]]];
-        if (c < w) {
-          ++c;
-          copy_ray(i);
-        }
+  const Isa isa = GetParam();  // (scalar shading has no partial batches to defer)
+  const size_t w = size_t(isa_width(isa));
+  for (bool merge : {true, false}) {
+    SCOPED_TRACE(std::string(isa_name(isa)) + ", merge " + std::to_string(merge));
+    MaterialSorter sorter;
+    sorter.sort(pool.prim.data(), n1, ctx.geom.material, ctx.material_count, ctx.sort_rank);
+    std::vector<uint32_t> scratch(n1 + fresh), d1(n1);
+    ShadeRun stage(init, n1);
+    PathStateSoA pv = stage.paths.view();
+    const size_t nd = shade_sorted(isa, ctx, ShadeConfig{}, sorter, merge, scratch.data(), n1, pool.view(), pv,
+                                   stage.out.out, stage.stats, d1.data());
+    ASSERT_GT(nd, 0u);
+    // Stage 2: w fresh hits per hit material, then the deferred rays.
+    RayHitBuffers second;
+    second.resize(n1 + fresh);
+    size_t n2 = 0;
+    const auto copy_ray = [&](size_t i) {
+      for (int c = 0; c < 3; ++c) {
+        second.org[c][n2] = pool.org[c][i];
+        second.dir[c][n2] = pool.dir[c][i];
       }
-      for (uint32_t m : hit_materials) ASSERT_EQ(per_material[m], w) << "material " << m;
-      const uint32_t waited_from = uint32_t(n2);
-      for (size_t k = 0; k < nd; ++k) copy_ray(d1[k]);
-      sorter.sort(second.prim.data(), n2, ctx.geom.material, ctx.material_count, ctx.sort_rank);
-      ShadeRun stage2(init, n2);
-      PathStateSoA p2 = stage2.paths.view();
-      std::vector<uint32_t> d2(n2);
-      const size_t nd2 = shade_sorted(isa, ctx, ShadeConfig{}, sorter, merge, scratch.data(), scratch.size(),
-                                      second.view(), p2, stage2.out.out, stage2.stats, d2.data(), waited_from);
-      for (size_t k = 0; k < nd2; ++k) EXPECT_LT(d2[k], waited_from) << "a ray that waited was deferred again";
-      EXPECT_EQ(stage2.stats.deferred_again, 0u);
-      EXPECT_EQ(stage2.stats.lanes_active + nd2, n2);
+      second.t[n2] = pool.t[i], second.u[n2] = pool.u[i], second.v[n2] = pool.v[i];
+      second.prim[n2] = pool.prim[i], second.path[n2] = pool.path[i];
+      ++n2;
+    };
+    std::map<uint32_t, size_t> per_material;
+    for (size_t i = n1; i < n1 + fresh; ++i) {
+      size_t& c = per_material[ctx.geom.material[pool.prim[i]]];
+      if (c < w) {
+        ++c;
+        copy_ray(i);
+      }
     }
+    for (uint32_t m : hit_materials) ASSERT_EQ(per_material[m], w) << "material " << m;
+    const uint32_t waited_from = uint32_t(n2);
+    for (size_t k = 0; k < nd; ++k) copy_ray(d1[k]);
+    sorter.sort(second.prim.data(), n2, ctx.geom.material, ctx.material_count, ctx.sort_rank);
+    ShadeRun stage2(init, n2);
+    PathStateSoA p2 = stage2.paths.view();
+    std::vector<uint32_t> d2(n2);
+    const size_t nd2 = shade_sorted(isa, ctx, ShadeConfig{}, sorter, merge, scratch.data(), scratch.size(),
+                                    second.view(), p2, stage2.out.out, stage2.stats, d2.data(), waited_from);
+    for (size_t k = 0; k < nd2; ++k) EXPECT_LT(d2[k], waited_from) << "a ray that waited was deferred again";
+    EXPECT_EQ(stage2.stats.deferred_again, 0u);
+    EXPECT_EQ(stage2.stats.lanes_active + nd2, n2);
   }
 }
