@@ -11,6 +11,7 @@
 #include "shade/shade.h"
 #include "shade/shader.h"
 #include "shade/shade_scene_util.h"
+#include "shader_eval.h"
 
 using namespace rs;
 
@@ -103,29 +104,6 @@ void BM_Shade(benchmark::State& state) {
 BENCHMARK(BM_Shade)->ArgsProduct({{0, 1, 2}, {0, 1}, {0, 1}})->ArgNames({"isa", "expensive", "random"})
     ->Unit(benchmark::kMicrosecond);
 
-// Material evaluation alone (surface point + shader -> BSDF parameters) on the sorted ranges,
-// instantiated here at W = 1 / 8 / 16 (this TU is built for the host ISA): the shader part of
-// BM_Shade without NEE, BSDF sampling and stream output.
-template <int W>
-RS_NOINLINE void eval_shaders(const ShadingContext& ctx, const MaterialSorter& s, const RayHitSoA& r, float* sink) {
-  using F = vfloat<W>;
-  for (uint32_t m = 0; m < ctx.material_count; ++m) {
-    const MaterialDesc& md = ctx.materials[m];
-    for (uint32_t i = s.begin(m); i < s.end(m); i += W) {
-      int n = int(std::min<uint32_t>(W, s.end(m) - i));
-      alignas(64) int32_t tmp[W];
-      for (int k = 0; k < W; ++k) tmp[k] = int32_t(s.ids()[i + uint32_t(std::min(k, n - 1))]);
-      vint<W> rid = loadu<W>(tmp);
-      Vec3v<W> dir(gather(r.dir[0], rid), gather(r.dir[1], rid), gather(r.dir[2], rid));
-      SurfacePoint<W> sp = surface_point<W>(ctx.geom, as_int(gather(r.prim, rid)), gather(r.u, rid),
-                                            gather(r.v, rid), dir, md.texture >= 0);
-      Bsdf<W> b = make_bsdf<W>(ctx, md, sp);
-      F v = b.albedo.x + b.albedo.y + b.albedo.z + b.alpha + b.frame.s.x;
-      storeu(sink + (i & 4095u), v);
-    }
-  }
-}
-
 void BM_Shader(benchmark::State& state) {
   const int w = int(state.range(0));
   const bool expensive = state.range(1) != 0;
@@ -137,13 +115,9 @@ void BM_Shader(benchmark::State& state) {
   std::vector<float> sink(4096 + 16);
   RayHitSoA rv = f.rays.view();
   for (auto _ : state) {
-#if defined(__AVX512F__)
-    if (w == 16) eval_shaders<16>(f.sd->context(), f.sorter, rv, sink.data());
-#endif
-#if defined(__AVX2__)
-    if (w == 8) eval_shaders<8>(f.sd->context(), f.sorter, rv, sink.data());
-#endif
-    if (w == 1) eval_shaders<1>(f.sd->context(), f.sorter, rv, sink.data());
+    if (w == 16) avx512::eval_shaders(f.sd->context(), f.sorter, rv, sink.data());
+    if (w == 8) bench::eval_shaders<8>(f.sd->context(), f.sorter, rv, sink.data());
+    if (w == 1) bench::eval_shaders<1>(f.sd->context(), f.sorter, rv, sink.data());
     benchmark::DoNotOptimize(sink.data());
   }
   state.counters["Mpts/s"] =

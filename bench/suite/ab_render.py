@@ -5,10 +5,12 @@ variant (the reference), for Mray/s and for the shading and accumulation stage t
 
     python3 bench/suite/ab_render.py --scenes builtin:materials-100,sponza-dabrovic \\
         --variant merge= --variant "no-merge=--no-tail-merge" [--raystream build/raystream]
+    python3 bench/suite/ab_render.py --scenes sponza-dabrovic --variant portable= --variant native= \\
+        --binary native=build-native/raystream
 
-A variant is NAME=EXTRA ARGS for `render --mode stream` (split on spaces; the first is the
-reference). Shared scenes are named by folder, found as the suite finds them, and rendered from
-their meta.json camera.
+A variant is NAME=EXTRA ARGS for `render --mode MODE` (split on spaces; the first is the
+reference), run by --raystream unless --binary NAME=PATH gives it another build. Shared scenes
+are named by folder, found as the suite finds them, and rendered from their meta.json camera.
 """
 import argparse
 import os
@@ -27,6 +29,8 @@ def main():
     ap.add_argument("--scenes", required=True, help="comma-separated scene names or files")
     ap.add_argument("--variant", action="append", required=True, help="NAME=EXTRA ARGS; the first is the reference")
     ap.add_argument("--raystream", default=os.path.join(here, "..", "..", "build", "raystream"))
+    ap.add_argument("--binary", action="append", default=[], help="NAME=PATH: the raystream of variant NAME")
+    ap.add_argument("--mode", default="stream", choices=["single", "packet", "stream"])
     ap.add_argument("--scenes-dir", default=os.path.join(here, "..", "..", "..", "shared", "scenes"))
     ap.add_argument("--res", default="480x270")
     ap.add_argument("--spp", type=int, default=8)
@@ -43,8 +47,11 @@ def main():
     for n in notes:
         print(f"note: {n}")
     files = {os.path.basename(os.path.dirname(f)): f for f in specs}
-    rd = Renderer(a.raystream, tempfile.mkdtemp(prefix="rs-ab-"))
-    print(f"{a.res}, {a.spp} spp, {a.threads} threads, {a.repeats} repeats; ratios to '{variants[0][0]}'")
+    binaries = dict(b.partition("=")[::2] for b in a.binary)
+    renderers = {name: Renderer(binaries.get(name, a.raystream), tempfile.mkdtemp(prefix="rs-ab-")) for name, _ in variants}
+    print(f"mode {a.mode}, {a.res}, {a.spp} spp, {a.threads} threads, {a.repeats} repeats; ratios to '{variants[0][0]}'")
+    for name, _ in variants:
+        print(f"  {name}: {renderers[name].raystream}")
     print("| scene | variant | Mray/s | × ref | shading s | × ref | accumulation s | SIMD util % |")
     print("|---|---|---:|---:|---:|---:|---:|---:|")
     for sc in names:
@@ -53,7 +60,8 @@ def main():
         for r in range(a.repeats):
             order = variants if r % 2 == 0 else variants[::-1]
             for name, extra in order:
-                j = rd.render(f, "stream", a.res, a.spp, a.threads, extra=extra)
+                rd = renderers[name]
+                j = rd.render(f, a.mode, a.res, a.spp, a.threads, extra=extra)
                 if j is None:
                     sys.exit(f"ab_render: {rd.errors[-1]}")
                 t = j["time_breakdown_seconds"]

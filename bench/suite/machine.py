@@ -47,10 +47,10 @@ def collect(repo, build_dir, raystream, threads):
         ver = run([compiler, "--version"])[0].splitlines()[0] if compiler else "unknown"
     except Exception:
         ver = compiler or "unknown"
-    portable = _cache_var(build_dir, "RS_PORTABLE").upper() in ("ON", "TRUE", "1")
+    native = _cache_var(build_dir, "RS_NATIVE").upper() in ("ON", "TRUE", "1")
     btype = _cache_var(build_dir, "CMAKE_BUILD_TYPE")
     flags = "-O3 " if btype == "Release" else ""
-    flags += "-march=x86-64-v3" if portable else "-march=native"
+    flags += "-march=native" if native else "-march=x86-64-v3"
     flags += " (kernels: AVX2 -march=x86-64-v3, AVX-512 -march=x86-64-v4 -mprefer-vector-width=512)"
     try:
         commit = run(["git", "-C", repo, "rev-parse", "--short=12", "HEAD"])[0].strip()

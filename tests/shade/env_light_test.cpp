@@ -1,13 +1,16 @@
 // Environment light distribution: the pdf integrates to 1 over the sphere, samples follow the
 // pdf (chi-square over pixels), sample_env and env_pdf / env_radiance agree, all-zero rows
-// and maps are handled, the 8- and 16-wide samplers match the scalar one, and ShadingData
-// splits light selection between the environment and the area lights.
+// and maps are handled, the 8- and 16-wide samplers match the scalar one (a width this run
+// does not cover is a skip naming it), and ShadingData splits light selection between the
+// environment and the area lights.
 #include <gtest/gtest.h>
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
 #include "shade/env_sample.h"
 #include "shade/shading_data.h"
+#include "env_draw.h"
 #include "shade_scene_util.h"
 #include "simd/isa.h"
 
@@ -149,27 +152,29 @@ TEST(EnvLight, ConstantIsNearlyUniformAndIntegratesItsRadiance) {
   for (double v : {0.1, 0.3, 0.5, 0.8}) EXPECT_NEAR(env.pdf(dir_of(0.37, v)) * 4 * pi, 1.0, 0.05) << v;
 }
 
-TEST(EnvLight, WideSamplersMatchScalar) {
+class EnvLightWide : public test::PerIsa {};
+INSTANTIATE_TEST_SUITE_P(Isa, EnvLightWide, RS_SIMD_ISAS, test::isa_param_name);
+
+TEST_P(EnvLightWide, SamplersMatchScalar) {
   const EnvLight env = test_map(37, 19, 8);
   const EnvLightView view = env.view();
-  const std::vector<EnvSample<1>> s1 = draw<1>(view, 4096, 9);
-  auto check = [&](const std::vector<EnvSample<1>>& sw, int width) {
-    ASSERT_EQ(sw.size(), s1.size());
-    for (size_t i = 0; i < s1.size(); ++i) {
-      ASSERT_NEAR(sw[i].dir.x, s1[i].dir.x, 1e-5f) << "W=" << width << " sample " << i;
-      ASSERT_NEAR(sw[i].dir.y, s1[i].dir.y, 1e-5f) << "W=" << width << " sample " << i;
-      ASSERT_NEAR(sw[i].dir.z, s1[i].dir.z, 1e-5f) << "W=" << width << " sample " << i;
-      ASSERT_NEAR(sw[i].pdf, s1[i].pdf, 1e-5f * s1[i].pdf) << "W=" << width << " sample " << i;
-      ASSERT_EQ(sw[i].radiance.x, s1[i].radiance.x) << "W=" << width << " sample " << i;
-    }
-  };
-#if defined(__AVX2__)
-  if (cpu_supports(Isa::avx2)) check(draw<8>(view, 4096, 9), 8);
-#endif
-#if defined(__AVX512F__)
-  if (cpu_supports(Isa::avx512)) check(draw<16>(view, 4096, 9), 16);
-#endif
-  (void)check;
+  constexpr size_t n = 4096;
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  std::vector<float> a(n), b(n);
+  for (size_t i = 0; i < n; ++i) a[i] = U(rng), b[i] = U(rng);
+  std::vector<float> d1(3 * n), r1(n), p1(n), dw(3 * n), rw(n), pw(n);
+  test::draw_env<1>(view, a.data(), b.data(), n, d1.data(), r1.data(), p1.data());
+  if (GetParam() == Isa::avx512)
+    avx512::draw_env(view, a.data(), b.data(), n, dw.data(), rw.data(), pw.data());
+  else
+    test::draw_env<8>(view, a.data(), b.data(), n, dw.data(), rw.data(), pw.data());
+  for (size_t i = 0; i < n; ++i) {
+    for (int c = 0; c < 3; ++c) ASSERT_NEAR(dw[3 * i + c], d1[3 * i + c], 1e-5f) << "sample " << i;
+    ASSERT_NEAR(pw[i], p1[i], 1e-5f * p1[i]) << "sample " << i;
+    ASSERT_EQ(rw[i], r1[i]) << "sample " << i;
+  }
+  EXPECT_GT(*std::max_element(p1.begin(), p1.end()), 0.0f);  // the samples are not all empty
 }
 
 TEST(EnvLight, ShadingDataSplitsSelectionBetweenEnvironmentAndAreaLights) {

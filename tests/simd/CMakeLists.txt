@@ -1,4 +1,5 @@
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+file(GLOB avx512_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_avx512.cpp)
 if(test_sources)
-  rs_add_test(test_simd SOURCES ${test_sources} LIBS rs_simd)
+  rs_add_test(test_simd SOURCES ${test_sources} AVX512_SOURCES ${avx512_sources} LIBS rs_simd)
 endif()

@@ -1,4 +1,5 @@
-// vmath: accuracy against libm, and W = 8 / 16 lane-identical to W = 1.
+// vmath: accuracy against libm, and W = 8 / 16 lane-identical to W = 1 (one test case per
+// width: a width this run does not cover is a skip naming it).
 // GCC 12 AVX-512 intrinsics use deliberately undefined vectors (-Wmaybe-uninitialized noise).
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <gtest/gtest.h>
@@ -7,8 +8,11 @@
 #include <vector>
 #include "simd/isa.h"
 #include "simd/vmath.h"
+#include "support/isa_variants.h"
+#include "vmath_eval.h"
 
 using namespace rs;
+using namespace rs::test;
 
 namespace {
 
@@ -18,22 +22,14 @@ struct Fn {
   double abs_tol, rel_tol;  // versus libm
 };
 
-// Evaluates function k at width W over xs (size a multiple of 16).
+/// Function k at width W over xs (size a multiple of 16); W = 16 runs the AVX-512 copy.
 template <int W>
-std::vector<float> eval_fn(int k, const std::vector<float>& xs) {
+std::vector<float> eval_all(int k, const std::vector<float>& xs) {
   std::vector<float> out(xs.size());
-  for (size_t i = 0; i < xs.size(); i += W) {
-    vfloat<W> x = loadu<W>(xs.data() + i), y;
-    switch (k) {
-      case 0: y = vsin<W>(x); break;
-      case 1: y = vcos<W>(x); break;
-      case 2: y = vexp<W>(x); break;
-      case 3: y = vlog<W>(x); break;
-      case 4: y = vpow<W>(x, vfloat<W>(2.4f)); break;
-      default: y = vexp2<W>(x); break;
-    }
-    storeu(out.data() + i, y);
-  }
+  if constexpr (W == 16)
+    avx512::vmath_eval(k, xs.data(), out.data(), xs.size());
+  else
+    test::eval_fn<W>(k, xs.data(), out.data(), xs.size());
   return out;
 }
 
@@ -68,7 +64,7 @@ std::vector<float> inputs(const Fn& f, uint32_t seed) {
 TEST(VMath, ScalarMatchesLibm) {
   for (int k = 0; k < 6; ++k) {
     auto xs = inputs(fns[k], 10 + k);
-    auto ys = eval_fn<1>(k, xs);
+    auto ys = eval_all<1>(k, xs);
     for (size_t i = 0; i < xs.size(); ++i) {
       double r = reference(k, xs[i]);
       double tol = fns[k].abs_tol + fns[k].rel_tol * std::fabs(r);
@@ -77,21 +73,28 @@ TEST(VMath, ScalarMatchesLibm) {
   }
 }
 
-TEST(VMath, WideMatchesScalarLaneByLane) {
+/// Every lane of eval_fn<W> agrees with W = 1 (6 functions x 4096 inputs).
+template <int W>
+void expect_lanes_match_scalar() {
+  size_t compared = 0;
   for (int k = 0; k < 6; ++k) {
     auto xs = inputs(fns[k], 20 + k);
-    auto ys1 = eval_fn<1>(k, xs);
-    std::vector<std::vector<float>> wide;
-#if defined(__AVX2__)
-    if (cpu_supports(Isa::avx2)) wide.push_back(eval_fn<8>(k, xs));
-#endif
-#if defined(__AVX512F__)
-    if (cpu_supports(Isa::avx512)) wide.push_back(eval_fn<16>(k, xs));
-#endif
-    for (const auto& yw : wide)
-      for (size_t i = 0; i < xs.size(); ++i)
-        ASSERT_NEAR(yw[i], ys1[i], 1e-5 * std::fabs(ys1[i]) + 1e-30) << fns[k].name << "(" << xs[i] << ")";
+    auto ys1 = eval_all<1>(k, xs), yw = eval_all<W>(k, xs);
+    ASSERT_EQ(yw.size(), xs.size());
+    for (size_t i = 0; i < xs.size(); ++i, ++compared)
+      ASSERT_NEAR(yw[i], ys1[i], 1e-5 * std::fabs(ys1[i]) + 1e-30) << fns[k].name << "(" << xs[i] << ") W=" << W;
   }
+  EXPECT_EQ(compared, 6u * 4096u);
+}
+
+TEST(VMath, EightLanesMatchScalarLaneByLane) {
+  RS_NEED_ISA(Isa::avx2);
+  expect_lanes_match_scalar<8>();
+}
+
+TEST(VMath, SixteenLanesMatchScalarLaneByLane) {
+  RS_NEED_ISA(Isa::avx512);
+  expect_lanes_match_scalar<16>();
 }
 
 TEST(VMath, SpecialValues) {
