@@ -52,8 +52,8 @@ def main():
     print(f"mode {a.mode}, {a.res}, {a.spp} spp, {a.threads} threads, {a.repeats} repeats; ratios to '{variants[0][0]}'")
     for name, _ in variants:
         print(f"  {name}: {renderers[name].raystream}")
-    print("| scene | variant | Mray/s | × ref | shading s | × ref | accumulation s | SIMD util % |")
-    print("|---|---|---:|---:|---:|---:|---:|---:|")
+    print("| scene | variant | Mray/s | × ref | shading s | × ref | accumulation s | wall s (load + BVH + render) | × ref | SIMD util % |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     for sc in names:
         f = files.get(sc, sc)
         runs = {n: [] for n, _ in variants}
@@ -66,14 +66,16 @@ def main():
                     sys.exit(f"ab_render: {rd.errors[-1]}")
                 t = j["time_breakdown_seconds"]
                 runs[name].append({"mrays": j["mrays_per_second"], "shading": t["shading"],
-                                   "accumulation": t["accumulation"], "util": j["shading"]["simd_utilization"]})
+                                   "accumulation": t["accumulation"], "wall": j["wall_seconds"],
+                                   "util": j["shading"]["simd_utilization"]})
         ref = runs[variants[0][0]]
         for name, _ in variants:
             v = runs[name]
-            med = {k: statistics.median(x[k] for x in v) for k in ("mrays", "shading", "accumulation")}
-            ratio = {k: statistics.median(x[k] / y[k] for x, y in zip(v, ref)) for k in ("mrays", "shading")}
+            med = {k: statistics.median(x[k] for x in v) for k in ("mrays", "shading", "accumulation", "wall")}
+            ratio = {k: statistics.median(x[k] / y[k] for x, y in zip(v, ref)) for k in ("mrays", "shading", "wall")}
             print(f"| {sc} | {name} | {med['mrays']:.2f} | {ratio['mrays']:.3f} | {med['shading']:.4f} | "
-                  f"{ratio['shading']:.3f} | {med['accumulation']:.4f} | {100 * v[0]['util']:.1f} |")
+                  f"{ratio['shading']:.3f} | {med['accumulation']:.4f} | {med['wall']:.2f} | {ratio['wall']:.3f} | "
+                  f"{100 * v[0]['util']:.1f} |")
 
 
 if __name__ == "__main__":

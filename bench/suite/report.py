@@ -98,5 +98,9 @@ def assemble(m, P, a, scenes, notes, errors, body, goal_md, goal_notes, timings,
                        "Million shading points per second on 4K-ray batches, scalar / AVX2 / AVX-512, cheap and expensive "
                        "shaders, material-sorted vs random order; and the counting sort vs std::sort in ns per ray. "
                        "Median aggregate of the repetitions.\n\n" + body["6b"])
+    portable = os.path.join(a.out, "results", "portable_build.md")  # hand-written (issue 17)
+    if os.path.isfile(portable):
+        with open(portable) as f:
+            out.append("\n" + f.read())
     out.append("\n## Time per section\n\n" + md_table(["section", "seconds"], [[k, f"{v:.0f}"] for k, v in timings.items()]))
     return "".join(out)

@@ -92,7 +92,8 @@ Target resolve(const std::string& path) {
     if (fs::is_symlink(st)) {
       const fs::path dir = fs::canonical(p.has_parent_path() ? p.parent_path() : fs::path("."), ec);
       const std::string name = p.filename().string();
-      if (!ec && dir == own_fds && !name.empty() && name.find_first_not_of("0123456789") == std::string::npos)
+      if (!ec && dir == own_fds && !name.empty() && name.size() < 10 &&
+          name.find_first_not_of("0123456789") == std::string::npos)
         return {Target::descriptor, p, std::stoi(name)};
       if (hops == 40) fail(path, "cannot write: too many levels of symbolic links");
       const fs::path to = fs::read_symlink(p, ec);

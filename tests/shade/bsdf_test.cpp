@@ -80,7 +80,7 @@ class BsdfChiSquare : public ::testing::TestWithParam<BsdfConfig> {};
 
 TEST_P(BsdfChiSquare, SamplingMatchesPdf) {
   const float thetas[] = {0.3f, 1.2f, 2.4f};  // 2.4: wo below the surface (back side / inside glass)
-  int tests = 0;
+  int tests = 0, chi2_tests = 0;
   {
     const BsdfConfig& c = GetParam();
     Bsdf<1> b = make_test_bsdf<1>(c);
@@ -120,10 +120,12 @@ TEST_P(BsdfChiSquare, SamplingMatchesPdf) {
         ++dof;
       }
       if (dof < 1) continue;
+      ++chi2_tests;
       double p = chi2_pvalue(chi2, dof);
       EXPECT_GT(p, 1e-4) << c.name << " theta " << th << ": chi2 " << chi2 << " dof " << dof;
     }
   }
+  EXPECT_GT(chi2_tests, 0) << GetParam().name << ": no direction had bins to test";
 }
 
 INSTANTIATE_TEST_SUITE_P(Lobes, BsdfChiSquare, ::testing::ValuesIn(rough_configs()),

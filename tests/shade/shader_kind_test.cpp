@@ -161,6 +161,7 @@ TEST_P(ShaderKindPerIsa, KindBatchEqualsShadingEachMaterialOnItsOwn) {
   cfg.rr_start_bounce = 2;
   const Isa isa = GetParam();
   SCOPED_TRACE(isa_name(isa));
+  uint32_t kinds_compared = 0;
   for (uint32_t kind = 0; kind < ctx.kind_count; ++kind) {
     // the kind's rays in stream order (materials interleaved), and per material
     std::vector<uint32_t> ids;
@@ -184,7 +185,9 @@ TEST_P(ShaderKindPerIsa, KindBatchEqualsShadingEachMaterialOnItsOwn) {
     EXPECT_EQ(merged.stats.lanes_executed, round_up(ids.size(), w));
     EXPECT_EQ(merged.stats.merged_batches, merged.stats.batches);
     EXPECT_EQ(each.stats.merged_batches, 0u);
+    ++kinds_compared;
   }
+  EXPECT_GE(kinds_compared, 2u) << "kind_scene() has kinds of several materials";
 }
 
 TEST(ShaderKind, KindBatchRejectsMaterialsOfDifferentKinds) {

@@ -3,8 +3,14 @@
 // would. A variant not run is a GTEST_SKIP naming it, never a silent filter.
 #pragma once
 #include <gtest/gtest.h>
+#include <ostream>
 #include <string>
 #include "simd/isa.h"
+
+namespace rs {
+/// Test names show the ISA ("avx512") instead of its bytes.
+inline void PrintTo(Isa isa, std::ostream* os) { *os << isa_name(isa); }
+}  // namespace rs
 
 namespace rs::test {
 
