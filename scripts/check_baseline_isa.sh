@@ -7,7 +7,8 @@
 #     AVX-512 instructions is defined in an *_avx512 object and not also, weak or global, in a
 #     baseline object: the linker keeps one copy of an inline function compiled into several
 #     TUs, and the baseline callers must never get the AVX-512 one (see src/traverse/watertight.h).
-#     The kernels live in namespace rs::avx512, so these are its functions (listed with -v).
+#     In raystream these are the kernels of namespace rs::avx512 and a few helpers with internal
+#     linkage or instantiated only there (-v lists them, names outside rs::avx512 first).
 # An AVX-512 instruction is one that is EVEX-encoded (first opcode byte 0x62 after 0x67 or
 # segment prefixes; 0x62 is no other instruction in 64-bit mode): zmm, xmm16-31 / ymm16-31,
 # {%k} masks, {1toN} broadcasts, and EVEX-only forms on xmm / ymm (vpternlogd, vpermt2ps ...),

@@ -251,10 +251,11 @@ TEST(Render, MergingRemaindersPerShaderKindRaisesUtilizationOnly) {
   EXPECT_GT(merged.stats.merged_batches, 0u);
   EXPECT_EQ(plain.stats.merged_batches, 0u);
   EXPECT_LT(merged.stats.shading_batches, plain.stats.shading_batches);
-  // Merging removes partly empty calls, so it cuts the idle lanes by a share that does not
-  // depend on the width; the utilization gain does, since the idle share shrinks with the width
-  // (measured here, seed 7: idle lanes 7036 -> 5980 at 16 lanes, utilization 0.772 -> 0.799;
-  // 3164 -> 2708 at 8 lanes, 0.883 -> 0.898).
+  // Merging removes partly empty calls, so it cuts the idle lanes by a share that hardly
+  // depends on the width. The utilization gain does depend on it: at 8 lanes the remainders are
+  // smaller and the full calls more numerous, so fewer lanes idle to begin with (measured here,
+  // seed 7: idle lanes 7036 -> 5980 at 16 lanes, utilization 0.772 -> 0.799; 3164 -> 2708 at
+  // 8 lanes, 0.883 -> 0.898, a gain below the 0.02 this test used to demand).
   const auto idle = [](const RenderStats& st) { return double(st.lanes_executed - st.lanes_active); };
   EXPECT_LT(idle(merged.stats), 0.9 * idle(plain.stats)) << "width " << merged.stats.simd_width;
   // The same paths, each shaded with the same per-lane arithmetic and summed in sample order.

@@ -1,6 +1,6 @@
-// Batch shading: every SIMD ISA produces the same streams as scalar and path updates, masked / unrelated
-// lanes stay untouched, the mixed-material (packet) mode equals the sorted mode, and emission
-// and depth limits follow shade.h.
+// Batch shading, one test case per ISA: each SIMD ISA produces the same streams and path
+// updates as scalar, masked / unrelated lanes stay untouched, the mixed-material (packet) mode
+// equals the sorted mode, and emission (with its MIS weight) and depth limits follow shade.h.
 #include <gtest/gtest.h>
 #include <algorithm>
 #include <cmath>
