@@ -125,22 +125,30 @@ PrimInfo bounds_of(const PrimRef* prims, size_t begin, size_t end) {
   return info;
 }
 
+/// In-place partition of a binned split without a data-dependent branch per reference (the
+/// side is a coin flip for the branch predictor): every reference is swapped with the first
+/// right-side one and the left count advances by the side, the unstable Lomuto scheme. The
+/// children's boxes are the split's (the union of their bins), their center bounds one more
+/// pass over each side.
 void partition_serial(PrimRef* prims, const PrimInfo& info, const Split& s, PrimInfo& left, PrimInfo& right) {
   const SideTest test(s);
-  Acc la, ra;
-  size_t l = info.begin, r = info.end;  // [begin, l) is left, [r, end) is right
-  for (;;) {
-    while (l < r && test.left(prims[l])) la.add(prims[l++]);
-    while (l < r && !test.left(prims[r - 1])) ra.add(prims[--r]);
-    if (l >= r) break;
-    std::swap(prims[l], prims[r - 1]);
-    la.add(prims[l++]);
-    ra.add(prims[--r]);
+  size_t k = info.begin;  // [begin, k) is left
+  for (size_t i = info.begin; i < info.end; ++i) {
+    const PrimRef p = prims[i];
+    const bool l = test.left(p);
+    prims[i] = prims[k];
+    prims[k] = p;
+    k += l;
   }
-  la.to(left);
-  ra.to(right);
+  Box4 lc, rc;
+  for (size_t i = info.begin; i < k; ++i) lc.extend(prims[i].center2());
+  for (size_t i = k; i < info.end; ++i) rc.extend(prims[i].center2());
+  left.geom = s.left_box;
+  left.cent = lc;
+  right.geom = s.right_box;
+  right.cent = rc;
   left.begin = info.begin;
-  left.end = right.begin = l;
+  left.end = right.begin = k;
   right.end = info.end;
 }
 

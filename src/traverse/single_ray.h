@@ -133,7 +133,7 @@ RS_INLINE Tri8Hits test_tri8(const TriBlock4& b0, const TriBlock4& b1, const Ray
     const auto nrm = [&](int a) { return ld(b0.n[a], b1.n[a]); };
     const vfloat8 o[3] = {vfloat8(r.org.x), vfloat8(r.org.y), vfloat8(r.org.z)};
     const vfloat8 d[3] = {vfloat8(r.dir.x), vfloat8(r.dir.y), vfloat8(r.dir.z)};
-    vfloat8 T_, U, V;
+    vfloat8 T_(0.0f), U, V;
     h.bits = movemask(moller_test(tri, nrm, o, d, vfloat8(tnear), vfloat8(tfar), T_, U, V, h.bd) & valid) & lanes;
     if (h.bits) h.t = T_ / h.bd;
     h.bu = U;
