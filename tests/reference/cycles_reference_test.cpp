@@ -79,9 +79,10 @@ TEST_P(CyclesReference, AgreesWithinNoise) {
     EXPECT_LT(std::fabs(c.relative(ch)), 0.005) << "image mean, channel " << "RGB"[ch];
     // the check must be able to see a 0.5 % difference through the noise of both sides
     EXPECT_LT(c.relative_sigma(ch), 0.005 / 4) << "too noisy to test the mean, channel " << "RGB"[ch];
-    if (!approximate_match(name))
+    if (!approximate_match(name)) {
       EXPECT_LT(std::fabs(c.relative(ch)) / c.relative_sigma(ch), 4.0)
           << "channel " << "RGB"[ch] << ": the mean is off by more than its noise";
+    }
   }
   EXPECT_LE(c.beyond_fraction(), 0.01) << c.describe();
 }
