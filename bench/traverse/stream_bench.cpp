@@ -7,10 +7,11 @@
 // kernel and to Embree. Traversal statistics come from a separate single-threaded pass.
 //
 //   bench_stream [--rays N] [--repeats R] [--threads T | --cpu] [--isa avx2|avx512] [--set NAME]
-//                [--sizes 2048,4096] [--no-embree-1m] [SCENE ...]
+//                [--sizes 2048,4096] [--no-embree-1m] [--research] [SCENE ...]
 // --cpu: one thread, each variant timed by the thread's CPU time instead of wall-clock.
 // --sizes: stream sizes of the stream variants; --no-embree-1m: skip rtcIntersect1M (quick runs;
-// its ratio columns are then empty).
+// its ratio columns are then empty); --research: also every non-default DRST/ORST tuning of the
+// research library (traverse/research.h) at each size.
 // SCENE: a path or builtin:NAME; default: every shared scene (RS_SCENES_DIR) + builtin:materials-100.
 #include <embree3/rtcore.h>
 #include <tbb/global_control.h>
@@ -30,6 +31,7 @@
 #include "support/shared_camera.h"
 #include "traverse/embree_oracle.h"
 #include "traverse/ray_sets.h"
+#include "traverse/research.h"
 #include "traverse/traverse.h"
 
 using namespace rs;
@@ -82,11 +84,13 @@ static int bench_main(int argc, char** argv) {
   std::vector<std::string> scenes;
   std::string set_filter;
   bool embree_1m_on = true;
+  bool research_on = false;
   std::string isa_arg;
   CLI::App app{"Ray-stream traversal benchmark: drst/orst vs single-ray and Embree rtcIntersect1/1M"};
   app.add_option("--isa", isa_arg, "kernel ISA")->check(CLI::IsMember({"avx2", "avx512"}));
   app.add_flag("--cpu", cpu_time, "one thread, timed by its CPU time");
   app.add_flag("--no-embree-1m{false}", embree_1m_on, "skip Embree's rtcIntersect1M rows");
+  app.add_flag("--research", research_on, "also the research library's DRST/ORST tunings");
   app.add_option("--sizes", stream_sizes, "stream sizes")->delimiter(',')->check(CLI::Range(1, 1 << 20));
   add_common_options(app, n, repeats, threads, set_filter, scenes);
   CLI11_PARSE(app, argc, argv);
@@ -152,6 +156,17 @@ static int bench_main(int argc, char** argv) {
       const size_t first_stream = vs.size();
       for (Kernel k : {Kernel::drst, Kernel::orst})
         for (size_t s : stream_sizes) ours(k, s);
+      if (research_on)
+        for (const research::StreamVariant& sv : research::stream_variants())
+          if (sv.isa == isa)
+            for (size_t s : stream_sizes)
+              vs.push_back({sv.name.substr(0, sv.name.rfind(' ')), s, [&, sv](size_t b, size_t e, TraversalStats* st) {
+                              thread_local std::vector<uint32_t> ids;
+                              ids.resize(e - b);
+                              for (size_t i = b; i < e; ++i) ids[i - b] = uint32_t(i);
+                              if (occl) sv.occluded(bvh, rs, ids.data(), e - b, occ.data(), st);
+                              else sv.intersect(bvh, rs, ids.data(), e - b, hb.soa(), st);
+                            }});
 
       // time: warm-up, then repeats with the variants interleaved
       std::vector<std::vector<double>> secs(vs.size());
