@@ -5,7 +5,7 @@
 #include <cstring>
 #include "core/error.h"
 #include "fuzz_files.h"
-#include "scene/load_scene.h"
+#include "scene/load_scene_file.h"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   std::atexit([] { rs::fuzz::remove_work_dir({"s.gltf", "s.glb", "b.bin"}); });
@@ -16,7 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const bool glb = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
   const std::string path = rs::fuzz::write_input(data, size, glb ? "s.glb" : "s.gltf", "b.bin");
   try {
-    rs::Scene scene = rs::load_scene(path);
+    rs::Scene scene = rs::load_scene_file(path);
     (void)scene.bounds();
   } catch (const rs::InputError&) {
   }

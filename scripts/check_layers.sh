@@ -5,12 +5,13 @@ cd "$(dirname "$0")/.."
 declare -A allowed=(
   [core]="core"
   [simd]="core simd"
-  [scene]="core simd scene scenes"
+  [scene]="core simd scene"
+  [scenes]="core simd scene scenes"
   [image]="core simd image"
   [bvh]="core simd scene bvh"
   [traverse]="core simd scene bvh traverse"
   [shade]="core simd scene shade"
-  [integrator]="core simd scene scenes image bvh traverse shade integrator"
+  [integrator]="core simd scene image bvh traverse shade integrator"
   [cli]="core simd scene scenes image bvh traverse shade integrator cli"
 )
 status=0
@@ -24,11 +25,11 @@ for layer in "${!allowed[@]}"; do
     fi
   done < <(grep -rHE '#include "[^/"]+/' "src/$layer" || true)
 done
-for f in scenes/*.cpp scenes/*.h; do
-  [ -e "$f" ] || continue
-  if grep -HE '#include "(bvh|traverse|shade|integrator|cli|image)/' "$f"; then status=1; fi
+for d in src/*/; do
+  d=${d%/}; d=${d#src/}
+  [ -n "${allowed[$d]+x}" ] || { echo "layering: src/$d is not a known layer (add it to scripts/check_layers.sh)"; status=1; }
 done
-if grep -rlE '#include *<embree' src scenes || grep -rlwE 'embree' --include=CMakeLists.txt src scenes; then
+if grep -rlE '#include *<embree' src || grep -rlwE 'embree' --include=CMakeLists.txt src; then
   echo "layering: Embree referenced inside the renderer"; status=1
 fi
 exit $status

@@ -16,7 +16,7 @@
 #include "bvh/stats.h"
 #include "bvh/test_meshes.h"
 #include "core/timer.h"
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 
 namespace {
 using namespace rs;

@@ -26,7 +26,7 @@
 #include <vector>
 #include "bench_common.h"
 #include "bvh/builder.h"
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 #include "support/shared_camera.h"
 #include "traverse/embree_oracle.h"
 #include "traverse/ray_sets.h"

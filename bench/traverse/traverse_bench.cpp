@@ -21,7 +21,7 @@
 #include "bench_common.h"
 #include "bvh/builder.h"
 #include "bvh/stats.h"
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 #include "support/shared_camera.h"
 #include "traverse/embree_oracle.h"
 #include "traverse/ray_sets.h"

@@ -7,7 +7,7 @@
 #include "bvh/stats.h"
 #include "cli/commands.h"
 #include "core/timer.h"
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 #include "shade/shading_data.h"
 #include "simd/isa.h"
 

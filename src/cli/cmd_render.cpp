@@ -16,7 +16,7 @@
 #include "core/timer.h"
 #include "image/exr_io.h"
 #include "image/png_io.h"
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 #include "simd/isa.h"
 
 namespace rs::cli {

@@ -12,7 +12,7 @@
 #include "core/aligned.h"
 #include "core/error.h"
 #include "core/timer.h"
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 #include "scene/ray_file.h"
 #include "traverse/traverse.h"
 

@@ -8,7 +8,7 @@
 #include "bvh/builder.h"
 #include "bvh/stats.h"
 #include "bvh/validate.h"
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 
 namespace rs::test {
 

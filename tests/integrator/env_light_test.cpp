@@ -11,7 +11,7 @@
 #include "integrator/environment.h"
 #include "integrator/render.h"
 #include "integrator/tile_tracer.h"
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 #include "scenes/mesh_builder.h"
 #include "simd/isa.h"
 

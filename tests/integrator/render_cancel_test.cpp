@@ -5,7 +5,7 @@
 #include <atomic>
 #include "bvh/builder.h"
 #include "integrator/render.h"
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 
 namespace rs {
 namespace {

@@ -7,7 +7,7 @@
 #include "bvh/builder.h"
 #include "core/error.h"
 #include "integrator/render.h"
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 #include "scenes/mesh_builder.h"
 #include "simd/isa.h"
 #include "traverse/traverse.h"

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 #include <cstdlib>
 #include <filesystem>
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 #include "traverse/oracle_suite.h"
 
 namespace rs {

@@ -9,7 +9,7 @@
 #include <utility>
 #include "core/error.h"
 #include "core/rng.h"
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 #include "scenes/builtin.h"
 #include "scenes/builtin_scenes.h"
 #include "scenes/mesh_builder.h"

@@ -4,7 +4,7 @@
 #include <stb/stb_image_write.h>
 #include "scene/io/gltf_loader.h"
 #include "scene/io/image_texture.h"
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 #include "scene_test_util.h"
 
 namespace rs {

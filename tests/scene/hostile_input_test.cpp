@@ -5,7 +5,7 @@
 #include <sys/stat.h>
 #include "scene/io/gltf_loader.h"
 #include "scene/io/obj_loader.h"
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 #include "scene_test_util.h"
 
 namespace rs {

@@ -6,7 +6,7 @@
 #include <iterator>
 #include <random>
 #include <typeinfo>
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 #include "scene_test_util.h"
 
 namespace rs {

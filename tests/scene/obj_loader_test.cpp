@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stb/stb_image_write.h>
 #include "scene/io/obj_loader.h"
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 #include "scene_test_util.h"
 
 namespace rs {

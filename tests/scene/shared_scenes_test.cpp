@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 
 namespace rs {
 namespace {

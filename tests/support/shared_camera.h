@@ -7,7 +7,7 @@
 #include <fstream>
 #include <string>
 #include <nlohmann/json.hpp>
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 
 namespace rs::test {
 

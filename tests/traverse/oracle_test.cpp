@@ -3,7 +3,7 @@
 // small shared scenes; plus a closed-mesh leak check. The full sets: tests/oracle (label full).
 #include <gtest/gtest.h>
 #include <filesystem>
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 #include "traverse/oracle_suite.h"
 
 namespace rs {

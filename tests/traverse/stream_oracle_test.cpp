@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <numeric>
 #include "core/error.h"
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 #include "traverse/oracle_suite.h"
 
 namespace rs {
