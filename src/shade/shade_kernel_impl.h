@@ -8,6 +8,7 @@
 #include "core/rng.h"
 #include "shade/env_sample.h"
 #include "shade/light_sample.h"
+#include "shade/mis.h"
 #include "shade/shade.h"
 #include "shade/shader.h"
 
@@ -27,12 +28,6 @@ RS_INLINE Vec3v<W> offset_origin(const Vec3v<W>& p, const Vec3v<W>& ng, const Ve
   F mag = vmax(vabs(p.x), vmax(vabs(p.y), vabs(p.z)));
   F eps = fmadd(mag, F(1e-5f), F(1e-4f));
   return p + ng * copysign_(eps, dot(d, ng));
-}
-
-template <int W> RS_INLINE vfloat<W> power_heuristic(vfloat<W> a, vfloat<W> b) {
-  using F = vfloat<W>;
-  F a2 = a * a, s = fmadd(b, b, a2);
-  return select(s > F(0.0f), a2 / s, F(0.0f));
 }
 
 template <int W>
@@ -120,7 +115,7 @@ RS_INLINE void shade_lanes(const ShadingContext& ctx, const ShadeConfig& cfg, co
     F dist2 = t * t * dot(dir, dir);
     F cos_l = vmax(vabs(dot(sp.ngw, sp.wo)), F(1e-8f));
     F pdf_light = p.light_pdf_area * dist2 / cos_l;
-    F w = select(prev_pdf > zero, power_heuristic<W>(prev_pdf, pdf_light), F(1.0f));
+    F w = bsdf_sampled_weight<W>(prev_pdf, pdf_light);
     V l = gather_soa<W>(paths.radiance, path) + tp * le * w;
     scatter3<W>(active, paths.radiance, path, l);
   }
