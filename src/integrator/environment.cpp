@@ -2,6 +2,7 @@
 #include <cmath>
 #include "core/error.h"
 #include "image/exr_io.h"
+#include "shade/mis.h"
 
 namespace rs {
 
@@ -27,6 +28,12 @@ Environment Environment::from_pixels(int width, int height, std::vector<float> r
   Environment e;
   e.light_ = EnvLight(width, height, std::move(rgb), scale);
   return e;
+}
+
+Vec3 escaped_radiance(const Environment& env, const EnvLightView& nee, Vec3 d, float prev_pdf) {
+  if (env.black()) return Vec3(0.0f);
+  const float pdf_light = nee.select_prob > 0.0f ? nee.select_prob * env_pdf(nee, d) : 0.0f;
+  return env.radiance(d) * bsdf_sampled_weight<1>(prev_pdf, pdf_light);
 }
 
 }  // namespace rs

@@ -32,4 +32,10 @@ class Environment {
   EnvLight light_;
 };
 
+/// Radiance that a ray escaping the scene along d brings back: the environment, weighted by
+/// multiple importance sampling against next-event estimation of it (`nee`, the view the
+/// shading kernel samples; select_prob 0 = not sampled, weight 1). prev_pdf is the solid-angle
+/// pdf of the BSDF sample that made the ray, 0 for camera rays and delta bounces (weight 1).
+Vec3 escaped_radiance(const Environment& env, const EnvLightView& nee, Vec3 d, float prev_pdf);
+
 }  // namespace rs

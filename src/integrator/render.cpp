@@ -7,6 +7,7 @@
 #include <mutex>
 #include "core/error.h"
 #include "core/timer.h"
+#include "integrator/path_tracer.h"
 #include "integrator/tile_tracer.h"
 #include "simd/isa.h"
 
@@ -56,11 +57,10 @@ TracerConfig make_config(const RenderSettings& s, int frame_width) {
   c.shade.max_depth = uint32_t(s.max_depth);
   c.check_invariants = s.check_invariants;
   switch (s.mode) {
-    case RenderMode::single:
+    case RenderMode::single:  // the PathTracer: one path at a time (capacity 1 sizes its jobs)
       c.capacity = 1;
       c.kernel = Kernel::single;
       c.shade_isa = Isa::scalar;
-      c.scalar_lane_accounting = std::max(8, isa_width(active_isa()));
       break;
     case RenderMode::packet: {
       const int w = resolve_width(s.simd_width);
@@ -143,7 +143,11 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
 
   const int rw = region.width(), rh = region.height();
   std::vector<float> sum(size_t(rw) * rh * 3, 0.0f), pass(sum.size());
-  tbb::enumerable_thread_specific<std::unique_ptr<TileTracer>> tracers;
+  tbb::enumerable_thread_specific<std::unique_ptr<JobTracer>> tracers;
+  const auto make_tracer = [&]() -> std::unique_ptr<JobTracer> {
+    if (s.mode == RenderMode::single) return std::make_unique<PathTracer>(bvh, shading, env, camera, cfg.shade, s.width);
+    return std::make_unique<TileTracer>(bvh, shading, env, camera, cfg);
+  };
   tbb::enumerable_thread_specific<std::vector<float>> scratch;
 
   Stopwatch clock;
@@ -171,8 +175,8 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
         abandoned = true;
         return;
       }
-      std::unique_ptr<TileTracer>& tracer = tracers.local();
-      if (!tracer) tracer = std::make_unique<TileTracer>(bvh, shading, env, camera, cfg);
+      std::unique_ptr<JobTracer>& tracer = tracers.local();
+      if (!tracer) tracer = make_tracer();
       TileJob job = jobs[t];
       job.s0 = s0;
       job.s1 = s1;
@@ -225,8 +229,7 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
   st.samples_accumulated = total.samples + total.dropped_samples - discarded_samples;
   st.dropped_samples = total.dropped_samples;
   st.trace_batches = total.trace_batches;
-  // Single mode reports the width its scalar shading is accounted against (utilization 1/width).
-  st.simd_width = cfg.scalar_lane_accounting ? cfg.scalar_lane_accounting : cfg.shade_isa == Isa::avx512 ? 16 : 8;
+  st.simd_width = isa_width(cfg.shade_isa);  // 1 in single mode: one shading point per call
   // Stage cycles are summed over threads; report each stage's share of the wall time.
   const double all = double(total.timers.total());
   auto share = [&](Stage g) { return all > 0 ? st.render_seconds * double(total.timers.cycles[int(g)]) / all : 0.0; };

@@ -1,9 +1,18 @@
-// Per-thread cycle counters for the stages of a render (rdtsc: a few ns per read).
+// Per-thread cycle counters for the stages of a render (rdtsc: a few ns per read). Built with
+// RS_STAGE_TIMERS=0 (CMake -DRS_STAGE_TIMERS=OFF) every timer is a no-op, for the A/B that
+// measures what the timers cost (bench/RESULTS.md).
 #pragma once
 #include <cstdint>
 #include "core/timer.h"
 
+#ifndef RS_STAGE_TIMERS
+#define RS_STAGE_TIMERS 1
+#endif
+
 namespace rs {
+
+/// Whether this build reads the cycle counter for --stats' time_breakdown_seconds.
+constexpr bool stage_timers_enabled = RS_STAGE_TIMERS != 0;
 
 enum class Stage { ray_generation, intersection, sorting, shading, shadow, accumulation, count };
 
@@ -20,11 +29,14 @@ struct StageTimers {
   }
 };
 
-/// Adds the cycles between construction and destruction to one stage.
+/// Adds the cycles between construction and destruction to one stage (two reads: for stages
+/// that run over a whole stream or packet).
 class StageScope {
  public:
-  StageScope(StageTimers& t, Stage s) : t_(t), s_(s), start_(cycles()) {}
-  ~StageScope() { t_.cycles[int(s_)] += cycles() - start_; }
+  StageScope(StageTimers& t, Stage s) : t_(t), s_(s), start_(stage_timers_enabled ? cycles() : 0) {}
+  ~StageScope() {
+    if constexpr (stage_timers_enabled) t_.cycles[int(s_)] += cycles() - start_;
+  }
   StageScope(const StageScope&) = delete;
   StageScope& operator=(const StageScope&) = delete;
 
@@ -32,6 +44,34 @@ class StageScope {
   StageTimers& t_;
   Stage s_;
   uint64_t start_;
+};
+
+/// A running clock that charges the time since the last switch to the current stage: one read
+/// per switch, for code that switches stages per ray. On = false compiles it away, so a caller
+/// can time only a sample of its work (single mode times every k-th path).
+template <bool On>
+class StageClock {
+ public:
+  StageClock(StageTimers& t, Stage first) : t_(t), s_(first), last_(on ? cycles() : 0) {}
+  void enter(Stage s) {
+    if constexpr (on) {
+      const uint64_t now = cycles();
+      t_.cycles[int(s_)] += now - last_;
+      last_ = now;
+      s_ = s;
+    }
+  }
+  ~StageClock() {
+    if constexpr (on) t_.cycles[int(s_)] += cycles() - last_;
+  }
+  StageClock(const StageClock&) = delete;
+  StageClock& operator=(const StageClock&) = delete;
+
+ private:
+  static constexpr bool on = On && stage_timers_enabled;
+  StageTimers& t_;
+  Stage s_;
+  uint64_t last_;
 };
 
 }  // namespace rs

@@ -6,18 +6,6 @@
 
 namespace rs {
 
-TracerCounters& TracerCounters::operator+=(const TracerCounters& o) {
-  camera_rays += o.camera_rays;
-  extension_rays += o.extension_rays;
-  shadow_rays += o.shadow_rays;
-  samples += o.samples;
-  dropped_samples += o.dropped_samples;
-  trace_batches += o.trace_batches;
-  shading += o.shading;
-  timers += o.timers;
-  return *this;
-}
-
 /// Walks the (pixel, sample) pairs of a job: tile by tile (tile_size^2 pixels, row-major
 /// over the job), and inside a tile samples in chunks of `chunk` per pixel, the tile's pixels
 /// in row order inside a chunk, so that one stream holds a whole tile at a few spp
@@ -60,7 +48,8 @@ TileTracer::TileTracer(const Bvh8& bvh, const ShadingData& shading, const Enviro
   const size_t n = cfg_.capacity;
   path_buf_.resize(n);
   paths_ = path_buf_.view();
-  // Ray buffers trade places with the extension output stream each bounce, so both carry the
+  free_slots_.reserve(n);
+  // Ray buffers trade places with the next-ray queue each bounce, so both carry the
   // pack-store slack.
   cur_.resize(n + compress_slack);
   out_.resize(n);
@@ -72,20 +61,35 @@ TileTracer::TileTracer(const Bvh8& bvh, const ShadingData& shading, const Enviro
   occluded_.resize(n + compress_slack);
 }
 
+namespace {
+template <class Vec>
+size_t capacity_bytes(const Vec& v) {
+  return v.capacity() * sizeof(typename Vec::value_type);
+}
+}  // namespace
+
 size_t TileTracer::stream_bytes() const {
-  const size_t n = cfg_.capacity, cap = n + compress_slack;
   size_t b = 0;
-  b += n * (3 + 3 + 1) * sizeof(float) + n * 3 * sizeof(uint32_t);  // path state
-  b += cap * (3 + 3 + 3) * sizeof(float) + cap * 2 * sizeof(uint32_t); // rays + hits
-  b += cap * (6 * sizeof(float) + sizeof(uint32_t));                   // extension out
-  b += cap * (10 * sizeof(float) + sizeof(uint32_t));                  // shadow out
-  b += cap * sizeof(uint32_t);                                         // finished
-  b += 3 * n * sizeof(uint32_t) + 2 * cap * sizeof(float);             // hit/miss/deferred ids, tnear/tfar
-  b += 2 * n * sizeof(uint32_t) + cap;                                 // sort keys + ids, occlusion flags
+  for (int c = 0; c < 3; ++c) {
+    b += capacity_bytes(path_buf_.throughput[c]) + capacity_bytes(path_buf_.radiance[c]);
+    b += capacity_bytes(cur_.org[c]) + capacity_bytes(cur_.dir[c]);
+    b += capacity_bytes(out_.ext_org[c]) + capacity_bytes(out_.ext_dir[c]);
+    b += capacity_bytes(out_.sh_org[c]) + capacity_bytes(out_.sh_dir[c]) + capacity_bytes(out_.sh_contrib[c]);
+  }
+  b += capacity_bytes(path_buf_.prev_pdf) + capacity_bytes(path_buf_.pixel) + capacity_bytes(path_buf_.sample) +
+       capacity_bytes(path_buf_.bounce);
+  b += capacity_bytes(cur_.t) + capacity_bytes(cur_.u) + capacity_bytes(cur_.v) + capacity_bytes(cur_.prim) +
+       capacity_bytes(cur_.path);
+  b += capacity_bytes(out_.ext_path) + capacity_bytes(out_.sh_tfar) + capacity_bytes(out_.sh_path) +
+       capacity_bytes(out_.fin_path);
+  b += sorter_.allocated_bytes();
+  b += capacity_bytes(hit_ids_) + capacity_bytes(miss_ids_) + capacity_bytes(deferred_ids_) +
+       capacity_bytes(free_slots_);
+  b += capacity_bytes(zeros_) + capacity_bytes(infs_) + capacity_bytes(occluded_);
   return b;
 }
 
-size_t TileTracer::generate(SampleCursor& cursor, size_t max_new) {
+size_t TileTracer::generate_camera_rays(SampleCursor& cursor, size_t max_new) {
   StageScope scope(counters_.timers, Stage::ray_generation);
   size_t made = 0;
   // Without regeneration a call starts one wave and stops at its chunk's end, also where the
@@ -138,85 +142,81 @@ void TileTracer::move_deferred_to_the_end(size_t from) {
   traced_count_ += cur_count_ - from;
 }
 
-void TileTracer::trace_and_shade() {
-  const size_t n = cur_count_, traced = traced_count_;
+void TileTracer::trace_extension_rays() {
+  // Closest hits of the new rays [0, traced_count_); the deferred rays after them keep theirs.
+  StageScope scope(counters_.timers, Stage::intersection);
+  if (traced_count_ == 0) return;
   const RaySoA rays{cur_.org[0].data(), cur_.org[1].data(), cur_.org[2].data(), cur_.dir[0].data(),
                     cur_.dir[1].data(), cur_.dir[2].data(), zeros_.data(),      infs_.data()};
   const HitSoA hits{cur_.t.data(), cur_.u.data(), cur_.v.data(), cur_.prim.data()};
-  {
-    StageScope scope(counters_.timers, Stage::intersection);
-    if (traced > 0) {  // the rest are deferred hits
-      intersect_stream(cfg_.kernel, bvh_, rays, nullptr, traced, hits);
-      ++counters_.trace_batches;
-    }
+  intersect_stream(cfg_.kernel, bvh_, rays, nullptr, traced_count_, hits);
+  ++counters_.trace_batches;
+}
+
+TileTracer::IdQueue TileTracer::sort_by_material() {
+  // Stream mode: a counting sort of the stream by material rank gives one range of ray ids per
+  // material (shader kinds contiguous) and, last, the escaped rays.
+  StageScope scope(counters_.timers, Stage::sorting);
+  const ShadingContext& ctx = shading_.context();
+  sorter_.sort(cur_.prim.data(), cur_count_, ctx.geom.material, ctx.material_count, ctx.sort_rank);
+  const uint32_t b = sorter_.begin(ctx.material_count);
+  return {sorter_.ids() + b, sorter_.end(ctx.material_count) - b};
+}
+
+TileTracer::IdQueue TileTracer::split_hits() {
+  // Packet mode: hits and escaped rays in stream order.
+  StageScope scope(counters_.timers, Stage::shading);
+  size_t misses = 0;
+  hit_count_ = 0;
+  for (uint32_t i = 0; i < cur_count_; ++i) {
+    if (cur_.prim[i] == invalid_prim)
+      miss_ids_[misses++] = i;
+    else
+      hit_ids_[hit_count_++] = i;
   }
+  return {miss_ids_.data(), misses};
+}
+
+void TileTracer::shade_hits() {
+  StageScope scope(counters_.timers, Stage::shading);
   const RayHitSoA rh = cur_.view();
   const ShadingContext& ctx = shading_.context();
-  out_.clear();
   ShadeStats stats;
-  size_t misses = 0;
-  const uint32_t* miss_ids = miss_ids_.data();
   deferred_count_ = 0;
   if (cfg_.sort_by_material) {
-    {
-      StageScope scope(counters_.timers, Stage::sorting);
-      sorter_.sort(cur_.prim.data(), n, ctx.geom.material, ctx.material_count, ctx.sort_rank);
-    }
-    StageScope scope(counters_.timers, Stage::shading);
     // hit_ids_ is free in sorted mode: it collects the tails merged by shader kind. Partial
     // batches wait for a later stage's hits, unless this stage has no new rays (nothing else
     // is left to shade with them); the rays that waited, [traced, n), go first.
-    uint32_t* defer = cfg_.defer_tails && traced > 0 ? deferred_ids_.data() : nullptr;
+    uint32_t* defer = cfg_.defer_tails && traced_count_ > 0 ? deferred_ids_.data() : nullptr;
     deferred_count_ = shade_sorted(cfg_.shade_isa, ctx, cfg_.shade, sorter_, cfg_.merge_tails, hit_ids_.data(),
-                                   hit_ids_.size(), rh, paths_, out_.out, stats, defer, uint32_t(traced));
-    misses = sorter_.end(ctx.material_count) - sorter_.begin(ctx.material_count);
-    miss_ids = sorter_.ids() + sorter_.begin(ctx.material_count);
-  } else {
-    StageScope scope(counters_.timers, Stage::shading);
-    size_t hit_count = 0;
-    for (uint32_t i = 0; i < n; ++i) {
-      if (cur_.prim[i] == invalid_prim)
-        miss_ids_[misses++] = i;
-      else
-        hit_ids_[hit_count++] = i;
-    }
-    if (hit_count == 1)
-      shade(cfg_.shade_isa, ctx, cfg_.shade, ctx.geom.material[cur_.prim[hit_ids_[0]]], hit_ids_.data(), 1, rh,
-            paths_, out_.out, stats);
-    else if (hit_count > 1)
-      shade_mixed(cfg_.shade_isa, ctx, cfg_.shade, hit_ids_.data(), hit_count, rh, paths_, out_.out, stats);
-  }
-  if (cfg_.scalar_lane_accounting) {
-    const uint64_t shaded = n - misses;  // unsorted modes defer nothing
-    stats.lanes_active = shaded;
-    stats.lanes_executed = shaded * uint64_t(cfg_.scalar_lane_accounting);
+                                   hit_ids_.size(), rh, paths_, out_.out, stats, defer, uint32_t(traced_count_));
+  } else if (hit_count_ == 1) {
+    shade(cfg_.shade_isa, ctx, cfg_.shade, ctx.geom.material[cur_.prim[hit_ids_[0]]], hit_ids_.data(), 1, rh, paths_,
+          out_.out, stats);
+  } else if (hit_count_ > 1) {
+    shade_mixed(cfg_.shade_isa, ctx, cfg_.shade, hit_ids_.data(), hit_count_, rh, paths_, out_.out, stats);
   }
   counters_.shading += stats;
+}
 
-  // Misses see the environment and end. A BSDF-sampled ray (prev_pdf > 0) is weighted by the
-  // power heuristic against next-event estimation of the environment (ctx.env.select_prob > 0);
-  // camera rays and delta bounces get weight 1.
+void TileTracer::handle_escaped_rays(IdQueue escaped) {
+  // Escaped rays see the environment, MIS-weighted against its next-event estimation, and end.
   StageScope scope(counters_.timers, Stage::accumulation);
+  const EnvLightView& nee = shading_.context().env;
   FinishedOut& fin = out_.out.finished;
-  const EnvLightView& ev = ctx.env;
-  for (size_t k = 0; k < misses; ++k) {
-    const uint32_t i = miss_ids[k], p = cur_.path[i];
+  for (size_t k = 0; k < escaped.count; ++k) {
+    const uint32_t i = escaped.ids[k], p = cur_.path[i];
     if (!env_.black()) {
       const Vec3 d{cur_.dir[0][i], cur_.dir[1][i], cur_.dir[2][i]};
-      const Vec3 le = env_.radiance(d);
-      float w = 1.0f;
-      const float prev_pdf = paths_.prev_pdf[p];
-      if (prev_pdf > 0.0f && ev.select_prob > 0.0f) {
-        const float pdf_light = ev.select_prob * env_pdf(ev, d);
-        w = prev_pdf * prev_pdf / (prev_pdf * prev_pdf + pdf_light * pdf_light);
-      }
-      for (int c = 0; c < 3; ++c) paths_.radiance[c][p] += paths_.throughput[c][p] * le[c] * w;
+      const Vec3 le = escaped_radiance(env_, nee, d, paths_.prev_pdf[p]);
+      for (int c = 0; c < 3; ++c) paths_.radiance[c][p] += paths_.throughput[c][p] * le[c];
     }
     fin.path[fin.count++] = p;
   }
 }
 
-void TileTracer::resolve_shadows() {
+void TileTracer::trace_shadow_rays() {
+  // Each unoccluded shadow ray adds its (MIS-weighted) light sample to its path.
   ShadowStreamOut& sh = out_.out.shadow;
   if (sh.count == 0) return;
   counters_.shadow_rays += sh.count;
@@ -233,7 +233,7 @@ void TileTracer::resolve_shadows() {
   }
 }
 
-void TileTracer::accumulate(const TileJob& job) {
+void TileTracer::finish_paths(const TileJob& job) {
   StageScope scope(counters_.timers, Stage::accumulation);
   const FinishedOut& fin = out_.out.finished;
   // Each finished path stores its radiance in its (pixel, sample) slot; run() sums a pixel's
@@ -261,12 +261,12 @@ void TileTracer::accumulate(const TileJob& job) {
   }
 }
 
-void TileTracer::swap_in_extension_rays() {
-  // Double buffering: the extension rays just appended become the stream to trace, and the old
-  // stream's storage becomes the next output buffer.
+void TileTracer::start_next_bounce() {
+  // Double buffering: the next rays just queued become the stream to trace, and the old
+  // stream's storage becomes the next-ray queue.
   RayStreamOut& ext = out_.out.ext;
-  // Deferred rays follow the new extension rays and keep their hits. The shadow stream's
-  // buffers are free again after resolve_shadows(): they hold those hits meanwhile.
+  // Deferred hits follow the new rays and keep their hits. The shadow queue's buffers are free
+  // again after trace_shadow_rays(): they hold those hits meanwhile.
   const size_t base = ext.count, d = deferred_count_;
   float* const t = out_.sh_dir[0].data();
   float* const u = out_.sh_dir[1].data();
@@ -332,16 +332,21 @@ void TileTracer::run(const TileJob& job, float* accum) {
   free_slots_.clear();
   for (size_t i = cfg_.capacity; i-- > 0;) free_slots_.push_back(uint32_t(i));
   cur_count_ = traced_count_ = deferred_count_ = 0;
-  generate(cursor, cfg_.capacity);
+  generate_camera_rays(cursor, cfg_.capacity);
   while (cur_count_ > 0) {
-    trace_and_shade();
-    resolve_shadows();
-    accumulate(job);
-    swap_in_extension_rays();
+    // One bounce of every path in the stream, stage by stage.
+    trace_extension_rays();
+    const IdQueue escaped = cfg_.sort_by_material ? sort_by_material() : split_hits();
+    out_.clear();
+    shade_hits();
+    handle_escaped_rays(escaped);
+    trace_shadow_rays();
+    finish_paths(job);
+    start_next_bounce();
     // Path regeneration tops the stream up every bounce; without it a new wave of camera
     // paths starts only when no new ray is left to trace (deferred rays may still wait: they
     // are shaded with the new wave's hits).
-    if (cfg_.regenerate || traced_count_ == 0) generate(cursor, cfg_.capacity - cur_count_);
+    if (cfg_.regenerate || traced_count_ == 0) generate_camera_rays(cursor, cfg_.capacity - cur_count_);
     if (cfg_.check_invariants) check_stream();
   }
   RS_CHECK(cursor.done() && free_slots_.size() == cfg_.capacity, "job ended with samples or paths left");

@@ -1,20 +1,26 @@
-// The path-tracing loop shared by all three render modes. One TileTracer per thread keeps a
-// local, compact SoA stream of `capacity` paths and runs them through the stages of Áfra et
-// al. 2016: ray generation -> extension-ray intersection -> (counting sort by material) ->
-// shading (extension and shadow rays appended with pack-stores, finished paths filtered out)
-// -> shadow-ray occlusion -> accumulation, with optional path regeneration. The modes differ
-// only in their TracerConfig:
-//   single: capacity 1,        single-ray kernel,       scalar shading
+// Packet and stream mode: one TileTracer per thread keeps a local, compact SoA stream of
+// `capacity` paths and runs each bounce through the stages of Áfra et al. 2016, one function per
+// stage over explicit queues (the shape of pbrt-v4's wavefront integrator):
+//
+//   camera rays -> trace_extension_rays -> sort_by_material / split_hits -> shade_hits
+//       (hits)         (hit and escaped-ray queues)           (next rays, shadow rays,
+//                                                              finished paths, deferred hits)
+//   -> handle_escaped_rays -> trace_shadow_rays -> finish_paths -> start_next_bounce
+//      (environment + MIS;     (unoccluded          (per-sample       (next rays + deferred hits
+//       finished paths)         contributions)       radiance)         become the stream)
+//
+// with optional path regeneration. The modes differ only in their TracerConfig:
 //   packet: capacity W,        packet8/16 kernel,       SIMD shading once per material in the packet
 //   stream: capacity 256..16K, single/DRST/ORST kernel, counting sort + SIMD shading per material
 //           (remainders merged per shader kind; each kind's partial last batch kept in the
 //           stream until later stages' hits fill it)
+// Single mode is the plain path tracer of path_tracer.h.
 #pragma once
 #include <cstdint>
 #include <vector>
 #include "bvh/bvh8.h"
 #include "integrator/environment.h"
-#include "integrator/stage_timers.h"
+#include "integrator/job_tracer.h"
 #include "scene/camera.h"
 #include "shade/counting_sort.h"
 #include "shade/path_state.h"
@@ -35,57 +41,44 @@ struct TracerConfig {
   int frame_width = 0;          ///< full-frame width: pixel index = y * frame_width + x
   int tile_size = 16;           ///< a wave of camera rays covers one tile_size^2 tile at capacity / tile_size^2 spp
   ShadeConfig shade;
-  /// Single mode counts each shaded hit as this many executed lanes (1 active), as the paper
-  /// compares scalar shading against SIMD; 0 = count what the shading kernel reports.
-  int scalar_lane_accounting = 0;
   /// Verify the stream after every bounce (compact, no path lost or duplicated); throws
   /// std::logic_error on a violation. O(capacity) per bounce: for tests.
   bool check_invariants = false;
 };
 
-/// Pixels [x0, x1) x [y0, y1) of the full frame, samples [s0, s1) of each. A job may span
-/// several tiles: their camera rays enter the stream tile by tile, one wave at a time.
-struct TileJob {
-  int x0, y0, x1, y1;
-  int s0, s1;
-};
-
-/// Counters of one TileTracer, summed over the jobs it ran.
-struct TracerCounters {
-  uint64_t camera_rays = 0, extension_rays = 0, shadow_rays = 0;
-  uint64_t samples = 0, dropped_samples = 0;
-  uint64_t trace_batches = 0;  ///< extension-ray intersection calls (average fill = rays / batches)
-  ShadeStats shading;
-  StageTimers timers;
-  TracerCounters& operator+=(const TracerCounters& o);
-};
-
-class TileTracer {
+class TileTracer final : public JobTracer {
  public:
   /// All references must outlive the tracer. Allocates the stream buffers once.
   TileTracer(const Bvh8& bvh, const ShadingData& shading, const Environment& env, const CameraFrame& camera,
              const TracerConfig& cfg);
 
-  /// Traces every sample of the job; adds each pixel's sum of sample radiance into
-  /// accum[((y - y0) * (x1 - x0) + (x - x0)) * 3 + c], summed in sample order. Each sample's
-  /// radiance depends only on (pixel, sample), so the result does not depend on how the frame
-  /// is cut into jobs, on threads, on earlier jobs, or on which rays were shaded together.
-  void run(const TileJob& job, float* accum);
+  /// See JobTracer::run. The image does not depend on which rays were shaded together either.
+  void run(const TileJob& job, float* accum) override;
 
-  const TracerCounters& counters() const { return counters_; }
-  /// Bytes of stream storage this tracer holds (paths, rays + hits, output streams, sort).
-  size_t stream_bytes() const;
-  /// Bytes of the per-sample radiance buffer of the largest job run so far (not stream state:
-  /// it is written once per finished path and read once at the end of the job).
-  size_t sample_buffer_bytes() const { return sample_radiance_.capacity() * sizeof(float); }
+  /// Sum of the capacities of the stream's buffers, as allocated: path state, rays + hits, the
+  /// output queues, sort buffers, id queues, the free-slot list and the occlusion flags.
+  size_t stream_bytes() const override;
+  /// The per-sample radiance buffer of the largest job so far (not stream state: it is written
+  /// once per finished path and read once at the end of the job).
+  size_t sample_buffer_bytes() const override { return sample_radiance_.capacity() * sizeof(float); }
 
  private:
   struct SampleCursor;
-  size_t generate(SampleCursor& cursor, size_t max_new);
-  void trace_and_shade();
-  void resolve_shadows();
-  void accumulate(const TileJob& job);
-  void swap_in_extension_rays();
+  /// Ray ids (positions in the current stream) that a stage hands to the next.
+  struct IdQueue {
+    const uint32_t* ids = nullptr;
+    size_t count = 0;
+  };
+
+  size_t generate_camera_rays(SampleCursor& cursor, size_t max_new);
+  void trace_extension_rays();
+  IdQueue sort_by_material();
+  IdQueue split_hits();
+  void shade_hits();
+  void handle_escaped_rays(IdQueue escaped);
+  void trace_shadow_rays();
+  void finish_paths(const TileJob& job);
+  void start_next_bounce();
   void move_deferred_to_the_end(size_t from);
   void check_stream() const;
 
@@ -100,18 +93,21 @@ class TileTracer {
   std::vector<uint32_t> free_slots_;
   /// The ray stream: [0, traced_count_) to be intersected (new extension and camera rays),
   /// [traced_count_, cur_count_) deferred by earlier shading stages, hits kept. The ray
-  /// arrays are double-buffered with out_.ext.
+  /// arrays are double-buffered with the next-ray queue out_.out.ext.
   RayHitBuffers cur_;
   size_t cur_count_ = 0, traced_count_ = 0;
-  ShadeOutBuffers out_;
+  // Queues of one bounce: hits (sorter_'s material ranges, or hit_ids_ unsorted), escaped rays
+  // (the sorter's miss range, or miss_ids_); shading fills the next rays, shadow rays and
+  // finished paths of out_ and the deferred hits in deferred_ids_.
   MaterialSorter sorter_;
   std::vector<uint32_t> hit_ids_, miss_ids_;  ///< sorted mode: hit_ids_ is shade_sorted's scratch
-  std::vector<uint32_t> deferred_ids_;        ///< stream positions shade_sorted() deferred
+  size_t hit_count_ = 0;
+  ShadeOutBuffers out_;
+  std::vector<uint32_t> deferred_ids_;
   size_t deferred_count_ = 0;
-  std::vector<float> sample_radiance_;        ///< the job's samples: [(pixel * spp + s) * 3 + c]
+  std::vector<float> sample_radiance_;  ///< the job's samples: [(pixel * spp + s) * 3 + c]
   aligned_vector<float> zeros_, infs_;
   std::vector<uint8_t> occluded_;
-  TracerCounters counters_;
 };
 
 }  // namespace rs

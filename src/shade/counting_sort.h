@@ -31,6 +31,10 @@ class MaterialSorter {
   uint32_t key_count() const { return uint32_t(offsets_.size() - 1); }
   /// The rank table of the last sort (null: keys were material ids).
   const uint32_t* rank() const { return rank_; }
+  /// Bytes of the buffers it holds (their capacities).
+  size_t allocated_bytes() const {
+    return (keys_.capacity() + ids_.capacity() + offsets_.capacity() + counts_.capacity()) * sizeof(uint32_t);
+  }
 
  private:
   std::vector<uint32_t> keys_, ids_, offsets_, counts_;

@@ -218,7 +218,7 @@ TEST(Render, RegenerationKeepsStreamsFuller) {
   EXPECT_EQ(regen.samples_accumulated, plain.samples_accumulated);
 }
 
-TEST(Render, StreamShadingUtilizationBeatsPacketAndSingleIsOneOverWidth) {
+TEST(Render, StreamShadingUtilizationBeatsPacket) {
   if (!cpu_supports(Isa::avx2)) GTEST_SKIP() << "needs AVX2";
   Loaded l("builtin:materials-16");
   const auto util = [](const RenderStats& st) { return double(st.lanes_active) / double(st.lanes_executed); };
@@ -228,8 +228,41 @@ TEST(Render, StreamShadingUtilizationBeatsPacketAndSingleIsOneOverWidth) {
   // (bench/RESULTS.md). Sorting must still beat packet shading by far.
   EXPECT_GT(util(st), 0.7);
   EXPECT_GT(util(st), 1.5 * util(packet));
-  const RenderStats single = render(l.scene, l.bvh, small(RenderMode::single, 16, 16, 2)).stats;
-  EXPECT_DOUBLE_EQ(double(single.lanes_active) / double(single.lanes_executed), 1.0 / single.simd_width);
+}
+
+TEST(Render, EveryModeShadesEachHitOnce) {
+  // The camera inside a closed sphere: every ray traced (camera or extension) hits and is
+  // shaded exactly once, so the shaded lanes count the rays. Single mode shades one point per
+  // call with the scalar shader (one lane of one lane).
+  Scene sc;
+  sc.name = "inside a sphere";
+  sc.materials.push_back(Material{});
+  MeshBuilder(sc.mesh).sphere(Frame{}, 3.0f, 48, 24);
+  sc.camera.eye = {0, 0.5f, 0};
+  sc.camera.target = {1, 0, 0};
+  sc.camera.vfov_deg = 60;
+  sc.has_camera = true;
+  sc.finalize();
+  Loaded l(std::move(sc));
+  if (!cpu_supports(Isa::avx2)) GTEST_SKIP() << "packet and stream mode need AVX2";
+  for (RenderMode mode : {RenderMode::single, RenderMode::packet, RenderMode::stream}) {
+    const RenderStats st = render(l.scene, l.bvh, small(mode, 24, 16, 4)).stats;
+    SCOPED_TRACE(mode_name(mode));
+    EXPECT_EQ(st.camera_rays, uint64_t(24 * 16 * 4));
+    EXPECT_GT(st.extension_rays, st.camera_rays);
+    EXPECT_EQ(st.lanes_active, st.camera_rays + st.extension_rays);
+    EXPECT_EQ(st.samples_accumulated, st.camera_rays);
+    if (mode == RenderMode::single) {
+      EXPECT_EQ(st.simd_width, 1);
+      EXPECT_EQ(st.lanes_executed, st.lanes_active);
+      EXPECT_EQ(st.shading_batches, st.lanes_active);
+      EXPECT_EQ(st.trace_batches, st.camera_rays + st.extension_rays);
+    } else {
+      EXPECT_GE(st.simd_width, 8);
+      EXPECT_GE(st.lanes_executed, st.lanes_active);
+      EXPECT_EQ(st.lanes_executed % uint64_t(st.simd_width), 0u);
+    }
+  }
 }
 
 TEST(Render, MergingRemaindersPerShaderKindRaisesUtilizationOnly) {

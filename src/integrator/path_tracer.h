@@ -1,0 +1,47 @@
+// Single mode: the reference path tracer of the paper's "single-ray tracing with scalar shading".
+// One path at a time, in a loop over its bounces: the closest hit (intersect1), the light it
+// may hit, next-event estimation with one shadow ray (occluded1), then BSDF sampling and Russian
+// roulette, all with the scalar (W = 1) shaders. No stream, no sort: the estimator in its plainest
+// form. It is the estimator of the SIMD shading kernel (shade.h) with the same random numbers
+// per (pixel, sample, bounce, dimension), so every mode renders the same image up to float
+// rounding (tests/integrator/render_test.cpp, SameImageAcrossModes).
+#pragma once
+#include <cstdint>
+#include "bvh/bvh8.h"
+#include "integrator/environment.h"
+#include "integrator/job_tracer.h"
+#include "scene/camera.h"
+#include "shade/shade.h"
+#include "shade/shading_data.h"
+
+namespace rs {
+
+/// --stats times every timed_path_interval-th path of a thread (rdtsc costs about as much as a
+/// few shading operations, so timing every bounce of every path would cost about a tenth of the
+/// render). The stage shares come from those paths; a prime keeps them from lining up with
+/// tile rows or sample counts.
+constexpr uint64_t timed_path_interval = 61;
+
+class PathTracer final : public JobTracer {
+ public:
+  /// All references must outlive the tracer. frame_width: pixel index = y * frame_width + x.
+  PathTracer(const Bvh8& bvh, const ShadingData& shading, const Environment& env, const CameraFrame& camera,
+             const ShadeConfig& cfg, int frame_width);
+
+  void run(const TileJob& job, float* accum) override;
+
+ private:
+  /// Radiance of sample `sample` of pixel (x, y); Timed: charges its stages to the timers.
+  template <bool Timed>
+  Vec3 trace_path(int x, int y, uint32_t sample);
+
+  const Bvh8& bvh_;
+  const ShadingData& shading_;
+  const Environment& env_;
+  const CameraFrame& camera_;
+  ShadeConfig cfg_;
+  uint32_t frame_width_;
+  uint64_t paths_ = 0;  ///< paths traced by this tracer (picks the timed ones)
+};
+
+}  // namespace rs
