@@ -65,6 +65,9 @@ CLI::App* add_render(CLI::App& app, RenderArgs& a) {
   c->add_option("--env", a.env, "Equirectangular EXR environment light (+y up; importance-sampled)");
   c->add_option("--env-scale", a.env_scale, "Environment radiance scale (also of the white default without lights)")
       ->capture_default_str();
+  c->add_option("--sky", a.sky,
+                "Uniform environment of radiance R,G,B, also where the scene has lights (instead of --env; like "
+                "Embree's pathtracer --ambientlight)");
   c->add_option("--tonemap", a.tonemap, "PNG tonemapping: aces | clamp")
       ->check(CLI::IsMember({"aces", "clamp"}))->capture_default_str();
   c->add_option("--exposure", a.exposure, "PNG exposure in stops")->capture_default_str();
@@ -144,6 +147,10 @@ static RenderSettings make_settings(const RenderArgs& a) {
   s.defer_tails = !a.no_tail_defer;
   s.env_map = a.env;
   s.env_scale = a.env_scale;
+  if (!a.sky.empty()) {
+    if (!a.env.empty()) throw InputError("--sky and --env exclude each other");
+    s.sky = parse_sky(a.sky);
+  }
   s.time_limit = a.time_limit;
   return s;
 }

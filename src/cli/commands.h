@@ -18,7 +18,7 @@ struct RenderArgs {
   uint32_t seed = 0;
   bool regenerate = false, no_tail_merge = false, no_tail_defer = false, quiet = false, half = false;
   float exposure = 0.0f, env_scale = 1.0f;
-  std::string env;
+  std::string env, sky;
   double time_limit = 0.0;
   bool spp_given = false;  ///< --spp was on the command line (else --time-limit renders until the limit)
 };
@@ -60,5 +60,7 @@ int run_merge(const MergeArgs& a);
 void parse_resolution(const std::string& s, int& w, int& h);
 /// Parses the 10 comma-separated numbers of --camera into a Camera.
 Camera parse_camera(const std::string& s);
+/// "R,G,B" of --sky: three finite non-negative numbers; throws InputError otherwise.
+Vec3 parse_sky(const std::string& s);
 
 }  // namespace rs::cli

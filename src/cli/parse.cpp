@@ -55,4 +55,11 @@ Camera parse_camera(const std::string& s) {
   return c;
 }
 
+Vec3 parse_sky(const std::string& s) {
+  const std::vector<double> v = parse_numbers(s, "--sky");
+  if (v.size() != 3 || v[0] < 0 || v[1] < 0 || v[2] < 0 || v[0] > 1e30 || v[1] > 1e30 || v[2] > 1e30)
+    throw InputError("--sky '" + s + "': expected three non-negative numbers R,G,B");
+  return {float(v[0]), float(v[1]), float(v[2])};
+}
+
 }  // namespace rs::cli

@@ -110,6 +110,8 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
   RenderOutput result;
   if (!s.env_map.empty())
     env = Environment::from_exr(s.env_map, s.env_scale);
+  else if (s.sky)
+    env = Environment::constant(*s.sky);
   else if (scene.lights.empty()) {
     env = Environment::constant(Vec3(s.env_scale));
     result.stats.env_default_white = true;

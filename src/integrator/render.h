@@ -41,6 +41,7 @@ struct RenderSettings {
   std::optional<Region> region;  ///< crop of the full width x height frame
   std::string env_map;           ///< equirectangular EXR environment, empty = none
   float env_scale = 1.0f;
+  std::optional<Vec3> sky;       ///< uniform environment radiance (instead of env_map), also with lights
   double time_limit = 0.0;       ///< seconds; 0 = none (progressive passes until the limit)
   bool check_invariants = false; ///< verify stream compaction every bounce (tests; slow)
 };

@@ -129,8 +129,9 @@ RS_INLINE void shade_lanes(const ShadingContext& ctx, const ShadeConfig& cfg, co
     const M to_env = u_sel < F(p_env);
     NeeSample<W> ns = {};
     if (ctx.lights.count > 0 && any(andnot(to_env, alive))) {
-      // reuse the selection number for the area lights (unchanged when p_env = 0)
-      const F u_area = vmin((u_sel - F(p_env)) / F(1.0f - p_env), F(0x1.fffffep-1f));
+      // reuse the selection number for the area lights (unchanged when p_env = 0); lanes that
+      // picked the environment get a negative one, which must still index the light table
+      const F u_area = vclamp<W>((u_sel - F(p_env)) / F(1.0f - p_env), F(0.0f), F(0x1.fffffep-1f));
       ns = nee_area<W>(ctx, sp, u_area, u1, u2);
     }
     if (p_env > 0.0f && any(to_env & alive)) {

@@ -209,5 +209,27 @@ TEST(EnvironmentNee, ModesAgreeUnderAnEnvironmentMap) {
   std::filesystem::remove(base.env_map);
 }
 
+TEST(EnvironmentNee, ModesAgreeUnderAUniformSkyWithAreaLights) {
+  if (!cpu_supports(Isa::avx2)) GTEST_SKIP() << "needs AVX2";
+  // Light selection picks the sky or an area light per lane: the lanes that pick the sky
+  // must not index the light table with their (negative) rescaled selection number.
+  const Scene sc = load_scene("builtin:cornell");
+  const Bvh8 bvh = build_bvh8(sc.mesh);
+  RenderSettings base;
+  base.width = 48;
+  base.height = 32;
+  base.spp = 4;
+  base.seed = 9;
+  base.sky = Vec3(1.0f, 0.5f, 0.25f);
+  base.mode = RenderMode::single;
+  const RenderOutput ref = render(sc, bvh, base);
+  for (RenderMode m : {RenderMode::packet, RenderMode::stream}) {
+    RenderSettings s = base;
+    s.mode = m;
+    const RenderOutput out = render(sc, bvh, s);
+    EXPECT_LT(mismatch_fraction(ref.film, out.film, 2e-3), 0.01) << mode_name(m);
+  }
+}
+
 }  // namespace
 }  // namespace rs
