@@ -6,38 +6,80 @@
 
 namespace rs {
 
+namespace {
+
+/// Pixel (x, y) of Z-order (Morton) index k in a square tile: its bits interleaved, x in the
+/// even ones. Consecutive indices fill 2x1, 2x2, 4x2, 4x4 ... blocks.
+void morton_pixel(uint32_t k, int& x, int& y) {
+  const auto compact = [](uint32_t v) {
+    v &= 0x55555555u;
+    v = (v | (v >> 1)) & 0x33333333u;
+    v = (v | (v >> 2)) & 0x0f0f0f0fu;
+    v = (v | (v >> 4)) & 0x00ff00ffu;
+    return int((v | (v >> 8)) & 0x0000ffffu);
+  };
+  x = compact(k);
+  y = compact(k >> 1);
+}
+
+}  // namespace
+
 /// Walks the (pixel, sample) pairs of a job: tile by tile (tile_size^2 pixels, row-major
 /// over the job), and inside a tile samples in chunks of `chunk` per pixel, the tile's pixels
-/// in row order inside a chunk, so that one stream holds a whole tile at a few spp
-/// (16 x 16 pixels x 8 spp = 2048 rays, the paper's default).
+/// in Z order inside a chunk, so that one stream holds a whole tile at a few spp
+/// (16 x 16 pixels x 8 spp = 2048 rays, the paper's default) and a packet of W camera rays
+/// a 4x4 (W = 16) or 4x2 (W = 8) block of pixels.
 struct TileTracer::SampleCursor {
   const TileJob& job;
   int tile, chunk;
   int tx = 0, ty = 0;  ///< current tile's origin
   int chunk_begin, pixel = 0, s = 0;
+  uint32_t code = 0;   ///< Z-order index of the current pixel in its tile
   SampleCursor(const TileJob& j, int tile_size, int c)
-      : job(j), tile(tile_size), chunk(c), tx(j.x0), ty(j.y0), chunk_begin(j.s0) {}
+      : job(j), tile(tile_size), chunk(c), tx(j.x0), ty(j.y0), chunk_begin(j.s0) {
+    RS_CHECK(tile > 0 && (tile & (tile - 1)) == 0 && tile <= 1 << 15, "tile size must be a power of two");
+    skip_outside();
+  }
   bool done() const { return ty >= job.y1; }
   /// At the first pair of a chunk (a new wave of samples).
   bool at_chunk_start() const { return pixel == 0 && s == 0; }
   /// Current pair, then advance.
   void next(int& x, int& y, int& sample) {
     const int tw = std::min(tile, job.x1 - tx), tp = tw * std::min(tile, job.y1 - ty);
-    x = tx + pixel % tw;
-    y = ty + pixel / tw;
+    morton_pixel(code, x, y);
+    x += tx;
+    y += ty;
     sample = chunk_begin + s;
     const int chunk_len = std::min(chunk, job.s1 - chunk_begin);
     if (++s < chunk_len) return;
     s = 0;
-    if (++pixel < tp) return;
+    ++code;
+    if (++pixel < tp) {
+      skip_outside();
+      return;
+    }
     pixel = 0;
+    code = 0;
     chunk_begin += chunk_len;
-    if (chunk_begin < job.s1) return;
-    chunk_begin = job.s0;
-    tx += tile;
-    if (tx < job.x1) return;
-    tx = job.x0;
-    ty += tile;
+    if (chunk_begin >= job.s1) {
+      chunk_begin = job.s0;
+      tx += tile;
+      if (tx >= job.x1) {
+        tx = job.x0;
+        ty += tile;
+      }
+    }
+    if (!done()) skip_outside();
+  }
+
+ private:
+  /// Moves code past the pixels outside a tile cut by the job's edge (the frame or a crop).
+  void skip_outside() {
+    const int tw = std::min(tile, job.x1 - tx), th = std::min(tile, job.y1 - ty);
+    for (int x, y;; ++code) {
+      morton_pixel(code, x, y);
+      if (x < tw && y < th) return;
+    }
   }
 };
 
