@@ -1,19 +1,20 @@
 #!/usr/bin/env bash
-# The raystream benchmark suite in one command: builds what is missing (Release), runs the eight
-# sections of issue 8 and writes RESULTS.md, CSVs and plots (see bench/README.md).
+# The raystream benchmark suite in one command: builds what is missing (Release), runs the nine
+# sections (those of issue 8, and 9: against Embree's pathtracer) and writes RESULTS.md, CSVs and
+# plots (see bench/README.md).
 #
 #   bash bench/run.sh [--quick] [--scenes DIR] [--threads 1,2] [--build DIR] [--out DIR] [--sections 1,6]
 #
 # --quick     reduced preset (< 3 minutes), used by CI to prove the suite works
 # --scenes    folder of shared scenes (default: RS_SCENES_DIR of the build, else ../shared/scenes)
-# --threads   comma-separated thread counts for the scaling section; the largest is used elsewhere
+# --threads   comma-separated thread counts of sections 8 and 9; the largest is used elsewhere
 # --build     build folder (default: build-bench); configured and built here if needed
 # --out       where RESULTS.md goes (default: bench/); CSVs and plots go to OUT/results/
 # --sections  run only these sections (the report then holds only them)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 repo="$(cd "$here/.." && pwd)"
-quick="" scenes="" threads="1,2" build="$repo/build-bench" out="$here" sections="1,2,3,4,5,6,7,8"
+quick="" scenes="" threads="1,2" build="$repo/build-bench" out="$here" sections="1,2,3,4,5,6,7,8,9"
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --quick) quick="--quick"; shift ;;
@@ -22,7 +23,7 @@ while [[ $# -gt 0 ]]; do
     --build) build="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --sections) sections="$2"; shift 2 ;;
-    -h|--help) sed -n 2,13p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,14p "$0"; exit 0 ;;
     *) echo "bench/run.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done

@@ -9,4 +9,5 @@ $SUDO apt-get install -y --no-install-recommends \
   build-essential cmake ninja-build pkg-config git \
   libglm-dev libtinygltf-dev libopenexr-dev libgtest-dev libgmock-dev libembree-dev libtbb-dev \
   libcli11-dev libstb-dev libtinyobjloader-dev libbenchmark-dev nlohmann-json3-dev \
-  clang libclang-rt-14-dev gnuplot-nox
+  clang libclang-rt-14-dev gnuplot-nox \
+  embree-tools  # Embree's tutorial `pathtracer`: only the benchmark's reference (bench section 9)

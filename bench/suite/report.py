@@ -14,6 +14,7 @@ TITLES = {
     6: "6. Traversal alone: kernels vs Embree on the same rays",
     7: "7. BVH build: ours vs Embree MEDIUM / HIGH",
     8: "8. Thread scaling of stream mode",
+    9: "9. End to end: raystream against Embree's own path tracer",
 }
 
 INTRO = {
@@ -46,6 +47,18 @@ INTRO = {
         "`rtcCommitScene` at RTC_BUILD_QUALITY_MEDIUM / HIGH on the same triangles, per thread count; the executable reports the median "
         "of its repeats, shown as median (min–max) over the runs; ratios inside each run (> 1: ours is faster). SAH cost of our BVH (without / with spatial "
         "splits) and its memory (nodes + triangle blocks). Embree's memory is not reported by the benchmark."),
+    9: ("The shared interiors as OBJ (the files Embree's tutorials read) with their meta.json camera, rendered by "
+        "raystream's three modes and by Embree's tutorial path tracer (Debian embree-tools `pathtracer`: single rays, "
+        "scalar shading) at the same image size, maximum depth and uniform white sky (`--sky 1,1,1` / "
+        "`--ambientlight 1 1 1`), alternating inside each repeat. Both count every ray query (camera or extension "
+        "rays and shadow rays). Path lengths differ: raystream uses Russian roulette from bounce 3 and next-event "
+        "estimation of the sky and of the scene's emitters (Embree's OBJ loader reads no emission, so its "
+        "sponza-dabrovic and modern-hall have none), with max depth D up to D + 1 closest-hit rays and D shadow "
+        "rays per path; Embree's `--max-path-length D` traces at most D closest-hit rays and D shadow rays, no "
+        "roulette, and ends paths whose weight falls below 0.01. Its textures do not load here (the Debian "
+        "build has no PNG/JPEG reader), so it shades them untextured. Embree's figure is its own "
+        "BENCHMARK_RENDER_MRAYPS_AVG: the mean of per-frame Mray/s over the frames left after dropping the slowest "
+        "quarter (1 of 5), which favours it a little; raystream's is all rays ÷ `render_seconds` of one render."),
     8: ("Stream mode on the given thread counts (`--threads`); speed-up over the first count inside each repeat "
         "(thread counts alternate between repeats). Efficiency = speed-up ÷ thread ratio."),
 }
@@ -89,7 +102,7 @@ def assemble(m, P, a, scenes, notes, errors, body, goal_md, goal_notes, timings,
         if os.path.isfile(discussion):
             with open(discussion) as f:
                 out.append("\n" + f.read())
-    for k in (1, 2, 3, 4, 5, 6, 7, 8):
+    for k in (1, 2, 3, 4, 5, 6, 7, 8, 9):
         if k not in body:
             continue
         out.append(f"\n## {TITLES[k]}\n\n{INTRO[k]}\n\n{body[k]}")

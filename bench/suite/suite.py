@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""The raystream benchmark suite (called by bench/run.sh): runs the eight sections of issue 8 and
-writes RESULTS.md, CSV files and gnuplot PNGs. Python standard library only."""
+"""The raystream benchmark suite (called by bench/run.sh): runs the sections of issue 8 (and 9, against
+Embree's pathtracer) and writes RESULTS.md, CSV files and gnuplot PNGs. Python standard library only."""
 import argparse
 import os
 import shutil
@@ -10,9 +10,11 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
+import embree_suite  # noqa: E402
 import goals  # noqa: E402
 import machine  # noqa: E402
 import micro_suite  # noqa: E402
+import report_embree  # noqa: E402
 import report_micro  # noqa: E402
 import report_render  # noqa: E402
 import render_suite  # noqa: E402
@@ -38,13 +40,16 @@ FULL = dict(builtins=["builtin:cornell", "builtin:default", "builtin:materials-1
             thread_scenes=["builtin:materials-100", "sponza-dabrovic"], thread_res="640x360",
             thread_spp=8, thread_repeats=3, trav_rays=131072, trav_runs=1, trav_repeats=5,
             trav_scenes=["builtin:materials-100", "cornell-box", "sponza-dabrovic", "stanford-bunny", "breakfast-room"],
-            bvh_runs=1, bvh_repeats=3, shade_repeats=3, shade_min_time=0.1)
+            bvh_runs=1, bvh_repeats=3, shade_repeats=3, shade_min_time=0.1,
+            embree_scenes=embree_suite.INTERIORS, embree_res="640x360", embree_spp=4, embree_depth=8,
+            embree_frames=(2, 5), embree_repeats=3)
 QUICK = dict(builtins=["builtin:cornell"], shared=["cornell-box"], res="96x64", spp=2, repeats=2,
              mat_counts=[1, 256], mat_res="64x48", mat_spp=1, mat_repeats=1, sweep_scene="builtin:cornell",
              sweep_sizes=[256, 2048, 16384], sweep_res="64x48", sweep_spp=2, sweep_repeats=2,
              thread_scenes=["builtin:cornell"], thread_res="96x64", thread_spp=2, thread_repeats=2, trav_rays=16384,
              trav_runs=2, trav_repeats=1, trav_scenes=["builtin:cornell"], bvh_runs=2, bvh_repeats=1,
-             shade_repeats=1, shade_min_time=0.01)
+             shade_repeats=1, shade_min_time=0.01, embree_scenes=["cornell-box"], embree_res="96x64", embree_spp=2,
+             embree_depth=8, embree_frames=(0, 1), embree_repeats=1)
 
 
 def find_scenes(scenes_dir, only):
@@ -78,7 +83,7 @@ def main():
     ap.add_argument("--scenes", default="")
     ap.add_argument("--threads", default="1,2")
     ap.add_argument("--out", required=True, help="folder for RESULTS.md; CSVs and plots go to OUT/results")
-    ap.add_argument("--sections", default="1,2,3,4,5,6,7,8", help="subset to run, e.g. 1,6")
+    ap.add_argument("--sections", default="1,2,3,4,5,6,7,8,9", help="subset to run, e.g. 1,6")
     ap.add_argument("--repo", default=os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
     a = ap.parse_args()
     P = QUICK if a.quick else FULL
@@ -169,6 +174,25 @@ def main():
                                                                errors))
         raw["bvh"] = rows
         body[7] = report_micro.bvh(rows, res_dir, f"{P['bvh_runs']} run(s) × {P['bvh_repeats']} repeats")
+    if 9 in sections:
+        pt = embree_suite.find_pathtracer()
+        objs, n9 = embree_suite.find_objs(a.scenes, P["embree_scenes"])
+        notes += n9
+        if not pt:
+            notes.append("section 9: Embree's `pathtracer` (Debian embree-tools) not found: not run")
+        elif objs:
+            res9, spp9, d9, fr9 = P["embree_res"], P["embree_spp"], P["embree_depth"], P["embree_frames"]
+            emb_data = timed("9", lambda: embree_suite.run_comparison(rd, pt, objs, MODES, thread_counts, P["embree_repeats"],
+                                                           res9, spp9, d9, fr9, errors))
+            raw["vs_embree"] = {f"{n}|{t}|{e}": v for (n, t, e), v in emb_data.items()}
+            checks = {n: (embree_suite.triangles_of(raystream, o), embree_suite.embree_scene_check(pt, o))
+                      for n, o in objs.items()}
+            cmds = report_embree.commands_for(
+                objs, lambda o, t: embree_suite.embree_command("pathtracer", o, res9, t, d9, fr9), MODES, res9, spp9,
+                thread_counts, d9)
+            body[9] = report_embree.comparison(emb_data, objs, MODES, thread_counts, res_dir,
+                                               f"{res9}, raystream {spp9} spp, Embree {fr9[0]} + {fr9[1]} frames of "
+                                               f"1 spp, max depth {d9}", cmds, checks)
     mach["load_end"] = machine.load_now()
     shutil.rmtree(tmp, ignore_errors=True)
     save_json(os.path.join(res_dir, "raw.json"), {"machine": mach, "preset": P, "data": raw, "errors": errors,
