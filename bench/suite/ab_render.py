@@ -4,11 +4,14 @@ and the report gives per-variant medians and the median of the per-repeat ratios
 variant (the reference), for Mray/s and for the shading and accumulation stage times.
 
     python3 bench/suite/ab_render.py --scenes builtin:materials-100,sponza-dabrovic \\
-        --variant merge= --variant "no-merge=--no-tail-merge" [--raystream build/raystream]
+        --variant merge= --variant "no-merge=--no-tail-merge" [--raystream build/raystream] [--mode stream]
+    python3 bench/suite/ab_render.py --scenes sponza-dabrovic --mode single \\
+        --variant timers@build/raystream= --variant no-timers@build-notimers/raystream=
 
-A variant is NAME=EXTRA ARGS for `render --mode stream` (split on spaces; the first is the
-reference). Shared scenes are named by folder, found as the suite finds them, and rendered from
-their meta.json camera.
+A variant is NAME[@RAYSTREAM]=EXTRA ARGS for `render --mode MODE` (split on spaces; the first is the
+reference; @RAYSTREAM renders it with another binary, e.g. a build with other CMake options).
+Shared scenes are named by folder, found as the suite finds them, and rendered from their meta.json
+camera.
 """
 import argparse
 import os
@@ -32,10 +35,14 @@ def main():
     ap.add_argument("--spp", type=int, default=8)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--mode", default="stream", choices=["single", "packet", "stream"])
     a = ap.parse_args()
-    variants = []
+    tmp = tempfile.mkdtemp(prefix="rs-ab-")
+    variants, renderers = [], {}
     for v in a.variant:
         name, _, extra = v.partition("=")
+        name, _, binary = name.partition("@")
+        renderers[name] = Renderer(os.path.abspath(binary) if binary else a.raystream, tmp)
         variants.append((name, extra.split()))
     names = a.scenes.split(",")
     shared = [n for n in names if not n.startswith("builtin:") and not os.path.exists(n)]
@@ -43,8 +50,8 @@ def main():
     for n in notes:
         print(f"note: {n}")
     files = {os.path.basename(os.path.dirname(f)): f for f in specs}
-    rd = Renderer(a.raystream, tempfile.mkdtemp(prefix="rs-ab-"))
-    print(f"{a.res}, {a.spp} spp, {a.threads} threads, {a.repeats} repeats; ratios to '{variants[0][0]}'")
+    print(f"--mode {a.mode}, {a.res}, {a.spp} spp, {a.threads} threads, {a.repeats} repeats; ratios to "
+          f"'{variants[0][0]}'")
     print("| scene | variant | Mray/s | × ref | shading s | × ref | accumulation s | SIMD util % |")
     print("|---|---|---:|---:|---:|---:|---:|---:|")
     for sc in names:
@@ -53,7 +60,8 @@ def main():
         for r in range(a.repeats):
             order = variants if r % 2 == 0 else variants[::-1]
             for name, extra in order:
-                j = rd.render(f, "stream", a.res, a.spp, a.threads, extra=extra)
+                rd = renderers[name]
+                j = rd.render(f, a.mode, a.res, a.spp, a.threads, extra=extra)
                 if j is None:
                     sys.exit(f"ab_render: {rd.errors[-1]}")
                 t = j["time_breakdown_seconds"]
@@ -63,9 +71,11 @@ def main():
         for name, _ in variants:
             v = runs[name]
             med = {k: statistics.median(x[k] for x in v) for k in ("mrays", "shading", "accumulation")}
-            ratio = {k: statistics.median(x[k] / y[k] for x, y in zip(v, ref)) for k in ("mrays", "shading")}
-            print(f"| {sc} | {name} | {med['mrays']:.2f} | {ratio['mrays']:.3f} | {med['shading']:.4f} | "
-                  f"{ratio['shading']:.3f} | {med['accumulation']:.4f} | {100 * v[0]['util']:.1f} |")
+            # (a build without stage timers reports 0 s per stage: no ratio there)
+            ratio = {k: [x[k] / y[k] for x, y in zip(v, ref) if y[k] > 0] for k in ("mrays", "shading")}
+            ratio = {k: f"{statistics.median(r):.3f}" if r else "–" for k, r in ratio.items()}
+            print(f"| {sc} | {name} | {med['mrays']:.2f} | {ratio['mrays']} | {med['shading']:.4f} | "
+                  f"{ratio['shading']} | {med['accumulation']:.4f} | {100 * v[0]['util']:.1f} |")
 
 
 if __name__ == "__main__":
