@@ -16,10 +16,10 @@
 
 namespace rs {
 
-/// --stats times every timed_path_interval-th path of a thread (rdtsc costs about as much as a
-/// few shading operations, so timing every bounce of every path would cost about a tenth of the
-/// render). The stage shares come from those paths; a prime keeps them from lining up with
-/// tile rows or sample counts.
+/// --stats times every timed_path_interval-th path of a thread: a timer read (rdtsc) takes about
+/// 23 ns on the Zen 5 machines here, and with four or five stage switches per bounce of about a
+/// microsecond, timing every path would cost about a tenth of the render. The stage shares come
+/// from the timed paths; a prime keeps them from lining up with tile rows or sample counts.
 constexpr uint64_t timed_path_interval = 61;
 
 class PathTracer final : public JobTracer {

@@ -29,13 +29,15 @@ struct StageTimers {
   }
 };
 
-/// Adds the cycles between construction and destruction to one stage (two reads: for stages
-/// that run over a whole stream or packet).
+/// Adds the cycles between construction and destruction, times `weight`, to one stage (two
+/// reads: for stages that run over a whole stream or packet). A caller that times only every
+/// k-th call passes weight k to the timed ones and 0 (no reads) to the others.
 class StageScope {
  public:
-  StageScope(StageTimers& t, Stage s) : t_(t), s_(s), start_(stage_timers_enabled ? cycles() : 0) {}
+  StageScope(StageTimers& t, Stage s, uint64_t weight = 1)
+      : t_(t), s_(s), weight_(stage_timers_enabled ? weight : 0), start_(weight_ ? cycles() : 0) {}
   ~StageScope() {
-    if constexpr (stage_timers_enabled) t_.cycles[int(s_)] += cycles() - start_;
+    if (weight_) t_.cycles[int(s_)] += (cycles() - start_) * weight_;
   }
   StageScope(const StageScope&) = delete;
   StageScope& operator=(const StageScope&) = delete;
@@ -43,6 +45,7 @@ class StageScope {
  private:
   StageTimers& t_;
   Stage s_;
+  uint64_t weight_;
   uint64_t start_;
 };
 

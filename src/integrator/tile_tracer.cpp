@@ -88,6 +88,7 @@ TileTracer::TileTracer(const Bvh8& bvh, const ShadingData& shading, const Enviro
     : bvh_(bvh), shading_(shading), env_(env), camera_(camera), cfg_(cfg) {
   RS_CHECK(cfg_.capacity >= 1, "stream capacity");
   const size_t n = cfg_.capacity;
+  timed_bounce_interval_ = n >= timed_rays_per_bounce ? 1 : timed_packet_bounce_interval;
   path_buf_.resize(n);
   paths_ = path_buf_.view();
   free_slots_.reserve(n);
@@ -132,7 +133,7 @@ size_t TileTracer::stream_bytes() const {
 }
 
 size_t TileTracer::generate_camera_rays(SampleCursor& cursor, size_t max_new) {
-  StageScope scope(counters_.timers, Stage::ray_generation);
+  const StageScope scope = stage_timer(Stage::ray_generation);
   size_t made = 0;
   // Without regeneration a call starts one wave and stops at its chunk's end, also where the
   // stream could hold more (a tile cut by the frame or a crop).
@@ -186,7 +187,7 @@ void TileTracer::move_deferred_to_the_end(size_t from) {
 
 void TileTracer::trace_extension_rays() {
   // Closest hits of the new rays [0, traced_count_); the deferred rays after them keep theirs.
-  StageScope scope(counters_.timers, Stage::intersection);
+  const StageScope scope = stage_timer(Stage::intersection);
   if (traced_count_ == 0) return;
   const RaySoA rays{cur_.org[0].data(), cur_.org[1].data(), cur_.org[2].data(), cur_.dir[0].data(),
                     cur_.dir[1].data(), cur_.dir[2].data(), zeros_.data(),      infs_.data()};
@@ -198,7 +199,7 @@ void TileTracer::trace_extension_rays() {
 TileTracer::IdQueue TileTracer::sort_by_material() {
   // Stream mode: a counting sort of the stream by material rank gives one range of ray ids per
   // material (shader kinds contiguous) and, last, the escaped rays.
-  StageScope scope(counters_.timers, Stage::sorting);
+  const StageScope scope = stage_timer(Stage::sorting);
   const ShadingContext& ctx = shading_.context();
   sorter_.sort(cur_.prim.data(), cur_count_, ctx.geom.material, ctx.material_count, ctx.sort_rank);
   const uint32_t b = sorter_.begin(ctx.material_count);
@@ -207,7 +208,7 @@ TileTracer::IdQueue TileTracer::sort_by_material() {
 
 TileTracer::IdQueue TileTracer::split_hits() {
   // Packet mode: hits and escaped rays in stream order.
-  StageScope scope(counters_.timers, Stage::shading);
+  const StageScope scope = stage_timer(Stage::shading);
   size_t misses = 0;
   hit_count_ = 0;
   for (uint32_t i = 0; i < cur_count_; ++i) {
@@ -220,7 +221,7 @@ TileTracer::IdQueue TileTracer::split_hits() {
 }
 
 void TileTracer::shade_hits() {
-  StageScope scope(counters_.timers, Stage::shading);
+  const StageScope scope = stage_timer(Stage::shading);
   const RayHitSoA rh = cur_.view();
   const ShadingContext& ctx = shading_.context();
   ShadeStats stats;
@@ -243,7 +244,7 @@ void TileTracer::shade_hits() {
 
 void TileTracer::handle_escaped_rays(IdQueue escaped) {
   // Escaped rays see the environment, MIS-weighted against its next-event estimation, and end.
-  StageScope scope(counters_.timers, Stage::accumulation);
+  const StageScope scope = stage_timer(Stage::accumulation);
   const EnvLightView& nee = shading_.context().env;
   FinishedOut& fin = out_.out.finished;
   for (size_t k = 0; k < escaped.count; ++k) {
@@ -264,10 +265,10 @@ void TileTracer::trace_shadow_rays() {
   counters_.shadow_rays += sh.count;
   const RaySoA rays{sh.org[0], sh.org[1], sh.org[2], sh.dir[0], sh.dir[1], sh.dir[2], zeros_.data(), sh.tfar};
   {
-    StageScope scope(counters_.timers, Stage::shadow);
+    const StageScope scope = stage_timer(Stage::shadow);
     occluded_stream(cfg_.kernel, bvh_, rays, nullptr, sh.count, occluded_.data());
   }
-  StageScope scope(counters_.timers, Stage::accumulation);
+  const StageScope scope = stage_timer(Stage::accumulation);
   for (size_t i = 0; i < sh.count; ++i) {
     if (occluded_[i]) continue;
     const uint32_t p = sh.path[i];
@@ -276,7 +277,7 @@ void TileTracer::trace_shadow_rays() {
 }
 
 void TileTracer::finish_paths(const TileJob& job) {
-  StageScope scope(counters_.timers, Stage::accumulation);
+  const StageScope scope = stage_timer(Stage::accumulation);
   const FinishedOut& fin = out_.out.finished;
   // Each finished path stores its radiance in its (pixel, sample) slot; run() sums a pixel's
   // slots in sample order at the end of the job. Which stage a path finishes in depends on
@@ -376,6 +377,7 @@ void TileTracer::run(const TileJob& job, float* accum) {
   cur_count_ = traced_count_ = deferred_count_ = 0;
   generate_camera_rays(cursor, cfg_.capacity);
   while (cur_count_ > 0) {
+    timed_ = ++bounces_ % timed_bounce_interval_ == 0;
     // One bounce of every path in the stream, stage by stage.
     trace_extension_rays();
     const IdQueue escaped = cfg_.sort_by_material ? sort_by_material() : split_hits();
@@ -392,7 +394,7 @@ void TileTracer::run(const TileJob& job, float* accum) {
     if (cfg_.check_invariants) check_stream();
   }
   RS_CHECK(cursor.done() && free_slots_.size() == cfg_.capacity, "job ended with samples or paths left");
-  StageScope scope(counters_.timers, Stage::accumulation);
+  const StageScope scope(counters_.timers, Stage::accumulation);  // once per job: always timed
   for (size_t px = 0; px < pixels; ++px) {
     const float* src = sample_radiance_.data() + px * spp * 3;
     float* dst = accum + px * 3;

@@ -46,6 +46,13 @@ struct TracerConfig {
   bool check_invariants = false;
 };
 
+/// --stats times every bounce of a stream of at least timed_rays_per_bounce paths; of a packet
+/// every timed_packet_bounce_interval-th bounce, as a dozen timer reads per bounce of a few rays
+/// would cost several per cent of packet mode (bench/RESULTS.md). A prime, so that the timed
+/// bounces do not line up with a packet's bounce count.
+constexpr size_t timed_rays_per_bounce = 256;
+constexpr uint64_t timed_packet_bounce_interval = 17;
+
 class TileTracer final : public JobTracer {
  public:
   /// All references must outlive the tracer. Allocates the stream buffers once.
@@ -81,6 +88,8 @@ class TileTracer final : public JobTracer {
   void start_next_bounce();
   void move_deferred_to_the_end(size_t from);
   void check_stream() const;
+  /// Charges its scope to stage s when this bounce is timed (for the bounces left out too).
+  StageScope stage_timer(Stage s) { return StageScope(counters_.timers, s, timed_ ? timed_bounce_interval_ : 0); }
 
   const Bvh8& bvh_;
   const ShadingData& shading_;
@@ -108,6 +117,8 @@ class TileTracer final : public JobTracer {
   std::vector<float> sample_radiance_;  ///< the job's samples: [(pixel * spp + s) * 3 + c]
   aligned_vector<float> zeros_, infs_;
   std::vector<uint8_t> occluded_;
+  uint64_t bounces_ = 0, timed_bounce_interval_ = 1;
+  bool timed_ = true;  ///< whether the stages of the current bounce are timed
 };
 
 }  // namespace rs
