@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """A/B of render variants: each repeat renders every variant back to back (in alternating order),
 and the report gives per-variant medians and the median of the per-repeat ratios to the first
-variant (the reference), for Mray/s and for the shading and accumulation stage times.
+variant (the reference), for Mray/s, the render's CPU time (less disturbed by other processes on a
+shared machine than wall time) and the shading and accumulation stage times.
 
     python3 bench/suite/ab_render.py --scenes builtin:materials-100,sponza-dabrovic \\
         --variant merge= --variant "no-merge=--no-tail-merge" [--raystream build/raystream] [--mode stream]
@@ -52,8 +53,9 @@ def main():
     files = {os.path.basename(os.path.dirname(f)): f for f in specs}
     print(f"--mode {a.mode}, {a.res}, {a.spp} spp, {a.threads} threads, {a.repeats} repeats; ratios to "
           f"'{variants[0][0]}'")
-    print("| scene | variant | Mray/s | × ref | shading s | × ref | accumulation s | SIMD util % |")
-    print("|---|---|---:|---:|---:|---:|---:|---:|")
+    print("| scene | variant | Mray/s | × ref (min–max) | CPU s | × ref (min–max) | shading s | × ref | "
+          "accumulation s | SIMD util % |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     for sc in names:
         f = files.get(sc, sc)
         runs = {n: [] for n, _ in variants}
@@ -65,17 +67,19 @@ def main():
                 if j is None:
                     sys.exit(f"ab_render: {rd.errors[-1]}")
                 t = j["time_breakdown_seconds"]
-                runs[name].append({"mrays": j["mrays_per_second"], "shading": t["shading"],
+                runs[name].append({"mrays": j["mrays_per_second"], "cpu": j["render_cpu_seconds"], "shading": t["shading"],
                                    "accumulation": t["accumulation"], "util": j["shading"]["simd_utilization"]})
         ref = runs[variants[0][0]]
         for name, _ in variants:
             v = runs[name]
-            med = {k: statistics.median(x[k] for x in v) for k in ("mrays", "shading", "accumulation")}
+            med = {k: statistics.median(x[k] for x in v) for k in ("mrays", "cpu", "shading", "accumulation")}
             # (a build without stage timers reports 0 s per stage: no ratio there)
-            ratio = {k: [x[k] / y[k] for x, y in zip(v, ref) if y[k] > 0] for k in ("mrays", "shading")}
-            ratio = {k: f"{statistics.median(r):.3f}" if r else "–" for k, r in ratio.items()}
-            print(f"| {sc} | {name} | {med['mrays']:.2f} | {ratio['mrays']} | {med['shading']:.4f} | "
-                  f"{ratio['shading']} | {med['accumulation']:.4f} | {100 * v[0]['util']:.1f} |")
+            ratio = {k: [x[k] / y[k] for x, y in zip(v, ref) if x[k] > 0 and y[k] > 0]
+                     for k in ("mrays", "cpu", "shading")}
+            txt = {k: f"{statistics.median(r):.3f}" + (f" ({min(r):.3f}–{max(r):.3f})" if k != "shading" else "")
+                   if r else "–" for k, r in ratio.items()}
+            print(f"| {sc} | {name} | {med['mrays']:.2f} | {txt['mrays']} | {med['cpu']:.3f} | {txt['cpu']} | "
+                  f"{med['shading']:.4f} | {txt['shading']} | {med['accumulation']:.4f} | {100 * v[0]['util']:.1f} |")
 
 
 if __name__ == "__main__":

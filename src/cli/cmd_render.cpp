@@ -168,6 +168,7 @@ static void write_stats(const std::string& path, const RenderArgs& a, const Rend
   j["threads"] = threads;
   j["stream_size"] = s.mode == RenderMode::stream ? nlohmann::json(s.stream_size) : nlohmann::json(nullptr);
   j["render_seconds"] = st.render_seconds;
+  j["render_cpu_seconds"] = st.render_cpu_seconds;
   j["rays"] = {{"camera", st.camera_rays}, {"extension", st.extension_rays}, {"shadow", st.shadow_rays},
                {"total", st.total_rays()}};
   j["mrays_per_second"] = st.render_seconds > 0 ? double(st.total_rays()) / st.render_seconds * 1e-6 : 0.0;

@@ -153,6 +153,7 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
   tbb::enumerable_thread_specific<std::vector<float>> scratch;
 
   Stopwatch clock;
+  const double cpu_start = process_cpu_seconds();
   int done_spp = 0;
   std::atomic<size_t> tiles_done{0};  // for progress
   std::atomic<uint64_t> rays_done{0};
@@ -211,6 +212,7 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
   }
   RenderStats& st = result.stats;
   st.render_seconds = clock.seconds();
+  st.render_cpu_seconds = process_cpu_seconds() - cpu_start;
   st.spp_done = done_spp;
 
   TracerCounters total;

@@ -54,6 +54,7 @@ struct RenderStats {
   uint64_t deferred_hits = 0;        ///< hits left for a later stage (shaded then, counted once in lanes_active)
   uint64_t deferred_again = 0;       ///< of deferred_hits, hits that had been deferred before
   double render_seconds = 0;
+  double render_cpu_seconds = 0;     ///< CPU time of the process during the render, all threads
   double t_ray_generation = 0, t_intersection = 0, t_sorting = 0, t_shading = 0, t_shadow = 0, t_accumulation = 0;
   uint64_t samples_accumulated = 0;  ///< path samples that reached the image (width x height x spp)
   uint64_t dropped_samples = 0;      ///< of those, samples dropped as NaN/Inf

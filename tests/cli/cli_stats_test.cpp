@@ -39,6 +39,10 @@ TEST(CliStats, RenderStatsHoldEveryFieldAndAddUp) {
     EXPECT_EQ(j.at("stream_size"), 2048);
     const double seconds = j.at("render_seconds");
     EXPECT_GT(seconds, 0.0);
+    // CPU time of the render: at most its 2 threads for its wall time (plus clock granularity)
+    const double cpu = j.at("render_cpu_seconds");
+    EXPECT_GT(cpu, 0.0);
+    EXPECT_LE(cpu, 2.0 * seconds + 0.01);
     const nlohmann::json& rays = j.at("rays");
     EXPECT_EQ(rays.at("camera"), 32 * 32 * 8);
     const uint64_t total = rays.at("total");
