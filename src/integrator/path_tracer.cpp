@@ -108,8 +108,8 @@ Vec3 PathTracer::trace_path(int x, int y, uint32_t sample) {
     counters_.shading.lanes_active += 1;
     counters_.shading.lanes_executed += 1;
 
-    // A light hit by the BSDF sample: its emission, weighted against light sampling at the
-    // previous vertex (which would have found this point with pdf_light).
+    // A light the ray hits: its emission, weighted against light sampling at the previous
+    // vertex, which would have found this point with pdf_light (camera rays: weight 1).
     if (m.light_pdf_area > 0.0f) {
       const float dist2 = hit.t * hit.t * dot(dir, dir);
       const float cos_l = vmax(vabs(dot(sp.ngw, sp.wo)), 1e-8f);

@@ -84,17 +84,21 @@ TEST_P(SameImageAcrossModes, AgreesPerPixel) {
 
 INSTANTIATE_TEST_SUITE_P(Builtins, SameImageAcrossModes, ::testing::Values("builtin:cornell", "builtin:materials-16"));
 
-TEST(Render, StreamIsBitIdenticalForOneAndTwoThreads) {
+TEST(Render, EveryModeIsBitIdenticalForOneAndTwoThreads) {
   Loaded l("builtin:materials-16");
-  for (bool regen : {false, true}) {
-    RenderSettings s = small(RenderMode::stream, 40, 40, 8);
-    s.regenerate = regen;
-    const RenderOutput a = render_with_threads(l.scene, l.bvh, s, 1);
-    const RenderOutput b = render_with_threads(l.scene, l.bvh, s, 2);
-    ASSERT_EQ(a.film.rgb.size(), b.film.rgb.size());
-    EXPECT_EQ(a.film.rgb, b.film.rgb) << "regenerate " << regen;
-    EXPECT_EQ(a.stats.total_rays(), b.stats.total_rays());
-  }
+  const bool simd = cpu_supports(Isa::avx2);  // packet and stream mode shade with AVX2 or AVX-512
+  for (RenderMode mode : {RenderMode::single, RenderMode::packet, RenderMode::stream})
+    for (bool regen : {false, true}) {
+      if ((mode != RenderMode::stream && regen) || (mode != RenderMode::single && !simd)) continue;
+      RenderSettings s = small(mode, 40, 40, 8);
+      s.regenerate = regen;
+      const RenderOutput a = render_with_threads(l.scene, l.bvh, s, 1);
+      const RenderOutput b = render_with_threads(l.scene, l.bvh, s, 2);
+      ASSERT_EQ(a.film.rgb.size(), b.film.rgb.size());
+      EXPECT_EQ(a.film.rgb, b.film.rgb) << mode_name(mode) << " regenerate " << regen;
+      EXPECT_EQ(a.stats.total_rays(), b.stats.total_rays());
+    }
+  if (!simd) GTEST_SKIP() << "packet and stream mode need AVX2: only single mode was compared";
 }
 
 TEST(Render, CornellHasNoNaNsAndMatchesAHigherSppMean) {
