@@ -67,7 +67,7 @@ def main():
                 if j is None:
                     sys.exit(f"ab_render: {rd.errors[-1]}")
                 t = j["time_breakdown_seconds"]
-                runs[name].append({"mrays": j["mrays_per_second"], "cpu": j["render_cpu_seconds"], "shading": t["shading"],
+                runs[name].append({"mrays": j["mrays_per_second"], "cpu": j.get("render_cpu_seconds", 0.0), "shading": t["shading"],
                                    "accumulation": t["accumulation"], "util": j["shading"]["simd_utilization"]})
         ref = runs[variants[0][0]]
         for name, _ in variants:
