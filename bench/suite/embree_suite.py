@@ -42,14 +42,21 @@ def find_objs(scenes_dir, names):
     return found, notes
 
 
+def embree_isa():
+    """Embree's ISA to match raystream's: RS_FORCE_ISA=avx2 / avx512 forces both (else each picks its widest)."""
+    isa = os.environ.get("RS_FORCE_ISA", "")
+    return isa if isa in ("avx2", "avx512") else None
+
+
 def embree_command(pathtracer, obj, res, threads, max_depth, frames):
     """The pathtracer command line for obj at the meta.json camera (`--fov` is vertical, as raystream's vfov)."""
     cam = [float(x) for x in meta_camera(obj).split(",")]
     w, h = res.split("x")
     f = lambda v: [repr(x) for x in v]  # noqa: E731
+    isa = ["--rtcore", f"isa={embree_isa()}"] if embree_isa() else []
     return ([pathtracer, "-i", obj, "--size", w, h, "--vp", *f(cam[0:3]), "--vi", *f(cam[3:6]), "--vu", *f(cam[6:9]),
              "--fov", repr(cam[9]), "--ambientlight", *f(SKY), "--max-path-length", str(max_depth),
-             "--threads", str(threads), "--benchmark", str(frames[0]), str(frames[1])])
+             "--threads", str(threads), *isa, "--benchmark", str(frames[0]), str(frames[1])])
 
 
 def raystream_extra():

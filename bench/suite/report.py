@@ -58,7 +58,9 @@ INTRO = {
         "roulette, and ends paths whose weight falls below 0.01. Its textures do not load here (the Debian "
         "build has no PNG/JPEG reader), so it shades them untextured. Embree's figure is its own "
         "BENCHMARK_RENDER_MRAYPS_AVG: the mean of per-frame Mray/s over the frames left after dropping the slowest "
-        "quarter (1 of 5), which favours it a little; raystream's is all rays ÷ `render_seconds` of one render."),
+        "quarter (1 of 5), which favours it a little; raystream's is all rays ÷ `render_seconds` of one render. "
+        "Each side runs its widest ISA; with `RS_FORCE_ISA=avx2` in the environment the suite also passes "
+        "`--rtcore isa=avx2` to Embree."),
     8: ("Stream mode on the given thread counts (`--threads`); speed-up over the first count inside each repeat "
         "(thread counts alternate between repeats). Efficiency = speed-up ÷ thread ratio."),
 }
