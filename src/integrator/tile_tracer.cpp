@@ -97,7 +97,7 @@ TileTracer::TileTracer(const Bvh8& bvh, const ShadingData& shading, const Enviro
   cur_.resize(n + compress_slack);
   out_.resize(n);
   hit_ids_.resize(n);
-  miss_ids_.resize(n);
+  if (!cfg_.sort_by_material) miss_ids_.resize(n);  // sorted, the escaped rays are the sort's last range
   deferred_ids_.resize(n);
   zeros_.assign(n + compress_slack, 0.0f);
   infs_.assign(n + compress_slack, inf);

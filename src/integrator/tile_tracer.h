@@ -109,7 +109,7 @@ class TileTracer final : public JobTracer {
   // (the sorter's miss range, or miss_ids_); shading fills the next rays, shadow rays and
   // finished paths of out_ and the deferred hits in deferred_ids_.
   MaterialSorter sorter_;
-  std::vector<uint32_t> hit_ids_, miss_ids_;  ///< sorted mode: hit_ids_ is shade_sorted's scratch
+  std::vector<uint32_t> hit_ids_, miss_ids_;  ///< sorted mode: hit_ids_ is shade_sorted's scratch, no miss_ids_
   size_t hit_count_ = 0;
   ShadeOutBuffers out_;
   std::vector<uint32_t> deferred_ids_;
