@@ -210,7 +210,7 @@ TEST(EnvironmentNee, ModesAgreeUnderAnEnvironmentMap) {
 }
 
 TEST(EnvironmentNee, ModesAgreeUnderAUniformSkyWithAreaLights) {
-  if (!cpu_supports(Isa::avx2)) GTEST_SKIP() << "needs AVX2";
+  if (active_isa() == Isa::scalar) GTEST_SKIP() << "packet and stream mode need AVX2 (the active ISA is scalar)";
   // Light selection picks the sky or an area light per lane: the lanes that pick the sky
   // must not index the light table with their (negative) rescaled selection number.
   const Scene sc = load_scene("builtin:cornell");

@@ -86,7 +86,7 @@ INSTANTIATE_TEST_SUITE_P(Builtins, SameImageAcrossModes, ::testing::Values("buil
 
 TEST(Render, EveryModeIsBitIdenticalForOneAndTwoThreads) {
   Loaded l("builtin:materials-16");
-  const bool simd = cpu_supports(Isa::avx2);  // packet and stream mode shade with AVX2 or AVX-512
+  const bool simd = active_isa() != Isa::scalar;  // packet and stream mode shade with AVX2 or AVX-512
   for (RenderMode mode : {RenderMode::single, RenderMode::packet, RenderMode::stream})
     for (bool regen : {false, true}) {
       if ((mode != RenderMode::stream && regen) || (mode != RenderMode::single && !simd)) continue;
@@ -98,7 +98,7 @@ TEST(Render, EveryModeIsBitIdenticalForOneAndTwoThreads) {
       EXPECT_EQ(a.film.rgb, b.film.rgb) << mode_name(mode) << " regenerate " << regen;
       EXPECT_EQ(a.stats.total_rays(), b.stats.total_rays());
     }
-  if (!simd) GTEST_SKIP() << "packet and stream mode need AVX2: only single mode was compared";
+  if (!simd) GTEST_SKIP() << "packet and stream mode need AVX2 (the active ISA is scalar): only single mode was compared";
 }
 
 TEST(Render, CornellHasNoNaNsAndMatchesAHigherSppMean) {
@@ -248,8 +248,9 @@ TEST(Render, EveryModeShadesEachHitOnce) {
   sc.has_camera = true;
   sc.finalize();
   Loaded l(std::move(sc));
-  if (!cpu_supports(Isa::avx2)) GTEST_SKIP() << "packet and stream mode need AVX2";
+  const bool simd = active_isa() != Isa::scalar;  // packet and stream mode shade with AVX2 or AVX-512
   for (RenderMode mode : {RenderMode::single, RenderMode::packet, RenderMode::stream}) {
+    if (mode != RenderMode::single && !simd) continue;
     const RenderStats st = render(l.scene, l.bvh, small(mode, 24, 16, 4)).stats;
     SCOPED_TRACE(mode_name(mode));
     EXPECT_EQ(st.camera_rays, uint64_t(24 * 16 * 4));
@@ -267,6 +268,7 @@ TEST(Render, EveryModeShadesEachHitOnce) {
       EXPECT_EQ(st.lanes_executed % uint64_t(st.simd_width), 0u);
     }
   }
+  if (!simd) GTEST_SKIP() << "packet and stream mode need AVX2 (the active ISA is scalar): only single mode was checked";
 }
 
 TEST(Render, MergingRemaindersPerShaderKindRaisesUtilizationOnly) {
