@@ -23,8 +23,8 @@ INTRO = {
         "(the paper's method). Mray/s counts every ray traced (camera, extension, shadow). Median of the repeats "
         "(min–max); the × single ratios are taken inside each repeat, where the three modes ran back to back "
         "(in alternating order), then the median of those ratios is shown."),
-    2: ("Active lanes ÷ executed lanes over all shading calls (`shading.simd_utilization`). Single mode shades one "
-        "point per call on a SIMD-width accounting, so its figure is 1/width by construction."),
+    2: ("Active lanes ÷ executed lanes over all shading calls (`shading.simd_utilization`) of the SIMD modes. "
+        "Single mode is left out: it shades one point per call with the scalar (1-lane) shader."),
     3: ("Wall-time share of each stage (`time_breakdown_seconds`) divided by the rays traced, in ns per ray, "
         "median of the repeats. Stacked bars: one per scene and mode."),
     4: ("`builtin:materials-N`: the same geometry with N materials; the paper's last figure. Utilization falls with N "

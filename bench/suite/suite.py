@@ -128,7 +128,8 @@ def main():
         widths = [w for w in WIDTHS if w[1] <= (16 if mach["isa"] == "avx512" else 8)]
         width_data = timed("2b", lambda: render_suite.run_widths(rd, scenes, widths, P["res"], 2 * P["spp"], tmax))
         raw["widths"] = {f"{scene_name(s)}|{w}": v for (s, w), v in width_data.items()}
-        body[2] = (report_render.utilization(main_data, scenes, MODES, res_dir) +
+        simd_modes = [m for m in MODES if m != "single"]  # single mode shades with the 1-lane scalar shader
+        body[2] = (report_render.utilization(main_data, scenes, simd_modes, res_dir) +
                    report_render.utilization_widths(main_data, width_data, scenes, widths, res_dir,
                                                     cfg(P["res"], 2 * P["spp"], tmax)))
         body[3] = report_render.breakdown(main_data, scenes, MODES, res_dir)
