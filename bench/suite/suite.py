@@ -93,11 +93,12 @@ def main():
     raystream = os.path.join(a.build, "raystream")
     res_dir = os.path.join(a.out, "results")
     os.makedirs(res_dir, exist_ok=True)
+    t_start = time.time()
+    # (before the stale figures go: their deletion would mark the working tree as changed)
+    mach = machine.collect(a.repo, a.build, raystream, thread_counts)
     for f in os.listdir(res_dir):  # stale figures of an earlier run would be misread as this run's
         if f.split(".")[-1] in ("png", "csv", "dat", "gp"):
             os.remove(os.path.join(res_dir, f))
-    t_start = time.time()
-    mach = machine.collect(a.repo, a.build, raystream, thread_counts)
     log(f"machine: {mach['cpu']}, ISA {mach['isa']}, load {mach['load_start']}")
 
     notes = []

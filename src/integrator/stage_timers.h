@@ -16,6 +16,14 @@ constexpr bool stage_timers_enabled = RS_STAGE_TIMERS != 0;
 
 enum class Stage { ray_generation, intersection, sorting, shading, shadow, accumulation, count };
 
+/// Cycles that a cycles() read adds to the interval it ends (the shortest of a few back-to-back
+/// reads, measured once per process). The timers subtract it from every interval, so that a
+/// stage that lasts a few hundred cycles per ray is not charged for the timer's own reads.
+uint64_t timer_read_cycles();
+
+/// b - a less one timer read, at least 0.
+inline uint64_t timed_cycles(uint64_t a, uint64_t b, uint64_t read) { return b - a > read ? b - a - read : 0; }
+
 struct StageTimers {
   uint64_t cycles[int(Stage::count)] = {};
   StageTimers& operator+=(const StageTimers& o) {
@@ -37,7 +45,7 @@ class StageScope {
   StageScope(StageTimers& t, Stage s, uint64_t weight = 1)
       : t_(t), s_(s), weight_(stage_timers_enabled ? weight : 0), start_(weight_ ? cycles() : 0) {}
   ~StageScope() {
-    if (weight_) t_.cycles[int(s_)] += (cycles() - start_) * weight_;
+    if (weight_) t_.cycles[int(s_)] += timed_cycles(start_, cycles(), timer_read_cycles()) * weight_;
   }
   StageScope(const StageScope&) = delete;
   StageScope& operator=(const StageScope&) = delete;
@@ -55,17 +63,18 @@ class StageScope {
 template <bool On>
 class StageClock {
  public:
-  StageClock(StageTimers& t, Stage first) : t_(t), s_(first), last_(on ? cycles() : 0) {}
+  StageClock(StageTimers& t, Stage first)
+      : t_(t), s_(first), read_(on ? timer_read_cycles() : 0), last_(on ? cycles() : 0) {}
   void enter(Stage s) {
     if constexpr (on) {
       const uint64_t now = cycles();
-      t_.cycles[int(s_)] += now - last_;
+      t_.cycles[int(s_)] += timed_cycles(last_, now, read_);
       last_ = now;
       s_ = s;
     }
   }
   ~StageClock() {
-    if constexpr (on) t_.cycles[int(s_)] += cycles() - last_;
+    if constexpr (on) t_.cycles[int(s_)] += timed_cycles(last_, cycles(), read_);
   }
   StageClock(const StageClock&) = delete;
   StageClock& operator=(const StageClock&) = delete;
@@ -74,7 +83,7 @@ class StageClock {
   static constexpr bool on = On && stage_timers_enabled;
   StageTimers& t_;
   Stage s_;
-  uint64_t last_;
+  uint64_t read_, last_;
 };
 
 }  // namespace rs
