@@ -59,31 +59,46 @@ class StageScope {
 
 /// A running clock that charges the time since the last switch to the current stage: one read
 /// per switch, for code that switches stages per ray. On = false compiles it away, so a caller
-/// can time only a sample of its work (single mode times every k-th path).
+/// can time only a sample of its work (single mode times every k-th path). The times reach
+/// `t` when the clock ends, unless one interval lasted over max_interval_cycles: the thread was
+/// then descheduled (a per-ray stage takes microseconds), and on a shared machine one such
+/// interval in a sampled path would outweigh thousands of others.
 template <bool On>
 class StageClock {
  public:
+  static constexpr uint64_t max_interval_cycles = uint64_t(1) << 18;  ///< about 100 us
+
   StageClock(StageTimers& t, Stage first)
       : t_(t), s_(first), read_(on ? timer_read_cycles() : 0), last_(on ? cycles() : 0) {}
   void enter(Stage s) {
     if constexpr (on) {
       const uint64_t now = cycles();
-      t_.cycles[int(s_)] += timed_cycles(last_, now, read_);
+      add(now);
       last_ = now;
       s_ = s;
     }
   }
   ~StageClock() {
-    if constexpr (on) t_.cycles[int(s_)] += timed_cycles(last_, cycles(), read_);
+    if constexpr (on) {
+      add(cycles());
+      if (!descheduled_) t_ += own_;
+    }
   }
   StageClock(const StageClock&) = delete;
   StageClock& operator=(const StageClock&) = delete;
 
  private:
   static constexpr bool on = On && stage_timers_enabled;
+  void add(uint64_t now) {
+    const uint64_t c = timed_cycles(last_, now, read_);
+    descheduled_ |= c > max_interval_cycles;
+    own_.cycles[int(s_)] += c;
+  }
   StageTimers& t_;
+  StageTimers own_;
   Stage s_;
   uint64_t read_, last_;
+  bool descheduled_ = false;
 };
 
 }  // namespace rs
