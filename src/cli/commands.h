@@ -1,8 +1,11 @@
 // The raystream subcommands: option structs, CLI11 registration, and their run functions.
 #pragma once
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <string>
+#include <type_traits>
 #include <vector>
+#include "bvh/bvh8.h"
 #include "integrator/render.h"
 
 namespace rs::cli {
@@ -13,6 +16,7 @@ struct RenderArgs {
   std::string res = "640x360";
   std::string camera;
   std::string mode = "stream", traversal = "single", tonemap = "aces";
+  std::string triangle = "watertight";
   std::string region, sample_range;
   int spp = 16, max_depth = 8, threads = 0, simd = 0, stream_size = 2048;
   uint32_t seed = 0;
@@ -41,9 +45,15 @@ struct InfoArgs {
 struct TraceArgs {
   std::string scene, rays, out, stats;
   std::string kernel = "single";
+  std::string triangle = "watertight";
   bool occluded = false;
   int threads = 0, repeat = 1;
 };
+
+/// The `--triangle watertight|moller` option of render and trace: the ray/triangle test the
+/// BVH's leaves are laid out for (bvh/bvh8.h).
+void add_triangle_option(CLI::App* c, std::string& value);
+TriangleTest parse_triangle_test(const std::string& name);
 
 CLI::App* add_render(CLI::App& app, RenderArgs& a);
 CLI::App* add_info(CLI::App& app, InfoArgs& a);
@@ -55,6 +65,26 @@ int run_render(const RenderArgs& a);
 int run_info(const InfoArgs& a);
 int run_trace(const TraceArgs& a);
 int run_merge(const MergeArgs& a);
+
+/// The check of every floating-point option: a finite number of type T ("nan", "inf" and values
+/// that overflow T are refused with a one-line usage error).
+template <class T>
+CLI::Validator finite_number() {
+  static_assert(std::is_floating_point_v<T>);
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        T x{};
+        if (!CLI::detail::lexical_cast(s, x) || !std::isfinite(x)) return "'" + s + "' is not a finite number";
+        return {};
+      },
+      "FINITE");
+}
+
+/// Adds a floating-point option with the finite_number check.
+template <class T>
+CLI::Option* add_number(CLI::App* c, const std::string& name, T& value, const std::string& description) {
+  return c->add_option(name, value, description)->check(finite_number<T>());
+}
 
 /// Parses "WxH" (both in 1..16384).
 void parse_resolution(const std::string& s, int& w, int& h);

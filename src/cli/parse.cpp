@@ -62,4 +62,18 @@ Vec3 parse_sky(const std::string& s) {
   return {float(v[0]), float(v[1]), float(v[2])};
 }
 
+void add_triangle_option(CLI::App* c, std::string& value) {
+  c->add_option("--triangle", value,
+                "Ray/triangle test: watertight (Woop et al. 2013, no ray slips through shared edges) | moller "
+                "(Moller-Trumbore on precomputed edges, Embree's default; fewer operations, not watertight)")
+      ->check(CLI::IsMember({"watertight", "moller"}))
+      ->capture_default_str();
+}
+
+TriangleTest parse_triangle_test(const std::string& name) {
+  if (name == "moller") return TriangleTest::moller;
+  if (name == "watertight") return TriangleTest::watertight;
+  throw InputError("--triangle " + name + ": expected watertight or moller");
+}
+
 }  // namespace rs::cli
