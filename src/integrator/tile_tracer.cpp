@@ -129,7 +129,7 @@ size_t TileTracer::stream_bytes() const {
   b += capacity_bytes(hit_ids_) + capacity_bytes(miss_ids_) + capacity_bytes(deferred_ids_) +
        capacity_bytes(free_slots_);
   b += capacity_bytes(zeros_) + capacity_bytes(infs_) + capacity_bytes(occluded_);
-  return b;
+  return b + kernel_scratch_;
 }
 
 size_t TileTracer::generate_camera_rays(SampleCursor& cursor, size_t max_new) {
@@ -394,6 +394,8 @@ void TileTracer::run(const TileJob& job, float* accum) {
     if (cfg_.check_invariants) check_stream();
   }
   RS_CHECK(cursor.done() && free_slots_.size() == cfg_.capacity, "job ended with samples or paths left");
+  // The stream kernels keep their scratch per thread: only this thread can read its size.
+  kernel_scratch_ = std::max(kernel_scratch_, kernel_scratch_bytes(cfg_.kernel, active_isa()));
   const StageScope scope(counters_.timers, Stage::accumulation);  // once per job: always timed
   for (size_t px = 0; px < pixels; ++px) {
     const float* src = sample_radiance_.data() + px * spp * 3;

@@ -63,7 +63,8 @@ class TileTracer final : public JobTracer {
   void run(const TileJob& job, float* accum) override;
 
   /// Sum of the capacities of the stream's buffers, as allocated: path state, rays + hits, the
-  /// output queues, sort buffers, id queues, the free-slot list and the occlusion flags.
+  /// output queues, sort buffers, id queues, the free-slot list, the occlusion flags and the
+  /// traversal kernel's per-thread scratch (DRST/ORST), read on the tracer's thread after a job.
   size_t stream_bytes() const override;
   /// The per-sample radiance buffer of the largest job so far (not stream state: it is written
   /// once per finished path and read once at the end of the job).
@@ -114,6 +115,7 @@ class TileTracer final : public JobTracer {
   ShadeOutBuffers out_;
   std::vector<uint32_t> deferred_ids_;
   size_t deferred_count_ = 0;
+  size_t kernel_scratch_ = 0;  ///< kernel_scratch_bytes() on this tracer's thread, largest after a job
   std::vector<float> sample_radiance_;  ///< the job's samples: [(pixel * spp + s) * 3 + c]
   aligned_vector<float> zeros_, infs_;
   std::vector<uint8_t> occluded_;

@@ -345,6 +345,24 @@ TEST(Render, StreamBytesPerThreadUnder400KBAt2K) {
   EXPECT_LT(st.stream_bytes_per_thread, 400u * 1024);
 }
 
+TEST(Render, StreamBytesPerThreadCountTheStreamKernelsScratch) {
+  Loaded l("builtin:cornell");
+  const RenderStats plain = render(l.scene, l.bvh, small(RenderMode::stream, 16, 16, 8)).stats;
+  bool compared = false;
+  for (StreamTraversal t : {StreamTraversal::drst, StreamTraversal::orst}) {
+    RenderSettings s = small(RenderMode::stream, 16, 16, 8);
+    s.traversal = t;
+    const Kernel k = t == StreamTraversal::drst ? Kernel::drst : Kernel::orst;
+    if (!kernel_available(k, active_isa())) continue;
+    compared = true;
+    // The same stream buffers plus the kernel's per-thread scratch, which holds at least one
+    // ray id per ray of the 2K stream.
+    EXPECT_GE(render(l.scene, l.bvh, s).stats.stream_bytes_per_thread, plain.stream_bytes_per_thread + 2048 * 4)
+        << traversal_name(t);
+  }
+  if (!compared) GTEST_SKIP() << "no DRST or ORST kernel for ISA " << isa_name(active_isa());
+}
+
 TEST(Render, RegionMatchesTheFullFrameBitForBit) {
   // The crop's tiles and jobs are cut differently from the full frame's. 16 spp takes two
   // sample waves in a full tile; materials-16 merges and defers shading remainders, which
