@@ -113,9 +113,11 @@ def assemble(m, P, a, scenes, notes, errors, body, goal_md, goal_notes, timings,
                        "Million shading points per second on 4K-ray batches, scalar / AVX2 / AVX-512, cheap and expensive "
                        "shaders, material-sorted vs random order; and the counting sort vs std::sort in ns per ray. "
                        "Median aggregate of the repetitions.\n\n" + body["6b"])
-    portable = os.path.join(a.out, "results", "portable_build.md")  # hand-written (issue 17)
-    if os.path.isfile(portable):
-        with open(portable) as f:
-            out.append("\n" + f.read())
+    # hand-written parts, kept across runs: issue 17's build A/B, issue 20's stage timers A/B
+    for part in ("portable_build.md", "stage_timers_ab.md"):
+        path = os.path.join(a.out, "results", part)
+        if os.path.isfile(path):
+            with open(path) as f:
+                out.append("\n" + f.read())
     out.append("\n## Time per section\n\n" + md_table(["section", "seconds"], [[k, f"{v:.0f}"] for k, v in timings.items()]))
     return "".join(out)
