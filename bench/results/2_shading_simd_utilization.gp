@@ -27,4 +27,4 @@ set yrange [0:*]
 set bars front
 set datafile missing 'NaN'
 set key autotitle columnhead
-plot "2_shading_simd_utilization.dat" using 2:3:4:xtic(1) title "single + scalar", "2_shading_simd_utilization.dat" using 5:6:7:xtic(1) title "packet + SIMD", "2_shading_simd_utilization.dat" using 8:9:10:xtic(1) title "stream"
+plot "2_shading_simd_utilization.dat" using 2:3:4:xtic(1) title "packet + SIMD", "2_shading_simd_utilization.dat" using 5:6:7:xtic(1) title "stream"

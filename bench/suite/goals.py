@@ -108,14 +108,18 @@ def check(main, scenes, mat, mat_counts, sweep, thr, thr_counts, paper_scenes, w
                          ", ".join(f"{k} {fmt(v)}×" for k, v in sorted(sp.items())),
                          _verdict(all(v >= target for v in sp.values()))])
 
-    # 6. stream memory per thread at 2K rays
-    mem = []
+    # 6. stream memory per thread at 2K rays (stream buffers + the traversal kernel's per-thread
+    # scratch), judged on the default kernel (single-ray traversal inside the stream); DRST / ORST
+    # add their scratch and get a row of their own
+    mem = {}
     for runs in list(sweep.values()) + [main[k] for k in main if k[1] == "stream"]:
         for d in runs:
             if d and d.get("stream_size") == 2048 and d.get("stream_bytes_per_thread"):
-                mem.append(d["stream_bytes_per_thread"])
-    if mem:
-        m = max(mem)
-        rows.append(["stream memory per thread at 2K rays < 400 KB",
-                     f"{m} bytes = {m / 1000:.0f} KB ({m / 1024:.0f} KiB), largest over all 2K runs", _verdict(m < 400000)])
+                mem.setdefault(d.get("traversal", "single"), []).append(d["stream_bytes_per_thread"])
+    for kernel, title in (("single", "stream memory per thread at 2K rays < 400 KB"),
+                          ("drst", "… with DRST traversal (its scratch included)"),
+                          ("orst", "… with ORST traversal (its scratch included)")):
+        if kernel in mem:
+            m = max(mem[kernel])
+            rows.append([title, f"{m} bytes = {m / 1000:.0f} KB ({m / 1024:.0f} KiB), largest over the 2K runs", _verdict(m < 400000)])
     return md_table(["goal (issue 7 / the paper)", "measured in this run", "verdict"], rows, "lll"), notes

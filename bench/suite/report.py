@@ -113,8 +113,8 @@ def assemble(m, P, a, scenes, notes, errors, body, goal_md, goal_notes, timings,
                        "Million shading points per second on 4K-ray batches, scalar / AVX2 / AVX-512, cheap and expensive "
                        "shaders, material-sorted vs random order; and the counting sort vs std::sort in ns per ray. "
                        "Median aggregate of the repetitions.\n\n" + body["6b"])
-    # hand-written parts, kept across runs: issue 17's build A/B, issue 20's stage timers A/B
-    for part in ("portable_build.md", "stage_timers_ab.md"):
+    # hand-written parts, kept across runs: issue 17's build A/B, issue 20's timers A/B and profile
+    for part in ("portable_build.md", "stage_timers_ab.md", "packet_profile.md"):
         path = os.path.join(a.out, "results", part)
         if os.path.isfile(path):
             with open(path) as f:
