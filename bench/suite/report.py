@@ -14,6 +14,7 @@ TITLES = {
     6: "6. Traversal alone: kernels vs Embree on the same rays",
     7: "7. BVH build: ours vs Embree MEDIUM / HIGH",
     8: "8. Thread scaling of stream mode",
+    9: "9. End to end: raystream against Embree's own path tracer",
 }
 
 INTRO = {
@@ -22,8 +23,8 @@ INTRO = {
         "(the paper's method). Mray/s counts every ray traced (camera, extension, shadow). Median of the repeats "
         "(min–max); the × single ratios are taken inside each repeat, where the three modes ran back to back "
         "(in alternating order), then the median of those ratios is shown."),
-    2: ("Active lanes ÷ executed lanes over all shading calls (`shading.simd_utilization`). Single mode shades one "
-        "point per call on a SIMD-width accounting, so its figure is 1/width by construction."),
+    2: ("Active lanes ÷ executed lanes over all shading calls (`shading.simd_utilization`) of the SIMD modes. "
+        "Single mode is left out: it shades one point per call with the scalar (1-lane) shader."),
     3: ("Wall-time share of each stage (`time_breakdown_seconds`) divided by the rays traced, in ns per ray, "
         "median of the repeats. Stacked bars: one per scene and mode."),
     4: ("`builtin:materials-N`: the same geometry with N materials; the paper's last figure. Utilization falls with N "
@@ -46,6 +47,20 @@ INTRO = {
         "`rtcCommitScene` at RTC_BUILD_QUALITY_MEDIUM / HIGH on the same triangles, per thread count; the executable reports the median "
         "of its repeats, shown as median (min–max) over the runs; ratios inside each run (> 1: ours is faster). SAH cost of our BVH (without / with spatial "
         "splits) and its memory (nodes + triangle blocks). Embree's memory is not reported by the benchmark."),
+    9: ("The shared interiors as OBJ (the files Embree's tutorials read) with their meta.json camera, rendered by "
+        "raystream's three modes and by Embree's tutorial path tracer (Debian embree-tools `pathtracer`: single rays, "
+        "scalar shading) at the same image size, maximum depth and uniform white sky (`--sky 1,1,1` / "
+        "`--ambientlight 1 1 1`), alternating inside each repeat. Both count every ray query (camera or extension "
+        "rays and shadow rays). Path lengths differ: raystream uses Russian roulette from bounce 3 and next-event "
+        "estimation of the sky and of the scene's emitters (Embree's OBJ loader reads no emission, so its "
+        "sponza-dabrovic and modern-hall have none), with max depth D up to D + 1 closest-hit rays and D shadow "
+        "rays per path; Embree's `--max-path-length D` traces at most D closest-hit rays and D shadow rays, no "
+        "roulette, and ends paths whose weight falls below 0.01. Its textures do not load here (the Debian "
+        "build has no PNG/JPEG reader), so it shades them untextured. Embree's figure is its own "
+        "BENCHMARK_RENDER_MRAYPS_AVG: the mean of per-frame Mray/s over the frames left after dropping the slowest "
+        "quarter (1 of 5), which favours it a little; raystream's is all rays ÷ `render_seconds` of one render. "
+        "Each side runs its widest ISA; with `RS_FORCE_ISA=avx2` in the environment the suite also passes "
+        "`--rtcore isa=avx2` to Embree."),
     8: ("Stream mode on the given thread counts (`--threads`); speed-up over the first count inside each repeat "
         "(thread counts alternate between repeats). Efficiency = speed-up ÷ thread ratio."),
 }
@@ -89,7 +104,7 @@ def assemble(m, P, a, scenes, notes, errors, body, goal_md, goal_notes, timings,
         if os.path.isfile(discussion):
             with open(discussion) as f:
                 out.append("\n" + f.read())
-    for k in (1, 2, 3, 4, 5, 6, 7, 8):
+    for k in (1, 2, 3, 4, 5, 6, 7, 8, 9):
         if k not in body:
             continue
         out.append(f"\n## {TITLES[k]}\n\n{INTRO[k]}\n\n{body[k]}")
@@ -98,9 +113,11 @@ def assemble(m, P, a, scenes, notes, errors, body, goal_md, goal_notes, timings,
                        "Million shading points per second on 4K-ray batches, scalar / AVX2 / AVX-512, cheap and expensive "
                        "shaders, material-sorted vs random order; and the counting sort vs std::sort in ns per ray. "
                        "Median aggregate of the repetitions.\n\n" + body["6b"])
-    portable = os.path.join(a.out, "results", "portable_build.md")  # hand-written (issue 17)
-    if os.path.isfile(portable):
-        with open(portable) as f:
-            out.append("\n" + f.read())
+    # hand-written parts, kept across runs: issue 17's build A/B, issue 20's timers A/B and profile
+    for part in ("portable_build.md", "stage_timers_ab.md", "packet_profile.md"):
+        path = os.path.join(a.out, "results", part)
+        if os.path.isfile(path):
+            with open(path) as f:
+                out.append("\n" + f.read())
     out.append("\n## Time per section\n\n" + md_table(["section", "seconds"], [[k, f"{v:.0f}"] for k, v in timings.items()]))
     return "".join(out)

@@ -16,7 +16,7 @@
 #include "image/exr_io.h"
 #include "image/output_file.h"
 #include "image/png_io.h"
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 #include "simd/isa.h"
 
 namespace rs::cli {
@@ -66,6 +66,9 @@ CLI::App* add_render(CLI::App& app, RenderArgs& a) {
   c->add_option("--env", a.env, "Equirectangular EXR environment light (+y up; importance-sampled)");
   add_number(c, "--env-scale", a.env_scale, "Environment radiance scale (also of the white default without lights)")
       ->capture_default_str();
+  c->add_option("--sky", a.sky,
+                "Uniform environment of radiance R,G,B, also where the scene has lights (instead of --env; like "
+                "Embree's pathtracer --ambientlight)");
   c->add_option("--tonemap", a.tonemap, "PNG tonemapping: aces | clamp")
       ->check(CLI::IsMember({"aces", "clamp"}))->capture_default_str();
   add_number(c, "--exposure", a.exposure, "PNG exposure in stops")->capture_default_str();
@@ -145,6 +148,10 @@ static RenderSettings make_settings(const RenderArgs& a) {
   s.defer_tails = !a.no_tail_defer;
   s.env_map = a.env;
   s.env_scale = a.env_scale;
+  if (!a.sky.empty()) {
+    if (!a.env.empty()) throw InputError("--sky and --env exclude each other");
+    s.sky = parse_sky(a.sky);
+  }
   s.time_limit = a.time_limit;
   return s;
 }
@@ -163,6 +170,7 @@ static void write_stats(const std::string& path, const RenderArgs& a, const Rend
   j["threads"] = threads;
   j["stream_size"] = s.mode == RenderMode::stream ? nlohmann::json(s.stream_size) : nlohmann::json(nullptr);
   j["render_seconds"] = st.render_seconds;
+  j["render_cpu_seconds"] = st.render_cpu_seconds;
   j["rays"] = {{"camera", st.camera_rays}, {"extension", st.extension_rays}, {"shadow", st.shadow_rays},
                {"total", st.total_rays()}};
   j["mrays_per_second"] = st.render_seconds > 0 ? double(st.total_rays()) / st.render_seconds * 1e-6 : 0.0;

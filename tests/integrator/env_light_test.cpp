@@ -12,7 +12,7 @@
 #include "integrator/environment.h"
 #include "integrator/render.h"
 #include "integrator/tile_tracer.h"
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 #include "scenes/mesh_builder.h"
 #include "simd/isa.h"
 
@@ -205,6 +205,29 @@ TEST_P(EnvironmentNeeModes, AgreeWithSingleModeUnderAnEnvironmentMap) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Variants, EnvironmentNeeModes, ::testing::Values("packet", "stream_single", "stream_regenerate"));
+
+class UniformSkyModes : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(UniformSkyModes, AgreeWithSingleModeWithAreaLights) {
+  // Light selection picks the sky or an area light per lane: the lanes that pick the sky
+  // must not index the light table with their (negative) rescaled selection number.
+  RenderSettings base;
+  base.width = 48;
+  base.height = 32;
+  base.spp = 4;
+  base.seed = 9;
+  base.sky = Vec3(1.0f, 0.5f, 0.25f);
+  const RenderSettings s = test::mode_variant(base, GetParam());
+  if (const std::string why = test::why_unavailable(GetParam(), s); !why.empty()) GTEST_SKIP() << why;
+  const Scene sc = load_scene("builtin:cornell");
+  const Bvh8 bvh = build_bvh8(sc.mesh);
+  base.mode = RenderMode::single;
+  const RenderOutput ref = render(sc, bvh, base);
+  const RenderOutput out = render(sc, bvh, s);
+  EXPECT_LT(mismatch_fraction(ref.film, out.film, 2e-3), 0.01);
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, UniformSkyModes, ::testing::Values("packet", "stream_single"));
 
 }  // namespace
 }  // namespace rs

@@ -10,7 +10,7 @@
 #include "bvh/builder.h"
 #include "core/error.h"
 #include "integrator/render.h"
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 #include "scenes/mesh_builder.h"
 #include "simd/isa.h"
 #include "traverse/traverse.h"
@@ -84,17 +84,25 @@ INSTANTIATE_TEST_SUITE_P(Builtins, SameImageAcrossModes,
                                                               "stream_no_merge_no_defer")),
                          variant_test_name);
 
-TEST(Render, StreamIsBitIdenticalForOneAndTwoThreads) {
+TEST(Render, EveryModeIsBitIdenticalForOneAndTwoThreads) {
   Loaded l("builtin:materials-16");
-  for (bool regen : {false, true}) {
-    RenderSettings s = small(RenderMode::stream, 40, 40, 8);
-    s.regenerate = regen;
-    const RenderOutput a = render_with_threads(l.scene, l.bvh, s, 1);
-    const RenderOutput b = render_with_threads(l.scene, l.bvh, s, 2);
-    ASSERT_EQ(a.film.rgb.size(), b.film.rgb.size());
-    EXPECT_EQ(a.film.rgb, b.film.rgb) << "regenerate " << regen;
-    EXPECT_EQ(a.stats.total_rays(), b.stats.total_rays());
-  }
+  std::string skipped;
+  for (RenderMode mode : {RenderMode::single, RenderMode::packet, RenderMode::stream})
+    for (bool regen : {false, true}) {
+      if (mode != RenderMode::stream && regen) continue;
+      RenderSettings s = small(mode, 40, 40, 8);
+      s.regenerate = regen;
+      if (const std::string why = test::why_unavailable(mode_name(mode), s); !why.empty()) {
+        skipped += why + "; ";
+        continue;
+      }
+      const RenderOutput a = render_with_threads(l.scene, l.bvh, s, 1);
+      const RenderOutput b = render_with_threads(l.scene, l.bvh, s, 2);
+      ASSERT_EQ(a.film.rgb.size(), b.film.rgb.size());
+      EXPECT_EQ(a.film.rgb, b.film.rgb) << mode_name(mode) << " regenerate " << regen;
+      EXPECT_EQ(a.stats.total_rays(), b.stats.total_rays());
+    }
+  if (!skipped.empty()) GTEST_SKIP() << "not compared: " << skipped;
 }
 
 TEST(Render, CornellHasNoNaNsAndMatchesAHigherSppMean) {
@@ -225,7 +233,7 @@ TEST(Render, RegenerationKeepsStreamsFuller) {
   EXPECT_EQ(regen.samples_accumulated, plain.samples_accumulated);
 }
 
-TEST(Render, StreamShadingUtilizationBeatsPacketAndSingleIsOneOverWidth) {
+TEST(Render, StreamShadingUtilizationBeatsPacket) {
   const RenderSettings packet_settings = small(RenderMode::packet, 32, 32, 8);
   if (const std::string why = test::why_unavailable("packet", packet_settings); !why.empty()) GTEST_SKIP() << why;
   Loaded l("builtin:materials-16");
@@ -236,8 +244,47 @@ TEST(Render, StreamShadingUtilizationBeatsPacketAndSingleIsOneOverWidth) {
   // (bench/RESULTS.md). Sorting must still beat packet shading by far.
   EXPECT_GT(util(st), 0.7);
   EXPECT_GT(util(st), 1.5 * util(packet));
-  const RenderStats single = render(l.scene, l.bvh, small(RenderMode::single, 16, 16, 2)).stats;
-  EXPECT_DOUBLE_EQ(double(single.lanes_active) / double(single.lanes_executed), 1.0 / single.simd_width);
+}
+
+TEST(Render, EveryModeShadesEachHitOnce) {
+  // The camera inside a closed sphere: every ray traced (camera or extension) hits and is
+  // shaded exactly once, so the shaded lanes count the rays. Single mode shades one point per
+  // call with the scalar shader (one lane of one lane).
+  Scene sc;
+  sc.name = "inside a sphere";
+  sc.materials.push_back(Material{});
+  MeshBuilder(sc.mesh).sphere(Frame{}, 3.0f, 48, 24);
+  sc.camera.eye = {0, 0.5f, 0};
+  sc.camera.target = {1, 0, 0};
+  sc.camera.vfov_deg = 60;
+  sc.has_camera = true;
+  sc.finalize();
+  Loaded l(std::move(sc));
+  std::string skipped;
+  for (RenderMode mode : {RenderMode::single, RenderMode::packet, RenderMode::stream}) {
+    const RenderSettings s = small(mode, 24, 16, 4);
+    if (const std::string why = test::why_unavailable(mode_name(mode), s); !why.empty()) {
+      skipped += why + "; ";
+      continue;
+    }
+    const RenderStats st = render(l.scene, l.bvh, s).stats;
+    SCOPED_TRACE(mode_name(mode));
+    EXPECT_EQ(st.camera_rays, uint64_t(24 * 16 * 4));
+    EXPECT_GT(st.extension_rays, st.camera_rays);
+    EXPECT_EQ(st.lanes_active, st.camera_rays + st.extension_rays);
+    EXPECT_EQ(st.samples_accumulated, st.camera_rays);
+    if (mode == RenderMode::single) {
+      EXPECT_EQ(st.simd_width, 1);
+      EXPECT_EQ(st.lanes_executed, st.lanes_active);
+      EXPECT_EQ(st.shading_batches, st.lanes_active);
+      EXPECT_EQ(st.trace_batches, st.camera_rays + st.extension_rays);
+    } else {
+      EXPECT_GE(st.simd_width, 8);
+      EXPECT_GE(st.lanes_executed, st.lanes_active);
+      EXPECT_EQ(st.lanes_executed % uint64_t(st.simd_width), 0u);
+    }
+  }
+  if (!skipped.empty()) GTEST_SKIP() << "not checked: " << skipped;
 }
 
 TEST(Render, MergingRemaindersPerShaderKindRaisesUtilizationOnly) {
@@ -296,6 +343,24 @@ TEST(Render, StreamBytesPerThreadUnder400KBAt2K) {
   const RenderStats st = render(l.scene, l.bvh, small(RenderMode::stream, 16, 16, 8)).stats;
   EXPECT_GT(st.stream_bytes_per_thread, 2048u * 64);
   EXPECT_LT(st.stream_bytes_per_thread, 400u * 1024);
+}
+
+TEST(Render, StreamBytesPerThreadCountTheStreamKernelsScratch) {
+  Loaded l("builtin:cornell");
+  const RenderStats plain = render(l.scene, l.bvh, small(RenderMode::stream, 16, 16, 8)).stats;
+  bool compared = false;
+  for (StreamTraversal t : {StreamTraversal::drst, StreamTraversal::orst}) {
+    RenderSettings s = small(RenderMode::stream, 16, 16, 8);
+    s.traversal = t;
+    const Kernel k = t == StreamTraversal::drst ? Kernel::drst : Kernel::orst;
+    if (!kernel_available(k, active_isa())) continue;
+    compared = true;
+    // The same stream buffers plus the kernel's per-thread scratch, which holds at least one
+    // ray id per ray of the 2K stream.
+    EXPECT_GE(render(l.scene, l.bvh, s).stats.stream_bytes_per_thread, plain.stream_bytes_per_thread + 2048 * 4)
+        << traversal_name(t);
+  }
+  if (!compared) GTEST_SKIP() << "no DRST or ORST kernel for ISA " << isa_name(active_isa());
 }
 
 TEST(Render, RegionMatchesTheFullFrameBitForBit) {
