@@ -36,8 +36,10 @@ def traversal(build, scenes, rays, runs, repeats, threads, errors):
                         for row in t:
                             rows.append({"scene": name, "set": row["rays"], "kernel": row["kernel"], "stream": 1,
                                          "run": r, "mrays": num(row["Mrays/s (median)"]),
-                                         "x_embree1": num(row["x Embree 1"]), "best": num(row.get("Mrays/s (best)")),
-                                         "x_embree1_best": num(row.get("x Embree 1 (best)")),
+                                         # ratio to Embree's default kernel of the same ISA (the
+                                         # robust one's is in "x Embree robust")
+                                         "x_embree1": num(row["x Embree default"]), "best": num(row.get("Mrays/s (best)")),
+                                         "x_embree1_best": None,
                                          "nodes": num(row["nodes/ray"]),
                                          "tris": num(row["tris/ray"]), "source": "bench_traverse"})
                 except Exception as e:
