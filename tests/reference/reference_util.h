@@ -13,7 +13,7 @@
 #include "bvh/builder.h"
 #include "image/exr_io.h"
 #include "integrator/render.h"
-#include "scene/load_scene.h"
+#include "scenes/load_scene.h"
 #include "simd/isa.h"
 
 namespace rs::test {
