@@ -354,13 +354,38 @@ RS_INLINE void lane_leaf(const Bvh8& bvh, NodeRef ref, LaneScratch& sc, const ui
   }
 }
 
+/// The single-ray kernel's form of local ray (s, t), from the setup load_lanes stored: a ray
+/// falls back to the single-ray kernel once per small group it belongs to, several times per
+/// traversal on incoherent rays, and make_ray1 would redo four divisions and the watertight
+/// axis choice each time.
+template <TriangleTest T>
+RS_INLINE Ray1 lane_ray1(const LaneRay& s, const LaneTri& t, uint32_t octant) {
+  Ray1 r;
+  for (int a = 0; a < 3; ++a) r.slab.rdir[a] = s.rdir[a], r.slab.c[a] = s.c[a];
+  r.slab.e = s.e;
+  r.octant = octant;
+  for (int a = 0; a < 3; ++a) r.near[a] = uint32_t(64 * a) + ((octant >> a) & 1u) * 32u;
+  r.tnear = s.tnear;
+  r.org = Vec3{t.org[0], t.org[1], t.org[2]};
+  r.dir = Vec3{t.dir[0], t.dir[1], t.dir[2]};
+  if constexpr (T == TriangleTest::watertight) {
+    for (int i = 0; i < 3; ++i) {
+      const int k = (t.kcode >> (2 * i)) & 3;
+      r.w.k[i] = k;
+      r.w.org[i] = t.org[k];
+      r.w.dir[i] = t.dir[k];
+      r.koff[i] = size_t(k) * 16;
+    }
+    r.w.sx = t.sx, r.w.sy = t.sy, r.w.dd = t.dd;
+  }
+  return r;
+}
+
 /// Traverses the subtree at ref for local ray r with the single-ray kernel (small groups).
 template <TriangleTest T, bool Any, bool Stats>
 RS_INLINE void lane_finish_single(const Bvh8& bvh, LaneScratch& sc, uint32_t r, NodeRef ref, TraversalStats& st) {
   LaneRay& s = sc.rays[r];
-  const LaneTri& t = sc.tris[r];
-  const Ray ray{{t.org[0], t.org[1], t.org[2]}, s.tnear, {t.dir[0], t.dir[1], t.dir[2]}, s.tfar};
-  const Ray1 tr = make_ray1<T>(ray, false);
+  const Ray1 tr = lane_ray1<T>(s, sc.tris[r], sc.octant[r]);
   HitAcc acc;
   if constexpr (Any) {
     if (traverse1<T, true, false, Stats>(bvh, tr, ref, s.tfar, acc, st)) {

@@ -44,7 +44,7 @@ template <class F> constexpr int lanes_of = std::is_same_v<F, float> ? 1 : int(s
 /// follow it cyclically and are swapped when dir[kz] < 0, which keeps the winding.
 struct WatertightSetup {
   int k[3];         ///< kx, ky, kz
-  float sx, sy, sz;  ///< shear: dir[kx] / dir[kz], dir[ky] / dir[kz], 1 / dir[kz]
+  float sx, sy;  ///< shear: dir[kx] / dir[kz], dir[ky] / dir[kz]
   float org[3], dir[3];  ///< in the order kx, ky, kz
   float dd;              ///< |dir|^2
 };
@@ -57,9 +57,9 @@ RS_INLINE WatertightSetup watertight_setup(Vec3 org, Vec3 dir) {
   if (dir[kz] < 0.0f) std::swap(kx, ky);
   s.k[0] = kx, s.k[1] = ky, s.k[2] = kz;
   // one division: the shear only has to be the same for every triangle the ray meets
-  s.sz = 1.0f / dir[kz];
-  s.sx = dir[kx] * s.sz;
-  s.sy = dir[ky] * s.sz;
+  const float sz = 1.0f / dir[kz];
+  s.sx = dir[kx] * sz;
+  s.sy = dir[ky] * sz;
   for (int i = 0; i < 3; ++i) s.org[i] = org[s.k[i]], s.dir[i] = dir[s.k[i]];
   s.dd = dot(dir, dir);
   return s;
