@@ -7,11 +7,12 @@
 // kernel and to Embree. Traversal statistics come from a separate single-threaded pass.
 //
 //   bench_stream [--rays N] [--repeats R] [--threads T | --cpu] [--isa avx2|avx512] [--set NAME]
-//                [--sizes 2048,4096] [--no-embree-1m] [--research] [SCENE ...]
+//                [--sizes 2048,4096] [--no-embree-1m] [--research] [--any-hit] [SCENE ...]
 // --cpu: one thread, each variant timed by the thread's CPU time instead of wall-clock.
 // --sizes: stream sizes of the stream variants; --no-embree-1m: skip rtcIntersect1M (quick runs;
 // its ratio columns are then empty); --research: also every non-default DRST/ORST tuning of the
-// research library (traverse/research.h) at each size.
+// research library (traverse/research.h) at each size; --any-hit: occlusion queries on every set
+// (default: closest hit on camera and diffuse rays, occlusion on shadow rays).
 // SCENE: a path or builtin:NAME; default: every shared scene (RS_SCENES_DIR) + builtin:materials-100.
 #include <embree3/rtcore.h>
 #include <tbb/global_control.h>
@@ -84,13 +85,14 @@ static int bench_main(int argc, char** argv) {
   std::vector<std::string> scenes;
   std::string set_filter;
   bool embree_1m_on = true;
-  bool research_on = false;
+  bool research_on = false, any_hit = false;
   std::string isa_arg;
   CLI::App app{"Ray-stream traversal benchmark: drst/orst vs single-ray and Embree rtcIntersect1/1M"};
   app.add_option("--isa", isa_arg, "kernel ISA")->check(CLI::IsMember({"avx2", "avx512"}));
   app.add_flag("--cpu", cpu_time, "one thread, timed by its CPU time");
   app.add_flag("--no-embree-1m{false}", embree_1m_on, "skip Embree's rtcIntersect1M rows");
   app.add_flag("--research", research_on, "also the research library's DRST/ORST tunings");
+  app.add_flag("--any-hit", any_hit, "occlusion queries on every ray set");
   app.add_option("--sizes", stream_sizes, "stream sizes")->delimiter(',')->check(CLI::Range(1, 1 << 20));
   add_common_options(app, n, repeats, threads, set_filter, scenes);
   CLI11_PARSE(app, argc, argv);
@@ -121,7 +123,7 @@ static int bench_main(int argc, char** argv) {
     for (auto& [set_name, rb] : sets) {
       rb.finish();
       if (rb.size() == 0 || (!set_filter.empty() && set_name != set_filter)) continue;
-      const bool occl = set_name == "shadow";
+      const bool occl = any_hit || set_name == "shadow";
       const size_t m = rb.size();
       HitBatch hb(m);
       std::vector<uint8_t> occ(m);
