@@ -11,7 +11,8 @@ declare -A allowed=(
   [traverse]="core simd scene bvh traverse"
   [shade]="core simd scene shade"
   [integrator]="core simd scene scenes image bvh traverse shade integrator"
-  [cli]="core simd scene scenes image bvh traverse shade integrator cli"
+  [lab]="core simd scene scenes image bvh traverse shade integrator lab"
+  [cli]="core simd scene scenes image bvh traverse shade integrator lab cli"
 )
 status=0
 for layer in "${!allowed[@]}"; do

@@ -4,6 +4,7 @@
 #include <unistd.h>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include "bvh/builder.h"
 #include "cli/commands.h"
@@ -16,6 +17,7 @@
 #include "image/exr_io.h"
 #include "image/output_file.h"
 #include "image/png_io.h"
+#include "lab/capture_files.h"
 #include "scene/load_scene.h"
 #include "simd/isa.h"
 
@@ -82,6 +84,12 @@ CLI::App* add_render(CLI::App& app, RenderArgs& a) {
                 "Render passes until SECONDS have passed (and at most --spp, default unbounded), then write the "
                 "passes done")
       ->check(CLI::PositiveNumber);
+  c->add_option("--capture-rays", a.capture_dir,
+                "Also write the rays the render traces, per kind and bounce (camera, bounce1.., shadow1..), with "
+                "the results it found, into this folder (see README: Comparing traversal algorithms)");
+  c->add_option("--capture-limit", a.capture_limit,
+                "Rays kept per kind: a uniform subsample, deterministic by --seed, when there are more")
+      ->check(CLI::Range(uint64_t(1), uint64_t(1) << 32))->capture_default_str();
   return c;
 }
 
@@ -195,8 +203,8 @@ constexpr size_t bvh_bytes_per_triangle = 192;
 int run_render(const RenderArgs& a) {
   std::string exr = a.exr_out, png = a.png_out;
   if (!exr.empty() && std::filesystem::path(exr).extension() == ".png" && png.empty()) std::swap(exr, png);
-  if (exr.empty() && png.empty())
-    throw InputError("render: no output named (use -o out.exr and/or --png out.png)");
+  if (exr.empty() && png.empty() && a.capture_dir.empty())
+    throw InputError("render: no output named (use -o out.exr and/or --png out.png, or --capture-rays DIR)");
   if ((exr == "-") + (png == "-") + (a.stats_out == "-") > 1)
     throw InputError("render: only one of -o, --png and --stats can be - (standard output)");
   RenderSettings s = make_settings(a);
@@ -223,6 +231,13 @@ int run_render(const RenderArgs& a) {
   Bvh8 bvh = build_bvh8(scene.mesh, build);
   if (interrupt.interrupted()) return interrupted_exit_code;
 
+  std::optional<RayCapture> capture;
+  if (!a.capture_dir.empty()) {
+    if (std::filesystem::exists(a.capture_dir) && !std::filesystem::is_directory(a.capture_dir))
+      throw InputError("--capture-rays " + a.capture_dir + ": exists and is not a folder");
+    capture.emplace(a.capture_limit, s.seed);
+    s.capture = &*capture;
+  }
   Progress progress(!a.quiet);
   RenderOutput out = render(scene, bvh, s, [&](double f, uint64_t rays) { progress.update(f, rays); }, &interrupt.flag());
   progress.finish();
@@ -251,6 +266,16 @@ int run_render(const RenderArgs& a) {
   if (!exr.empty()) write_exr(exr, out.film, part.to_meta(), a.half, ExrWindow{s.width, s.height, region.x0, region.y0});
   if (!png.empty()) write_png(png, out.film, a.tonemap == "clamp" ? Tonemap::clamp : Tonemap::aces, a.exposure);
   if (!a.stats_out.empty()) write_stats(a.stats_out, a, s, st, threads);
+  if (capture) {
+    nlohmann::json info = {{"scene", a.scene}, {"camera", a.camera}, {"width", s.width}, {"height", s.height},
+                           {"spp", st.spp_done}, {"sample_begin", s.sample_begin}, {"max_depth", s.max_depth},
+                           {"seed", s.seed}, {"mode", mode_name(s.mode)}, {"traversal", a.traversal},
+                           {"kernel", kernel_name(render_kernel(s))}, {"triangle", a.triangle},
+                           {"isa", isa_name(active_isa())}, {"capture_limit", a.capture_limit}};
+    if (s.region) info["region"] = {s.region->x0, s.region->y0, s.region->x1, s.region->y1};
+    const uint64_t bytes = lab::write_capture(a.capture_dir, capture->finish(), info);
+    if (!a.quiet) std::fprintf(stderr, "raystream: captured rays -> %s (%.1f MiB)\n", a.capture_dir.c_str(), double(bytes) / 1048576.0);
+  }
   if (interrupted)
     std::fprintf(stderr, "raystream: interrupted: wrote %d of %d spp%s%s%s%s\n", st.spp_done, s.spp,
                  exr.empty() ? "" : " to ", exr.c_str(), png.empty() ? "" : (exr.empty() ? " to " : ", "), png.c_str());

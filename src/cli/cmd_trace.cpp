@@ -1,17 +1,15 @@
 // `raystream trace`: closest-hit or occlusion queries for a ray file, timed.
-#include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
-#include <tbb/parallel_for.h>
-#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include "bvh/builder.h"
 #include "cli/commands.h"
-#include "core/aligned.h"
+#include "image/output_file.h"
+#include "lab/cost_summary.h"
+#include "lab/kernel_run.h"
 #include "core/error.h"
-#include "core/timer.h"
 #include "scene/load_scene.h"
 #include "scene/ray_file.h"
 #include "traverse/traverse.h"
@@ -24,6 +22,7 @@ CLI::App* add_trace(CLI::App& app, TraceArgs& a) {
       "Examples:\n"
       "  raystream trace builtin:cornell --rays camera.rays --kernel single -o camera.hits\n"
       "  raystream trace scene.glb --rays shadow.rays --kernel packet8 --occluded -o shadow.occl --repeat 5 --stats s.json\n"
+      "  raystream trace scene.glb --rays cap/bounce1.rays --kernel orst -o b1.hits --counters b1-costs.json\n"
       "File formats: ../shared/formats/rays-and-hits.md (.rays in; .hits, or .occl with --occluded, out).");
   c->add_option("scene", a.scene, "Scene file or builtin:NAME")->required();
   c->add_option("--rays", a.rays, "Input ray file (.rays)")->required();
@@ -36,23 +35,11 @@ CLI::App* add_trace(CLI::App& app, TraceArgs& a) {
   c->add_option("--repeat", a.repeat, "Time the tracing this many times and report the median")
       ->check(CLI::Range(1, 1000))->capture_default_str();
   c->add_option("--stats", a.stats, "Write {kernel, rays, seconds, mrays_per_second} as JSON here");
+  c->add_option("--counters", a.counters,
+                "Write per-ray cost counters (nodes, boxes, leaves, tris, pushes, pops: mean, p50/p90/p99/max; "
+                "histograms of nodes and tris) of the kernel's counting build as JSON here");
   return c;
 }
-
-/// Owned SoA copy of a ray file.
-struct RayArrays {
-  aligned_vector<float> ox, oy, oz, dx, dy, dz, tn, tf;
-  explicit RayArrays(const std::vector<Ray>& r)
-      : ox(r.size()), oy(r.size()), oz(r.size()), dx(r.size()), dy(r.size()), dz(r.size()), tn(r.size()),
-        tf(r.size()) {
-    for (size_t i = 0; i < r.size(); ++i) {
-      ox[i] = r[i].org.x; oy[i] = r[i].org.y; oz[i] = r[i].org.z;
-      dx[i] = r[i].dir.x; dy[i] = r[i].dir.y; dz[i] = r[i].dir.z;
-      tn[i] = r[i].tnear; tf[i] = r[i].tfar;
-    }
-  }
-  RaySoA view() const { return {ox.data(), oy.data(), oz.data(), dx.data(), dy.data(), dz.data(), tn.data(), tf.data()}; }
-};
 
 int run_trace(const TraceArgs& a) {
   const Kernel kernel = parse_kernel(a.kernel.c_str());
@@ -63,42 +50,28 @@ int run_trace(const TraceArgs& a) {
   BuildConfig build;
   build.triangle_test = parse_triangle_test(a.triangle);
   Bvh8 bvh = build_bvh8(scene.mesh, build);
-  RayArrays soa(rays);
-  const RaySoA view = soa.view();
+  const lab::RayArrays soa(rays);
   const size_t n = rays.size();
-
-  aligned_vector<float> t(n), u(n), v(n);
-  aligned_vector<uint32_t> prim(n);
-  std::vector<uint8_t> occl(n);
-  const HitSoA hits{t.data(), u.data(), v.data(), prim.data()};
-  // Chunks of a stream's size: the unit the stream kernels are designed for.
-  const size_t chunk = 4096;
+  lab::TraceResults res(n);
   // Refuse an unavailable kernel before timing anything.
   if (!kernel_available(kernel, active_isa()))
     throw InputError(std::string("--kernel ") + a.kernel + ": not available on this CPU / in this build");
-  std::vector<double> times;
-  for (int r = 0; r < a.repeat; ++r) {
-    Stopwatch sw;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, chunk), [&](const tbb::blocked_range<size_t>& range) {
-      std::vector<uint32_t> ids(range.size());
-      for (size_t i = 0; i < ids.size(); ++i) ids[i] = uint32_t(range.begin() + i);
-      if (a.occluded)
-        occluded_stream(kernel, bvh, view, ids.data(), ids.size(), occl.data());
-      else
-        intersect_stream(kernel, bvh, view, ids.data(), ids.size(), hits);
-    });
-    times.push_back(sw.seconds());
-  }
-  std::sort(times.begin(), times.end());
-  const double seconds = times[times.size() / 2];
+  const double seconds = lab::time_trace(kernel, bvh, soa, a.occluded, res, a.repeat);
   const double mrays = seconds > 0 ? double(n) / seconds * 1e-6 : 0.0;
 
-  if (a.occluded) {
-    write_occlusion(a.out, occl);
-  } else {
-    std::vector<Hit> out(n);
-    for (size_t i = 0; i < n; ++i) out[i] = {t[i], u[i], v[i], prim[i]};
-    write_hits(a.out, out);
+  if (a.occluded) write_occlusion(a.out, res.occluded);
+  else write_hits(a.out, res.hit_records());
+  if (!a.counters.empty()) {
+    // a separate run of the kernel's counting instantiation (the timed runs count nothing)
+    std::vector<RayCost> cost(n);
+    lab::TraceResults counted(n);
+    lab::trace_all(kernel, bvh, soa, a.occluded, counted, cost.data());
+    nlohmann::json j = lab::cost_summary(cost);
+    j["kernel"] = a.kernel;
+    j["triangle"] = a.triangle;
+    j["query"] = a.occluded ? "any" : "closest";
+    j["rays_file"] = a.rays;
+    write_output(a.counters, [&](std::ostream& os, bool) { os << j.dump(2) << "\n"; });
   }
   std::printf("kernel %s, rays %zu, seconds %.6f, Mrays/s %.3f\n", a.kernel.c_str(), n, seconds, mrays);
   if (!a.stats.empty()) {

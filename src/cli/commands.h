@@ -7,11 +7,14 @@
 #include <vector>
 #include "bvh/bvh8.h"
 #include "integrator/render.h"
+#include "traverse/traverse.h"
 
 namespace rs::cli {
 
 struct RenderArgs {
   std::string scene = "builtin:default";
+  std::string capture_dir;           ///< --capture-rays DIR
+  uint64_t capture_limit = 1000000;  ///< rays kept per kind: 640x360 16 spp stays under 1 GiB
   std::string exr_out, png_out, stats_out;
   std::string res = "640x360";
   std::string camera;
@@ -43,7 +46,7 @@ struct InfoArgs {
 };
 
 struct TraceArgs {
-  std::string scene, rays, out, stats;
+  std::string scene, rays, out, stats, counters;
   std::string kernel = "single";
   std::string triangle = "watertight";
   bool occluded = false;
@@ -59,6 +62,26 @@ CLI::App* add_render(CLI::App& app, RenderArgs& a);
 CLI::App* add_info(CLI::App& app, InfoArgs& a);
 CLI::App* add_trace(CLI::App& app, TraceArgs& a);
 CLI::App* add_merge(CLI::App& app, MergeArgs& a);
+
+struct HeatmapArgs {
+  std::string scene, capture, kind = "camera", out, exr;
+  std::string kernels = "single", triangles = "watertight";
+  float node_scale = 0.0f, tri_scale = 0.0f;
+  int threads = 0;
+};
+CLI::App* add_heatmap(CLI::App& app, HeatmapArgs& a);
+int run_heatmap(const HeatmapArgs& a);
+
+struct CompareArgs {
+  std::string scene, kernels, triangle = "watertight", json, csv, plot;
+  std::vector<std::string> rays;
+  bool occluded = false;
+  int repeat = 3, threads = 0;
+};
+CLI::App* add_compare(CLI::App& app, CompareArgs& a);
+int run_compare(const CompareArgs& a);
+/// Kernels named in a comma list ("" = every kernel this CPU runs); InputError for others.
+std::vector<Kernel> parse_kernel_list(const std::string& list);
 
 /// Each returns the process exit code; bad input throws InputError (exit 2 in main).
 int run_render(const RenderArgs& a);

@@ -55,6 +55,7 @@ TracerConfig make_config(const RenderSettings& s, int frame_width) {
   c.shade.seed = s.seed;
   c.shade.max_depth = uint32_t(s.max_depth);
   c.check_invariants = s.check_invariants;
+  c.capture = s.capture;
   switch (s.mode) {
     case RenderMode::single:
       c.capacity = 1;
@@ -90,6 +91,8 @@ TracerConfig make_config(const RenderSettings& s, int frame_width) {
 }
 
 }  // namespace
+
+Kernel render_kernel(const RenderSettings& s) { return make_config(s, s.width).kernel; }
 
 RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s, const ProgressFn& progress,
                     const std::atomic<bool>* cancel) {

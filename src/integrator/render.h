@@ -7,7 +7,9 @@
 #include <string>
 #include "bvh/bvh8.h"
 #include "image/film.h"
+#include "integrator/ray_capture.h"
 #include "scene/scene.h"
+#include "traverse/traverse.h"
 
 namespace rs {
 
@@ -43,6 +45,7 @@ struct RenderSettings {
   float env_scale = 1.0f;
   double time_limit = 0.0;       ///< seconds; 0 = none (progressive passes until the limit)
   bool check_invariants = false; ///< verify stream compaction every bounce (tests; slow)
+  RayCapture* capture = nullptr; ///< collects the traced rays and their results (--capture-rays)
 };
 
 /// Per-stage times and counters, as written by `render --stats` (see README).
@@ -76,6 +79,9 @@ struct RenderOutput {
 /// Renders scene (whose BVH is bvh) with settings. `cancel` (optional), once set, stops the
 /// render within one tile's work once the first pass is done; the image and stats.spp_done
 /// are those of the passes completed (the pass in flight is dropped). Throws InputError on bad settings.
+/// The traversal kernel a render with settings s traces with.
+Kernel render_kernel(const RenderSettings& s);
+
 RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& settings,
                     const ProgressFn& progress = {}, const std::atomic<bool>* cancel = nullptr);
 

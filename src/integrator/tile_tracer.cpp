@@ -70,6 +70,7 @@ TileTracer::TileTracer(const Bvh8& bvh, const ShadingData& shading, const Enviro
   zeros_.assign(n + compress_slack, 0.0f);
   infs_.assign(n + compress_slack, inf);
   occluded_.resize(n + compress_slack);
+  if (cfg_.capture) capture_bounce_.resize(n);
 }
 
 size_t TileTracer::stream_bytes() const {
@@ -150,6 +151,7 @@ void TileTracer::trace_and_shade() {
       ++counters_.trace_batches;
     }
   }
+  if (cfg_.capture) capture_traced(traced);  // hook: extension and camera rays, every mode
   const RayHitSoA rh = cur_.view();
   const ShadingContext& ctx = shading_.context();
   out_.clear();
@@ -225,6 +227,7 @@ void TileTracer::resolve_shadows() {
     StageScope scope(counters_.timers, Stage::shadow);
     occluded_stream(cfg_.kernel, bvh_, rays, nullptr, sh.count, occluded_.data());
   }
+  if (cfg_.capture) capture_shadows(rays, sh.count);  // hook: shadow rays, every mode
   StageScope scope(counters_.timers, Stage::accumulation);
   for (size_t i = 0; i < sh.count; ++i) {
     if (occluded_[i]) continue;
@@ -319,6 +322,43 @@ void TileTracer::check_stream() const {
   RS_CHECK(traced_count_ <= cur_count_, "deferred block out of range");
   for (size_t i = traced_count_; i < cur_count_; ++i)
     RS_CHECK(cur_.prim[i] != invalid_prim, "deferred ray without its hit");
+}
+
+void TileTracer::capture_traced(size_t traced) {
+  // Rays [0, traced) were just intersected; their paths' bounce is the one of the vertex they
+  // hit, which is shaded (and casts its shadow ray) in this stage or, deferred, a later one.
+  std::vector<std::vector<CapturedRay>> by_bounce;
+  for (size_t i = 0; i < traced; ++i) {
+    const uint32_t p = cur_.path[i], b = paths_.bounce[p];
+    capture_bounce_[p] = b;
+    if (by_bounce.size() <= b) by_bounce.resize(b + 1);
+    CapturedRay r;
+    r.ray = Ray{{cur_.org[0][i], cur_.org[1][i], cur_.org[2][i]}, 0.0f, {cur_.dir[0][i], cur_.dir[1][i], cur_.dir[2][i]}, inf};
+    r.hit = Hit{cur_.t[i], cur_.u[i], cur_.v[i], cur_.prim[i]};
+    r.pixel = paths_.pixel[p];
+    r.sample = paths_.sample[p];
+    by_bounce[b].push_back(r);
+  }
+  for (uint32_t b = 0; b < by_bounce.size(); ++b)
+    if (!by_bounce[b].empty()) cfg_.capture->add(false, b, by_bounce[b]);
+}
+
+void TileTracer::capture_shadows(const RaySoA& rays, size_t count) {
+  const uint32_t* path = out_.out.shadow.path;
+  std::vector<std::vector<CapturedRay>> by_bounce;
+  for (size_t i = 0; i < count; ++i) {
+    const uint32_t p = path[i], b = capture_bounce_[p] + 1;
+    if (by_bounce.size() <= b) by_bounce.resize(b + 1);
+    CapturedRay r;
+    r.ray = Ray{{rays.org_x[i], rays.org_y[i], rays.org_z[i]}, rays.tnear[i], {rays.dir_x[i], rays.dir_y[i], rays.dir_z[i]},
+                rays.tfar[i]};
+    r.occluded = occluded_[i];
+    r.pixel = paths_.pixel[p];
+    r.sample = paths_.sample[p];
+    by_bounce[b].push_back(r);
+  }
+  for (uint32_t b = 0; b < by_bounce.size(); ++b)
+    if (!by_bounce[b].empty()) cfg_.capture->add(true, b, by_bounce[b]);
 }
 
 void TileTracer::run(const TileJob& job, float* accum) {

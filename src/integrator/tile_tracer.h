@@ -14,6 +14,7 @@
 #include <vector>
 #include "bvh/bvh8.h"
 #include "integrator/environment.h"
+#include "integrator/ray_capture.h"
 #include "integrator/stage_timers.h"
 #include "scene/camera.h"
 #include "shade/counting_sort.h"
@@ -41,6 +42,8 @@ struct TracerConfig {
   /// Verify the stream after every bounce (compact, no path lost or duplicated); throws
   /// std::logic_error on a violation. O(capacity) per bounce: for tests.
   bool check_invariants = false;
+  /// render --capture-rays: every traced ray and its result go here too (null: off).
+  RayCapture* capture = nullptr;
 };
 
 /// Pixels [x0, x1) x [y0, y1) of the full frame, samples [s0, s1) of each. A job may span
@@ -88,6 +91,8 @@ class TileTracer {
   void swap_in_extension_rays();
   void move_deferred_to_the_end(size_t from);
   void check_stream() const;
+  void capture_traced(size_t traced);
+  void capture_shadows(const RaySoA& rays, size_t count);
 
   const Bvh8& bvh_;
   const ShadingData& shading_;
@@ -111,6 +116,7 @@ class TileTracer {
   std::vector<float> sample_radiance_;        ///< the job's samples: [(pixel * spp + s) * 3 + c]
   aligned_vector<float> zeros_, infs_;
   std::vector<uint8_t> occluded_;
+  std::vector<uint32_t> capture_bounce_;      ///< capture: per path slot, the bounce of its vertex being shaded
   TracerCounters counters_;
 };
 

@@ -74,6 +74,8 @@ RS_INLINE void drst_split(const Bvh8& bvh, const Bvh8Node& n, DrstScratch& sc, u
     for (uint32_t v = 0; v < 64; ++v) slot_at[v] = visit_slot(v);
   }
 
+  if constexpr (Stats)
+    for (uint32_t i = 0; i < k; ++i) st.charge(rays[live[i]].id, node_cost(child_slots(n)));
   // test and order: sort keys are the entry distance's bits (t >= 0) with the slot in the
   // low 3 bits, so ties and near-ties (3 mantissa bits) fall back to slot order.
   for_each_lane_ray_box_hits<W, robust_boxes(T)>(n, rays, octant, live, k, [&](uint32_t i, uint32_t bits, const float* tn) {
@@ -112,10 +114,7 @@ RS_INLINE void drst_split(const Bvh8& bvh, const Bvh8Node& n, DrstScratch& sc, u
     count[m] = uint8_t(c);
     ++m;
   });
-  if constexpr (Stats) {
-    st.node_visits += k;
-    ++st.node_groups;
-  }
+  if constexpr (Stats) ++st.node_groups;
   if (m == 0) return;
 
   // allocate buckets in reverse visit order above top
@@ -147,6 +146,7 @@ RS_INLINE void drst_split(const Bvh8& bvh, const Bvh8Node& n, DrstScratch& sc, u
       const uint32_t s = (ord >> (4 * r)) & 15u;
       items[cursor[Any ? pos[s] : visit_index(r, s)]++] = {ray, d[r]};
     }
+    if constexpr (Stats) st.charge(rays[ray].id, push_cost(count[i]));
   }
   for (uint32_t g = ng; g-- > 0;) sc.stack.push_back(groups[g]);
   for (uint32_t g = 0; g < ng && g < Tn.prefetch; ++g) prefetch_ref(bvh, groups[g].ref);
@@ -171,6 +171,8 @@ void drst_chunk(const Bvh8& bvh, DrstScratch& sc, uint32_t n, TraversalStats& st
     const DrstRange e = sc.stack.back();
     sc.stack.pop_back();
     const DrstItem* items = sc.items.data();
+    if constexpr (Stats)  // every item of the range is popped, culled ones too
+      for (uint32_t i = e.begin; i < e.begin + e.count; ++i) st.charge(rays[items[i].ray].id, pop_cost());
     uint32_t k = 0;
     for (uint32_t i = e.begin; i < e.begin + e.count; ++i) {
       const DrstItem it = items[i];
@@ -198,6 +200,7 @@ void drst_run(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t c
               uint8_t* occluded, TraversalStats* stats) {
   DrstScratch& sc = drst_scratch();
   TraversalStats st;
+  if constexpr (Stats) st.per_ray = stats->per_ray;
   trace_lane_chunks<T, Any, Stats>(bvh, sc, rays, ids, count, hits, occluded, st,
                                    [&](uint32_t n) { drst_chunk<W, T, Tn, Any, Stats>(bvh, sc, n, st); });
   if constexpr (Stats) {

@@ -76,8 +76,13 @@ RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32
   uint8_t* frame = sc.frames.data() + size_t(d) * stream_n;
   const uint32_t any_hit = orst_test_rays<(W > 8), robust_boxes(T)>(n, octant, sc.rays.data(), ids, k, frame);
   if constexpr (Stats) {
-    st.node_visits += k;
     ++st.node_groups;
+    // every child a ray hits is pushed (the entry's rays are those whose frame has its slot)
+    const LaneRay* rays = sc.rays.data();
+    for (uint32_t i = 0; i < k; ++i) {
+      st.charge(rays[ids[i]].id, node_cost(child_slots(n)));
+      st.charge(rays[ids[i]].id, push_cost(uint32_t(std::popcount(uint32_t(frame[ids[i]])))));
+    }
   }
   if constexpr (Any) {
     // any hit: the largest hit box first, as the single-ray kernel (the builder sorts slots by
@@ -131,6 +136,8 @@ template <int W, TriangleTest T, OrstTuning Tn, bool Any, bool Stats>
 void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t* ids, uint32_t count, uint32_t octant, uint32_t stream_n,
                 TraversalStats& st) {
   sc.stack.clear();
+  if constexpr (Stats)  // the root entry, as the other kernels count it
+    for (uint32_t i = 0; i < count; ++i) st.charge(sc.rays[ids[i]].id, pop_cost());
   orst_visit<W, T, Tn, Any, Stats>(bvh, bvh.nodes[0], 0, octant, sc, ids, count, stream_n, st);
   const uint8_t* occluded = sc.occluded.data();
   while (!sc.stack.empty()) {
@@ -139,6 +146,9 @@ void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t* ids, uint32_t count,
 
     // partition the parent's active rays in place: rays that hit this child first
     const uint8_t* frame = sc.frames.data() + size_t(e.depth) * stream_n;
+    if constexpr (Stats)  // the entry's rays, occluded ones too
+      for (uint32_t i = 0; i < e.count; ++i)
+        if ((frame[ids[i]] >> e.slot) & 1u) st.charge(sc.rays[ids[i]].id, pop_cost());
     uint32_t k = 0;
 #if defined(RS_ISA_avx512)
     if constexpr (W == 16 && Tn.vector_partition)
@@ -194,6 +204,7 @@ void orst_run(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t c
               uint8_t* occluded, TraversalStats* stats) {
   OrstScratch& sc = orst_scratch();
   TraversalStats st;
+  if constexpr (Stats) st.per_ray = stats->per_ray;
   trace_lane_chunks<T, Any, Stats>(bvh, sc, rays, ids, count, hits, occluded, st,
                                    [&](uint32_t n) { orst_chunk<W, T, Tn, Any, Stats>(bvh, sc, n, st); });
   if constexpr (Stats) {

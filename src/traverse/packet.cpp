@@ -4,7 +4,9 @@
 // triangle_test.h); children are visited in the order of the first active lane's octant; once
 // few lanes remain on a subtree it is finished ray by ray with the single-ray kernel (Embree's
 // hybrid switch).
+#include <array>
 #include <limits>
+#include <type_traits>
 #include "traverse/kernel_table.h"
 #include "traverse/single_ray.h"
 
@@ -145,6 +147,18 @@ struct PacketTracer {
   alignas(64) float tfar[W], hu[W], hv[W];
   alignas(64) uint32_t prim[W];
   M done = false;  ///< any hit: lanes found occluded
+  /// Counting instantiation: each lane's RayCost (its ray's, once the packet is done).
+  struct NoCost {};
+  [[no_unique_address]] std::conditional_t<Stats, std::array<RayCost, W>, NoCost> lane_cost{};
+
+  /// Stats: c for every lane of bits, into the totals and the lane's cost.
+  RS_INLINE void charge(uint32_t bits, const RayCost& c) {
+    if constexpr (Stats)
+      for (; bits; bits &= bits - 1) {
+        st.add(c);  // per_ray gets lane_cost at the end of the packet
+        lane_cost[__builtin_ctz(bits)] += c;
+      }
+  }
 
   PacketTracer(const Bvh8& b, const PacketRays<W>& rays, TraversalStats& s) : bvh(b), p(rays), st(s) {}
 
@@ -154,7 +168,9 @@ struct PacketTracer {
       const int i = __builtin_ctz(m);
       const Ray1 r = make_ray1<T>(p.ray[i], Exact);
       HitAcc acc;
+      [[maybe_unused]] const TraversalStats before = st;
       const bool occ = traverse1<T, Any, Exact, Stats>(bvh, r, ref, tfar[i], acc, st);
+      if constexpr (Stats) lane_cost[i] += st.cost_since(before);
       if constexpr (Any) {
         if (occ) done = done | M::from_bits(1u << i);
       } else if (acc.prim != invalid_prim) {
@@ -181,6 +197,8 @@ struct PacketTracer {
       const NodeRef ref = stack_ref[sp];
       F vtfar = F::loadu(tfar);
       if constexpr (Any) active = andnot(done, active);
+      // the entry's rays: those that hit its box (NaN for the others), culled ones included
+      if constexpr (Stats) charge(movemask(active & (F::loadu(stack_dist[sp]) == F::loadu(stack_dist[sp]))), pop_cost());
       const M m = active & (F::loadu(stack_dist[sp]) <= vtfar);
       if (none(m)) continue;
       if (popcount(m) <= single_switch<W>) {
@@ -192,7 +210,7 @@ struct PacketTracer {
       if (is_inner(ref)) {
         // test the 8 children; push hits far to near so the nearest is popped next
         const Bvh8Node& n = bvh.nodes[node_index(ref)];
-        if constexpr (Stats) st.node_visits += popcount(m), ++st.node_groups;
+        if constexpr (Stats) charge(movemask(m), node_cost(child_slots(n))), ++st.node_groups;
         const uint32_t order = n.order[octant];
         for (int j = 7; j >= 0; --j) {
           const int c = (order >> (4 * j)) & 7;
@@ -205,12 +223,13 @@ struct PacketTracer {
           // NaN for the lanes that missed the box: NaN <= tfar is false even for tfar = inf
           select(hit, tn, F(std::numeric_limits<float>::quiet_NaN())).storeu(stack_dist[sp]);
           ++sp;
+          if constexpr (Stats) charge(movemask(hit), push_cost());
         }
         continue;
       }
       if (!is_leaf(ref)) continue;
       // intersect the leaf triangle by triangle, all lanes at once
-      if constexpr (Stats) st.leaf_visits += popcount(m);
+      if constexpr (Stats) charge(movemask(m), leaf_cost(0));
       F hit_u = F::loadu(hu), hit_v = F::loadu(hv);
       vint<W> hit_prim = vint<W>::loadu(reinterpret_cast<const int32_t*>(prim));
       M lanes = m;
@@ -218,7 +237,7 @@ struct PacketTracer {
         const TriBlock4& b = bvh.blocks[leaf_first_block(ref) + bi];
         for (int s = 0; s < 4; ++s) {
           if (b.prim[s] == invalid_prim) continue;
-          if constexpr (Stats) st.tri_tests += popcount(lanes);
+          if constexpr (Stats) charge(movemask(lanes), RayCost{0, 0, 0, 1, 0, 0});
           F t, bu, bv;
           const M h = packet_tri<W, T>(b, s, p, vtfar, lanes, t, bu, bv);
           if (none(h)) continue;
@@ -264,6 +283,8 @@ RS_INLINE void trace_packets(const Bvh8& bvh, const RaySoA& rays, const uint32_t
       for (int i = 0; i < W; ++i) tracer.hu[i] = 0.0f, tracer.hv[i] = 0.0f, tracer.prim[i] = invalid_prim;
       tracer.run(first_lanes<W>(n));
       for (int i = 0; i < n; ++i) out(tracer, i, uint32_t(idx[i]));
+      if constexpr (Stats)
+        for (int i = 0; i < n; ++i) st.charge_ray(uint32_t(idx[i]), tracer.lane_cost[i]);
     };
     if (RS_UNLIKELY(p.exact)) go(PacketTracer<W, T, Any, true, Stats>{bvh, p, st});
     else go(PacketTracer<W, T, Any, false, Stats>{bvh, p, st});
@@ -275,6 +296,7 @@ template <int W, TriangleTest T, bool Stats>
 void intersect_packets(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t count, const HitSoA& hits,
                        TraversalStats* stats) {
   TraversalStats st;
+  if constexpr (Stats) st.per_ray = stats->per_ray;
   trace_packets<W, T, false, Stats>(bvh, rays, ids, count, st, [&](const auto& tr, int i, uint32_t id) {
     const bool hit = tr.prim[i] != invalid_prim;
     hits.t[id] = hit ? tr.tfar[i] : inf;
@@ -289,6 +311,7 @@ template <int W, TriangleTest T, bool Stats>
 void occluded_packets(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t count, uint8_t* occluded,
                       TraversalStats* stats) {
   TraversalStats st;
+  if constexpr (Stats) st.per_ray = stats->per_ray;
   trace_packets<W, T, true, Stats>(bvh, rays, ids, count, st, [&](const auto& tr, int i, uint32_t id) {
     occluded[id] = (movemask(tr.done) >> i) & 1;
   });

@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "simd/vtypes.h"
 #include "traverse/node_test.h"
+#include "traverse/ray_cost.h"
 #include "traverse/traverse.h"
 #include "traverse/triangle_test.h"
 
@@ -183,6 +184,7 @@ RS_INLINE bool traverse1(const Bvh8& bvh, const Ray1& r, NodeRef root, float& tf
   while (sp > 0) {
     // pop; entries farther than the closest hit so far are culled
     --sp;
+    if constexpr (Stats) ++st.stack_pops;
     NodeRef ref = stack_ref[sp];
     if constexpr (!Any)
       if (stack_dist[sp] > tfar) continue;  // any hit: tfar never shrinks, nothing to cull
@@ -190,7 +192,7 @@ RS_INLINE bool traverse1(const Bvh8& bvh, const Ray1& r, NodeRef root, float& tf
     // descend inner nodes, nearest child first
     while (is_inner(ref)) {
       const Bvh8Node& n = nodes[node_index(ref)];
-      if constexpr (Stats) ++st.node_visits, ++st.node_groups;
+      if constexpr (Stats) ++st.node_visits, ++st.node_groups, st.box_tests += child_slots(n);
       vfloat8 tn;
       const uint32_t bits = node_hits<Exact, robust_boxes(T)>(n, r, tfar, tn);
       if (bits == 0) goto next;
@@ -212,6 +214,7 @@ RS_INLINE bool traverse1(const Bvh8& bvh, const Ray1& r, NodeRef root, float& tf
 #endif
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(stack_ref + sp), packed);
         sp += __builtin_popcount(bits) - 1;
+        if constexpr (Stats) st.stack_pushes += uint32_t(__builtin_popcount(bits) - 1);
         ref = stack_ref[sp];
         continue;
       } else {
@@ -225,6 +228,7 @@ RS_INLINE bool traverse1(const Bvh8& bvh, const Ray1& r, NodeRef root, float& tf
           stack_ref[sp] = n.child[far];
           stack_dist[sp] = d[far];
           ++sp;
+          if constexpr (Stats) ++st.stack_pushes;
           ref = n.child[near];
           continue;
         }
@@ -233,6 +237,7 @@ RS_INLINE bool traverse1(const Bvh8& bvh, const Ray1& r, NodeRef root, float& tf
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(stack_ref + sp), kids);
         _mm256_storeu_ps(stack_dist + sp, _mm256_permutevar8x32_ps(tn, slots));
         sp += __builtin_popcount(bits) - 1;
+        if constexpr (Stats) st.stack_pushes += uint32_t(__builtin_popcount(bits) - 1);
         ref = stack_ref[sp];
       }
     }

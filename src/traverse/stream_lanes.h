@@ -142,7 +142,9 @@ RS_INLINE void trace_lane_chunks(const Bvh8& bvh, LaneScratch& sc, const RaySoA&
       const Ray ray = load_soa_ray(rays, id);
       float tfar = ray.tfar;
       HitAcc acc;
+      [[maybe_unused]] const TraversalStats before = st;
       const bool occ = trace_single<T, Any, Stats>(bvh, ray, make_inner_ref(0), tfar, acc, st);
+      if constexpr (Stats) st.charge_ray(id, st.cost_since(before));
       if constexpr (Any) {
         occluded[id] = occ ? 1 : 0;
       } else {
@@ -262,8 +264,8 @@ RS_INLINE void lane_leaf(const Bvh8& bvh, NodeRef ref, LaneScratch& sc, const ui
     uint32_t valid = 0;
     for (uint32_t b = 0; b < nblocks; ++b)
       for (int j = 0; j < 4; ++j) valid += blocks[b].prim[j] != invalid_prim ? 1u : 0u;
-    st.leaf_visits += k;
-    st.tri_tests += uint64_t(valid) * k;
+    // (an any-hit ray retired inside the leaf counts all of its triangles)
+    for (uint32_t i = 0; i < k; ++i) st.charge(sc.rays[ids[i]].id, leaf_cost(valid));
   }
   for (uint32_t i = 0; i < k; i += W) {
     const vint<W> rec = lane_records<W>(ids + i);
@@ -362,6 +364,7 @@ RS_INLINE void lane_finish_single(const Bvh8& bvh, LaneScratch& sc, uint32_t r, 
   const Ray ray{{t.org[0], t.org[1], t.org[2]}, s.tnear, {t.dir[0], t.dir[1], t.dir[2]}, s.tfar};
   const Ray1 tr = make_ray1<T>(ray, false);
   HitAcc acc;
+  [[maybe_unused]] const TraversalStats before = st;
   if constexpr (Any) {
     if (traverse1<T, true, false, Stats>(bvh, tr, ref, s.tfar, acc, st)) {
       sc.occluded[r] = 1;
@@ -375,6 +378,7 @@ RS_INLINE void lane_finish_single(const Bvh8& bvh, LaneScratch& sc, uint32_t r, 
       s.prim = acc.prim;
     }
   }
+  if constexpr (Stats) st.charge_ray(s.id, st.cost_since(before));
 }
 
 /// Starts loading the node or the first leaf block behind ref (4 cache lines). A stream knows

@@ -44,26 +44,85 @@ struct HitSoA {
   uint32_t* prim = nullptr;
 };
 
+/// The work of one ray in a query, as the counting kernels report it (TraversalStats::per_ray).
+/// Stack traffic is each kernel's own: the single-ray kernel descends into its nearest hit child
+/// without a push, packet and stream kernels push every hit child (and pop each), and a stream
+/// or packet kernel that hands a subtree to the single-ray kernel pops that entry twice (its own
+/// stack, then the single-ray kernel's start entry).
+struct RayCost {
+  uint32_t nodes = 0;   ///< inner nodes visited
+  uint32_t boxes = 0;   ///< child boxes tested: the non-empty slots of the visited nodes
+  uint32_t leaves = 0;  ///< leaves visited
+  uint32_t tris = 0;    ///< valid triangles tested
+  uint32_t pushes = 0;  ///< traversal stack entries pushed for this ray
+  uint32_t pops = 0;    ///< entries popped for it: the start entry and entries culled on pop included
+
+  RayCost& operator+=(const RayCost& o) {
+    nodes += o.nodes;
+    boxes += o.boxes;
+    leaves += o.leaves;
+    tris += o.tris;
+    pushes += o.pushes;
+    pops += o.pops;
+    return *this;
+  }
+  bool operator==(const RayCost&) const = default;
+};
+
 /// Work counters of a query, summed over its rays. Not thread-safe: use one per thread and
-/// merge with +=.
+/// merge with +=. Passing one to a query selects the kernel's counting instantiation (compiled
+/// beside the production one, which counts nothing).
 struct TraversalStats {
   uint64_t rays = 0;
   uint64_t node_visits = 0;  ///< (ray, inner node) box tests of 8 children
   uint64_t leaf_visits = 0;  ///< (ray, leaf) visits
   uint64_t tri_tests = 0;    ///< (ray, valid triangle) intersection tests
+  uint64_t box_tests = 0;    ///< (ray, non-empty child slot) box tests
+  uint64_t stack_pushes = 0, stack_pops = 0;  ///< summed RayCost::pushes / pops
   /// Node fetches, each testing a group of rays against the node's children: one per visit
   /// for single-ray traversal (and the stream kernels' single-ray fallback), one per packet or
   /// stream group visit otherwise. node_visits / node_groups is the average number of active
   /// rays per node fetch, the SIMD utilization of packet and stream traversal.
   uint64_t node_groups = 0;
+  /// Optional sink of per-ray costs: the batch queries add ray ids[i]'s RayCost to
+  /// per_ray[ids[i]] (indexed like HitSoA; zero it first). Single-ray calls (intersect1,
+  /// occluded1) know no id and only count totals. Not merged by +=.
+  RayCost* per_ray = nullptr;
 
   TraversalStats& operator+=(const TraversalStats& o) {
     rays += o.rays;
     node_visits += o.node_visits;
     leaf_visits += o.leaf_visits;
     tri_tests += o.tri_tests;
+    box_tests += o.box_tests;
+    stack_pushes += o.stack_pushes;
+    stack_pops += o.stack_pops;
     node_groups += o.node_groups;
     return *this;
+  }
+  /// The RayCost of the work counted since `before` (a copy of this taken earlier).
+  RayCost cost_since(const TraversalStats& before) const {
+    return {uint32_t(node_visits - before.node_visits), uint32_t(box_tests - before.box_tests),
+            uint32_t(leaf_visits - before.leaf_visits), uint32_t(tri_tests - before.tri_tests),
+            uint32_t(stack_pushes - before.stack_pushes), uint32_t(stack_pops - before.stack_pops)};
+  }
+  /// Adds c to the totals.
+  void add(const RayCost& c) {
+    node_visits += c.nodes;
+    box_tests += c.boxes;
+    leaf_visits += c.leaves;
+    tri_tests += c.tris;
+    stack_pushes += c.pushes;
+    stack_pops += c.pops;
+  }
+  /// Counts c for ray `id`: into the totals and, when set, into per_ray[id].
+  void charge(uint32_t id, const RayCost& c) {
+    add(c);
+    if (per_ray) per_ray[id] += c;
+  }
+  /// Adds c to per_ray[id] only (work already in the totals, e.g. a cost_since delta).
+  void charge_ray(uint32_t id, const RayCost& c) {
+    if (per_ray) per_ray[id] += c;
   }
   double nodes_per_ray() const { return rays ? double(node_visits) / double(rays) : 0.0; }
   double leaves_per_ray() const { return rays ? double(leaf_visits) / double(rays) : 0.0; }

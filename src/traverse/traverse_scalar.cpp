@@ -1,10 +1,12 @@
 // Baseline scalar kernels (Isa::scalar): single-ray BVH8 traversal with the node and triangle
 // tests at W = 1 (node_test.h, triangle_test.h: the SIMD kernels' arithmetic lane for lane),
 // children visited in sorted entry-distance order. The reference for CPUs without AVX2.
+#include <type_traits>
 #include <utility>
 #include "core/error.h"
 #include "traverse/kernel_table.h"
 #include "traverse/node_test.h"
+#include "traverse/ray_cost.h"
 #include "traverse/stream_single_loop.h"
 #include "traverse/triangle_test.h"
 
@@ -60,7 +62,7 @@ bool tri_hit(const TriBlock4& b, int s, const ScalarRay& r, float tfar, float& t
   return true;
 }
 
-template <TriangleTest T, bool Any, bool Exact>
+template <TriangleTest T, bool Any, bool Exact, bool Stats>
 bool traverse(const Bvh8& bvh, const ScalarRay& r, float tfar, Hit& hit, TraversalStats& st) {
   constexpr int cap = 7 * 64 + 8;
   std::pair<float, NodeRef> stack[cap];
@@ -69,10 +71,11 @@ bool traverse(const Bvh8& bvh, const ScalarRay& r, float tfar, Hit& hit, Travers
   bool found = false;
   while (sp > 0) {
     auto [dist, ref] = stack[--sp];
+    if constexpr (Stats) ++st.stack_pops;
     if (dist > tfar) continue;
     if (is_inner(ref)) {
       const Bvh8Node& n = bvh.nodes[node_index(ref)];
-      ++st.node_visits, ++st.node_groups;
+      if constexpr (Stats) ++st.node_visits, ++st.node_groups, st.box_tests += child_slots(n);
       std::pair<float, NodeRef> hits[8];
       int k = 0;
       for (int c = 0; c < 8; ++c) {
@@ -84,15 +87,16 @@ bool traverse(const Bvh8& bvh, const ScalarRay& r, float tfar, Hit& hit, Travers
         for (int j = i; j > 0 && hits[j - 1].first < hits[j].first; --j) std::swap(hits[j - 1], hits[j]);
       RS_CHECK(sp + k <= cap, "BVH8 deeper than the traversal stack");
       for (int i = 0; i < k; ++i) stack[sp++] = hits[i];
+      if constexpr (Stats) st.stack_pushes += uint32_t(k);
       continue;
     }
     if (!is_leaf(ref)) continue;
-    ++st.leaf_visits;
+    if constexpr (Stats) ++st.leaf_visits;
     for (uint32_t b = 0; b < leaf_block_count(ref); ++b) {
       const TriBlock4& blk = bvh.blocks[leaf_first_block(ref) + b];
       for (int s = 0; s < 4; ++s) {
         if (blk.prim[s] == invalid_prim) continue;
-        ++st.tri_tests;
+        if constexpr (Stats) ++st.tri_tests;
         float t, u, v;
         if (!tri_hit<T>(blk, s, r, tfar, t, u, v)) continue;
         found = true;
@@ -118,12 +122,16 @@ bool trace(const Bvh8& bvh, const Ray& ray, Hit& hit, TraversalStats* stats) {
   TraversalStats st;
   bool found;
   const bool wt = bvh.triangle_test == TriangleTest::watertight;
-  if (exact)
-    found = wt ? traverse<TriangleTest::watertight, Any, true>(bvh, r, ray.tfar, hit, st)
-               : traverse<TriangleTest::moller, Any, true>(bvh, r, ray.tfar, hit, st);
-  else
-    found = wt ? traverse<TriangleTest::watertight, Any, false>(bvh, r, ray.tfar, hit, st)
-               : traverse<TriangleTest::moller, Any, false>(bvh, r, ray.tfar, hit, st);
+  const auto go = [&](auto stats_flag) {
+    constexpr bool S = decltype(stats_flag)::value;
+    if (exact)
+      return wt ? traverse<TriangleTest::watertight, Any, true, S>(bvh, r, ray.tfar, hit, st)
+                : traverse<TriangleTest::moller, Any, true, S>(bvh, r, ray.tfar, hit, st);
+    return wt ? traverse<TriangleTest::watertight, Any, false, S>(bvh, r, ray.tfar, hit, st)
+              : traverse<TriangleTest::moller, Any, false, S>(bvh, r, ray.tfar, hit, st);
+  };
+  // the counting instantiation only when asked for: the reference kernel's speed stays its own
+  found = stats ? go(std::true_type{}) : go(std::false_type{});
   if (stats) {
     ++st.rays;
     *stats += st;
