@@ -144,6 +144,29 @@ TEST_P(RayCostTest, AnyHitMissesVisitEverything) {
   }
 }
 
+// One ray alone: packet and stream kernels hand it to the single-ray kernel (their fallback for
+// small groups), whose stack traffic is then added to theirs: packet and DRST pop the root entry
+// and give the whole tree to the single-ray kernel; ORST visits the root itself and gives each
+// of the 8 inner children (popped, then popped again as the single-ray kernel's start entry).
+TEST_P(RayCostTest, LoneRayCountsTheSingleRayFallback) {
+  const test::KernelVariant& v = GetParam();
+  const Bvh8 bvh = grid_bvh(v.triangle, false);
+  const AxisRays rays(1);
+  std::vector<float> t(1), u(1), w(1);
+  std::vector<uint32_t> prim(1);
+  RayCost cost;
+  TraversalStats st;
+  st.per_ray = &cost;
+  v.intersect(bvh, rays.view(), nullptr, 1, HitSoA{t.data(), u.data(), w.data(), prim.data()}, &st);
+  uint32_t pushes = 63, pops = 64;  // the single-ray kernel alone
+  if (v.isa == Isa::scalar) pushes = 72, pops = 73;
+  else if (v.kernel == Kernel::packet8 || v.kernel == Kernel::packet16 || v.kernel == Kernel::drst) pops = 65;
+  else if (v.kernel == Kernel::orst) pushes = 8 + 8 * 7, pops = 1 + 8 * (1 + 8);
+  EXPECT_EQ(cost, (RayCost{9, 72, cells, cells * tris_per_cell, pushes, pops}))
+      << v.name << ": nodes " << cost.nodes << " boxes " << cost.boxes << " leaves " << cost.leaves << " tris " << cost.tris
+      << " pushes " << cost.pushes << " pops " << cost.pops;
+}
+
 INSTANTIATE_TEST_SUITE_P(AllKernels, RayCostTest, ::testing::ValuesIn(test::all_kernel_variants()),
                          [](const auto& info) {
                            std::string s = info.param.name;
