@@ -113,7 +113,8 @@ Capture read_capture(const std::string& dir) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path + ": malformed capture description (" + e.what() + ")");
   }
-  if (c.width < 1 || c.height < 1) throw InputError(path + ": bad width/height");
+  if (c.width < 1 || c.height < 1 || c.width > 16384 || c.height > 16384)
+    throw InputError(path + ": width and height must be in 1..16384");
   return c;
 }
 
