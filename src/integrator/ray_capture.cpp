@@ -41,11 +41,12 @@ void RayCapture::add(bool shadow, uint32_t bounce, std::vector<CapturedRay>& ray
   k.shadow = shadow;
   k.bounce = bounce;
   k.traced += rays.size();
-  // bottom-`limit` keys in a max-heap: the heap's top is the first ray to drop
+  // bottom-`limit` keys: every ray until the limit, then a max-heap whose top is the first ray
+  // to drop
   for (const CapturedRay& r : rays) {
     if (k.rays.size() < limit_) {
       k.rays.push_back(r);
-      std::push_heap(k.rays.begin(), k.rays.end(), key_less);
+      if (k.rays.size() == limit_) std::make_heap(k.rays.begin(), k.rays.end(), key_less);
     } else if (key_less(r, k.rays.front())) {
       std::pop_heap(k.rays.begin(), k.rays.end(), key_less);
       k.rays.back() = r;

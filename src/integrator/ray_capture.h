@@ -28,7 +28,7 @@ struct CapturedKind {
   bool shadow = false;
   uint32_t bounce = 0;  ///< 0 = camera rays; shadow rays: the vertex's bounce + 1
   uint64_t traced = 0;
-  std::vector<CapturedRay> rays;  ///< a max-heap on key while capturing; sorted by finish()
+  std::vector<CapturedRay> rays;  ///< while capturing: unordered, a max-heap on key once full; finish() sorts
 };
 
 /// "camera", "bounceB" or "shadowB".
