@@ -1,6 +1,7 @@
 // Ray capture: a capturing render is the normal render; its files replay through the kernels
 // with the render's results (exactly with the render's kernel, up to equal-t ties with every
-// other); the subsample is deterministic; compare-kernels finds no disagreement on it.
+// other) and agree with Embree; the subsample is deterministic; compare-kernels finds no
+// disagreement on it.
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 #include <unistd.h>
@@ -15,6 +16,7 @@
 #include "lab/kernel_run.h"
 #include "scene/load_scene.h"
 #include "scene/ray_file.h"
+#include "traverse/oracle_compare.h"
 
 namespace rs {
 namespace {
@@ -214,6 +216,42 @@ TEST(CompareKernels, CountsADisagreement) {
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].recorded_disagreements, 3);
   EXPECT_EQ(rows[0].disagreements, 0u);
+}
+
+}  // namespace
+}  // namespace rs
+
+// The "agrees with Embree" column of compare-kernels lives here (Embree stays out of src/): the
+// render's recorded results of every captured set against Embree's robust mode, with the oracle
+// tests' tolerances (tests/traverse/oracle_compare.h).
+
+namespace rs {
+namespace {
+
+TEST(CompareKernels, CaptureAgreesWithEmbree) {
+  const lab::Capture& cap = captured(RenderMode::stream);
+  const test::EmbreeScene emb(scene().scene.mesh, /*robust=*/true);
+  for (const lab::CaptureFile& f : cap.files) {
+    const std::vector<Ray> rays = read_rays(f.rays);
+    test::SetReport rep;
+    if (f.shadow) {
+      const std::vector<uint8_t> ours = read_occlusion(f.results);
+      std::vector<uint8_t> ref(rays.size());
+      for (size_t i = 0; i < rays.size(); ++i) ref[i] = emb.occluded(rays[i]) ? 1 : 0;
+      rep = test::compare_occluded(rays, ours, ref, scene().scene.mesh, emb,
+                                   [&](const Ray& r) { return intersect1(scene().bvh, r); });
+    } else {
+      const std::vector<Hit> rec = read_hits(f.results);
+      test::HitBatch ours(rays.size());
+      std::vector<Hit> ref(rays.size());
+      for (size_t i = 0; i < rays.size(); ++i) {
+        ours.t[i] = rec[i].t, ours.u[i] = rec[i].u, ours.v[i] = rec[i].v, ours.prim[i] = rec[i].prim;
+        ref[i] = emb.intersect(rays[i]);
+      }
+      rep = test::compare_hits(rays, ours, ref, scene().scene.mesh);
+    }
+    EXPECT_EQ(rep.mismatches, 0u) << f.name << ": " << rep.first;
+  }
 }
 
 }  // namespace
