@@ -49,9 +49,18 @@ RenderOutput render_threads(const RenderSettings& s, int threads) {
   return out;
 }
 
+/// A fresh folder under the temporary directory, removed when the test program ends.
 fs::path temp_dir(const std::string& name) {
+  static struct Cleanup {
+    std::vector<fs::path> dirs;
+    ~Cleanup() {
+      std::error_code ec;
+      for (const fs::path& d : dirs) fs::remove_all(d, ec);
+    }
+  } cleanup;
   const fs::path d = fs::temp_directory_path() / ("rs_lab_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
+  cleanup.dirs.push_back(d);
   return d;
 }
 
