@@ -21,14 +21,17 @@ CLI::App* add_heatmap(CLI::App& app, HeatmapArgs& a) {
       "  raystream render scene.glb --capture-rays cap -o s.exr\n"
       "  raystream heatmap scene.glb --capture cap --kernels single,orst -o cost.png --exr cost.exr\n"
       "  raystream heatmap scene.glb --capture cap --kind bounce1 --triangles watertight,moller -o b1.png\n"
-      "Panels: every kernel x triangle test, side by side; row 1 node visits, row 2 triangle tests, each a mean\n"
+      "  raystream heatmap scene.glb --capture cap --builds object,spatial -o builds.png\n"
+      "Panels: every BVH build x triangle test x kernel, side by side; row 1 node visits, row 2 triangle tests, each a mean\n"
       "over the pixel's captured rays, linear from 0 to the scale under the row (default: the largest pixel\n"
       "rounded up to 1, 2 or 5 x 10^k). Grey: no captured ray. The EXR holds the raw means and ray counts.");
   c->add_option("scene", a.scene, "Scene file or builtin:NAME (as rendered)")->required();
   c->add_option("--capture", a.capture, "Capture folder (render --capture-rays)")->required();
   c->add_option("--kind", a.kind, "Ray kind: camera, bounceB or shadowB")->capture_default_str();
   c->add_option("--kernels", a.kernels, "Comma list of kernels")->capture_default_str();
-  c->add_option("--triangles", a.triangles, "Comma list of triangle tests (BVH builds): watertight, moller")
+  c->add_option("--triangles", a.triangles, "Comma list of triangle tests (BVH leaf layouts): watertight, moller")
+      ->capture_default_str();
+  c->add_option("--builds", a.builds, "Comma list of BVH builders: object (SAH object splits), spatial (SBVH)")
       ->capture_default_str();
   c->add_option("-o,--output", a.out, "Output PNG")->required();
   c->add_option("--exr", a.exr, "Also write the raw per-pixel means and ray counts as EXR channels here");
@@ -42,13 +45,17 @@ int run_heatmap(const HeatmapArgs& a) {
   const int threads = a.threads > 0 ? a.threads : tbb::this_task_arena::max_concurrency();
   tbb::global_control gc(tbb::global_control::max_allowed_parallelism, size_t(threads));
   const std::vector<Kernel> kernels = parse_kernel_list(a.kernels);
-  std::vector<std::string> tests;
-  std::stringstream ss(a.triangles);
-  for (std::string t; std::getline(ss, t, ',');) {
-    parse_triangle_test(t);
-    tests.push_back(t);
-  }
-  if (tests.empty()) throw InputError("--triangles: empty list");
+  const auto split = [](const std::string& list, const char* flag) {
+    std::vector<std::string> v;
+    std::stringstream ss(list);
+    for (std::string t; std::getline(ss, t, ',');) v.push_back(t);
+    if (v.empty()) throw InputError(std::string(flag) + ": empty list");
+    return v;
+  };
+  const std::vector<std::string> tests = split(a.triangles, "--triangles"), builds = split(a.builds, "--builds");
+  for (const std::string& t : tests) parse_triangle_test(t);
+  for (const std::string& b : builds)
+    if (b != "object" && b != "spatial") throw InputError("--builds " + b + ": expected object or spatial");
   const lab::Capture cap = lab::read_capture(a.capture);
   const lab::CaptureFile* file = nullptr;
   for (const lab::CaptureFile& f : cap.files)
@@ -60,19 +67,22 @@ int run_heatmap(const HeatmapArgs& a) {
   const lab::RayArrays soa(rays);
   const Scene scene = load_scene(a.scene);
   std::vector<lab::HeatmapPanel> panels;
-  for (const std::string& t : tests) {
-    BuildConfig build;
-    build.triangle_test = parse_triangle_test(t);
-    const Bvh8 bvh = build_bvh8(scene.mesh, build);
-    for (Kernel k : kernels) {
-      std::vector<RayCost> cost(rays.size());
-      lab::TraceResults res(rays.size());
-      lab::trace_all(k, bvh, soa, file->shadow, res, cost.data());
-      std::string label = kernel_name(k);
-      if (tests.size() > 1 || t != "watertight") label += " " + t;
-      panels.push_back({label, lab::cost_image(cap.width, cap.height, px, cost)});
+  for (const std::string& b : builds)
+    for (const std::string& t : tests) {
+      BuildConfig build;
+      build.triangle_test = parse_triangle_test(t);
+      build.spatial_splits = b == "spatial";
+      const Bvh8 bvh = build_bvh8(scene.mesh, build);
+      for (Kernel k : kernels) {
+        std::vector<RayCost> cost(rays.size());
+        lab::TraceResults res(rays.size());
+        lab::trace_all(k, bvh, soa, file->shadow, res, cost.data());
+        std::string label = kernel_name(k);
+        if (tests.size() > 1 || t != "watertight") label += " " + t;
+        if (builds.size() > 1 || b != "object") label += " " + b;
+        panels.push_back({label, lab::cost_image(cap.width, cap.height, px, cost)});
+      }
     }
-  }
   float ns = a.node_scale, ts = a.tri_scale;
   const lab::Canvas fig = lab::heatmap_figure(panels, ns, ts);
   lab::write_png(a.out, fig);

@@ -65,7 +65,7 @@ CLI::App* add_merge(CLI::App& app, MergeArgs& a);
 
 struct HeatmapArgs {
   std::string scene, capture, kind = "camera", out, exr;
-  std::string kernels = "single", triangles = "watertight";
+  std::string kernels = "single", triangles = "watertight", builds = "object";
   float node_scale = 0.0f, tri_scale = 0.0f;
   int threads = 0;
 };
