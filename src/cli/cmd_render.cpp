@@ -270,7 +270,7 @@ int run_render(const RenderArgs& a) {
     nlohmann::json info = {{"scene", a.scene}, {"camera", a.camera}, {"width", s.width}, {"height", s.height},
                            {"spp", st.spp_done}, {"sample_begin", s.sample_begin}, {"max_depth", s.max_depth},
                            {"seed", s.seed}, {"mode", mode_name(s.mode)}, {"traversal", a.traversal},
-                           {"kernel", kernel_name(render_kernel(s))}, {"triangle", a.triangle},
+                           {"kernel", kernel_name(render_traversal_kernel(s))}, {"triangle", a.triangle},
                            {"isa", isa_name(active_isa())}, {"capture_limit", a.capture_limit}};
     if (s.region) info["region"] = {s.region->x0, s.region->y0, s.region->x1, s.region->y1};
     const uint64_t bytes = lab::write_capture(a.capture_dir, capture->finish(), info);

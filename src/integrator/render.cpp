@@ -92,7 +92,7 @@ TracerConfig make_config(const RenderSettings& s, int frame_width) {
 
 }  // namespace
 
-Kernel render_kernel(const RenderSettings& s) { return make_config(s, s.width).kernel; }
+Kernel render_traversal_kernel(const RenderSettings& s) { return make_config(s, s.width).kernel; }
 
 RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s, const ProgressFn& progress,
                     const std::atomic<bool>* cancel) {

@@ -80,7 +80,7 @@ struct RenderOutput {
 /// render within one tile's work once the first pass is done; the image and stats.spp_done
 /// are those of the passes completed (the pass in flight is dropped). Throws InputError on bad settings.
 /// The traversal kernel a render with settings s traces with.
-Kernel render_kernel(const RenderSettings& s);
+Kernel render_traversal_kernel(const RenderSettings& s);
 
 RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& settings,
                     const ProgressFn& progress = {}, const std::atomic<bool>* cancel = nullptr);

@@ -7,6 +7,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include "traverse/scratch_vectors.h"
 #include "traverse/single_ray.h"
 #include "traverse/stream_single_loop.h"
 #include "traverse/stream_tuning.h"

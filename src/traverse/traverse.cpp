@@ -4,6 +4,12 @@
 #include <string>
 #include "core/error.h"
 #include "traverse/kernel_table.h"
+#include "traverse/scratch_vectors.h"
+
+// the one out-of-line copy of the shared scratch vector types (scratch_vectors.h)
+template class std::vector<uint32_t, rs::AlignedAllocator<uint32_t, 64>>;
+template class std::vector<uint8_t, rs::AlignedAllocator<uint8_t, 64>>;
+template class std::vector<float, rs::AlignedAllocator<float, 64>>;
 
 namespace rs {
 
