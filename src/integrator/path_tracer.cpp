@@ -62,11 +62,22 @@ Ray make_ray(const V& org, const V& dir, float tfar = inf) {
   return Ray{Vec3(org.x, org.y, org.z), 0.0f, Vec3(dir.x, dir.y, dir.z), tfar};
 }
 
+void keep(std::vector<std::vector<CapturedRay>>& by_bounce, uint32_t bounce, const CapturedRay& r) {
+  if (by_bounce.size() <= bounce) by_bounce.resize(bounce + 1);
+  by_bounce[bounce].push_back(r);
+}
+
 }  // namespace
 
 PathTracer::PathTracer(const Bvh8& bvh, const ShadingData& shading, const Environment& env, const CameraFrame& camera,
-                       const ShadeConfig& cfg, int frame_width)
-    : bvh_(bvh), shading_(shading), env_(env), camera_(camera), cfg_(cfg), frame_width_(uint32_t(frame_width)) {}
+                       const ShadeConfig& cfg, int frame_width, RayCapture* capture)
+    : bvh_(bvh),
+      shading_(shading),
+      env_(env),
+      camera_(camera),
+      cfg_(cfg),
+      frame_width_(uint32_t(frame_width)),
+      capture_(capture) {}
 
 template <bool Timed>
 Vec3 PathTracer::trace_path(int x, int y, uint32_t sample) {
@@ -87,6 +98,7 @@ Vec3 PathTracer::trace_path(int x, int y, uint32_t sample) {
     clock.enter(Stage::intersection);
     ++counters_.trace_batches;
     const Hit hit = intersect1(bvh_, ray);
+    if (capture_) keep(captured_[0], bounce, CapturedRay{0, ray, hit, 0, pixel, sample});
 
     // An escaped ray sees the environment, weighted against its next-event estimation.
     if (!hit.hit()) {
@@ -137,7 +149,10 @@ Vec3 PathTracer::trace_path(int x, int y, uint32_t sample) {
         if (max_component(c) > 0.0f && is_finite_(c.x + c.y + c.z)) {
           clock.enter(Stage::shadow);
           ++counters_.shadow_rays;
-          if (!occluded1(bvh_, make_ray(lp.org, lp.wi, lp.tfar))) radiance = radiance + c;
+          const Ray shadow = make_ray(lp.org, lp.wi, lp.tfar);
+          const bool occluded = occluded1(bvh_, shadow);
+          if (capture_) keep(captured_[1], bounce + 1, CapturedRay{0, shadow, Hit{}, uint8_t(occluded), pixel, sample});
+          if (!occluded) radiance = radiance + c;
           clock.enter(Stage::shading);
         }
       }
@@ -180,6 +195,13 @@ void PathTracer::run(const TileJob& job, float* accum) {
         ++counters_.samples;
       }
     }
+  if (capture_)
+    for (int shadow = 0; shadow < 2; ++shadow)
+      for (uint32_t b = 0; b < captured_[shadow].size(); ++b)
+        if (!captured_[shadow][b].empty()) {
+          capture_->add(shadow == 1, b, captured_[shadow][b]);
+          captured_[shadow][b].clear();
+        }
 }
 
 }  // namespace rs

@@ -10,6 +10,7 @@
 #include "bvh/bvh8.h"
 #include "integrator/environment.h"
 #include "integrator/job_tracer.h"
+#include "integrator/ray_capture.h"
 #include "scene/camera.h"
 #include "shade/shade.h"
 #include "shade/shading_data.h"
@@ -25,8 +26,9 @@ constexpr uint64_t timed_path_interval = 61;
 class PathTracer final : public JobTracer {
  public:
   /// All references must outlive the tracer. frame_width: pixel index = y * frame_width + x.
+  /// capture: where the traced rays go (--capture-rays), or null.
   PathTracer(const Bvh8& bvh, const ShadingData& shading, const Environment& env, const CameraFrame& camera,
-             const ShadeConfig& cfg, int frame_width);
+             const ShadeConfig& cfg, int frame_width, RayCapture* capture = nullptr);
 
   void run(const TileJob& job, float* accum) override;
 
@@ -42,6 +44,10 @@ class PathTracer final : public JobTracer {
   ShadeConfig cfg_;
   uint32_t frame_width_;
   uint64_t paths_ = 0;  ///< paths traced by this tracer (picks the timed ones)
+  RayCapture* capture_;
+  /// Capture: the job's rays by kind, [0] extension / camera rays by bounce, [1] shadow rays by
+  /// bounce + 1 (as the tile tracer numbers them), handed to capture_ once per job.
+  std::vector<std::vector<CapturedRay>> captured_[2];
 };
 
 }  // namespace rs

@@ -56,6 +56,7 @@ TracerConfig make_config(const RenderSettings& s, int frame_width) {
   c.shade.seed = s.seed;
   c.shade.max_depth = uint32_t(s.max_depth);
   c.check_invariants = s.check_invariants;
+  c.capture = s.capture;
   switch (s.mode) {
     case RenderMode::single:  // the PathTracer: one path at a time (capacity 1 sizes its jobs)
       c.capacity = 1;
@@ -90,6 +91,8 @@ TracerConfig make_config(const RenderSettings& s, int frame_width) {
 }
 
 }  // namespace
+
+Kernel render_traversal_kernel(const RenderSettings& s) { return make_config(s, s.width).kernel; }
 
 RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s, const ProgressFn& progress,
                     const std::atomic<bool>* cancel) {
@@ -147,7 +150,7 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
   std::vector<float> sum(size_t(rw) * rh * 3, 0.0f), pass(sum.size());
   tbb::enumerable_thread_specific<std::unique_ptr<JobTracer>> tracers;
   const auto make_tracer = [&]() -> std::unique_ptr<JobTracer> {
-    if (s.mode == RenderMode::single) return std::make_unique<PathTracer>(bvh, shading, env, camera, cfg.shade, s.width);
+    if (s.mode == RenderMode::single) return std::make_unique<PathTracer>(bvh, shading, env, camera, cfg.shade, s.width, cfg.capture);
     return std::make_unique<TileTracer>(bvh, shading, env, camera, cfg);
   };
   tbb::enumerable_thread_specific<std::vector<float>> scratch;

@@ -21,6 +21,7 @@
 #include "bvh/bvh8.h"
 #include "integrator/environment.h"
 #include "integrator/job_tracer.h"
+#include "integrator/ray_capture.h"
 #include "scene/camera.h"
 #include "shade/counting_sort.h"
 #include "shade/path_state.h"
@@ -44,6 +45,8 @@ struct TracerConfig {
   /// Verify the stream after every bounce (compact, no path lost or duplicated); throws
   /// std::logic_error on a violation. O(capacity) per bounce: for tests.
   bool check_invariants = false;
+  /// render --capture-rays: every traced ray and its result go here too (null: off).
+  RayCapture* capture = nullptr;
 };
 
 /// --stats times every bounce of a stream of at least timed_rays_per_bounce paths; of a packet
@@ -91,6 +94,8 @@ class TileTracer final : public JobTracer {
   void check_stream() const;
   /// Charges its scope to stage s when this bounce is timed (for the bounces left out too).
   StageScope stage_timer(Stage s) { return StageScope(counters_.timers, s, timed_ ? timed_bounce_interval_ : 0); }
+  void capture_traced(size_t traced);
+  void capture_shadows(const RaySoA& rays, size_t count);
 
   const Bvh8& bvh_;
   const ShadingData& shading_;
@@ -121,6 +126,7 @@ class TileTracer final : public JobTracer {
   std::vector<uint8_t> occluded_;
   uint64_t bounces_ = 0, timed_bounce_interval_ = 1;
   bool timed_ = true;  ///< whether the stages of the current bounce are timed
+  std::vector<uint32_t> capture_bounce_;  ///< capture: per path slot, the bounce of its vertex being shaded
 };
 
 }  // namespace rs

@@ -7,6 +7,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include "traverse/scratch_vectors.h"
 #include "traverse/single_ray.h"
 #include "traverse/stream_single_loop.h"
 #include "traverse/stream_tuning.h"
@@ -142,7 +143,9 @@ RS_INLINE void trace_lane_chunks(const Bvh8& bvh, LaneScratch& sc, const RaySoA&
       const Ray ray = load_soa_ray(rays, id);
       float tfar = ray.tfar;
       HitAcc acc;
+      [[maybe_unused]] const TraversalStats before = st;
       const bool occ = trace_single<T, Any, Stats>(bvh, ray, make_inner_ref(0), tfar, acc, st);
+      if constexpr (Stats) st.charge_ray(id, st.cost_since(before));
       if constexpr (Any) {
         occluded[id] = occ ? 1 : 0;
       } else {
@@ -262,8 +265,8 @@ RS_INLINE void lane_leaf(const Bvh8& bvh, NodeRef ref, LaneScratch& sc, const ui
     uint32_t valid = 0;
     for (uint32_t b = 0; b < nblocks; ++b)
       for (int j = 0; j < 4; ++j) valid += blocks[b].prim[j] != invalid_prim ? 1u : 0u;
-    st.leaf_visits += k;
-    st.tri_tests += uint64_t(valid) * k;
+    // (an any-hit ray retired inside the leaf counts all of its triangles)
+    for (uint32_t i = 0; i < k; ++i) st.charge(sc.rays[ids[i]].id, leaf_cost(valid));
   }
   for (uint32_t i = 0; i < k; i += W) {
     const vint<W> rec = lane_records<W>(ids + i);
@@ -387,6 +390,7 @@ RS_INLINE void lane_finish_single(const Bvh8& bvh, LaneScratch& sc, uint32_t r, 
   LaneRay& s = sc.rays[r];
   const Ray1 tr = lane_ray1<T>(s, sc.tris[r], sc.octant[r]);
   HitAcc acc;
+  [[maybe_unused]] const TraversalStats before = st;
   if constexpr (Any) {
     if (traverse1<T, true, false, Stats>(bvh, tr, ref, s.tfar, acc, st)) {
       sc.occluded[r] = 1;
@@ -400,6 +404,7 @@ RS_INLINE void lane_finish_single(const Bvh8& bvh, LaneScratch& sc, uint32_t r, 
       s.prim = acc.prim;
     }
   }
+  if constexpr (Stats) st.charge_ray(s.id, st.cost_since(before));
 }
 
 /// Starts loading the node or the first leaf block behind ref (4 cache lines). A stream knows
