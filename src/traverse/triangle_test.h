@@ -93,22 +93,33 @@ struct WatertightEdges {
   F u, v, w;
 };
 
+/// a * b - c * d within 2 ulps (Kahan's difference of products: c * d's rounding error is
+/// recovered by an fma and subtracted). The edge functions of long thin triangles cancel: with
+/// plain float products their barycentrics were off by up to 1e-4 (oracle: a 6 m x 0.7 mm
+/// sliver). The sign is exact (0 only for a true 0), so shared edges still get opposite signs
+/// in their two triangles and the test stays watertight.
+template <class F>
+RS_INLINE F diff_of_products(F a, F b, F c, F d) {
+  const F cd = c * d;
+  return fmsub(a, b, cd) - fmsub(c, d, cd);
+}
+
 /// Edge stage. tri(k, i) loads component i (in the ray's axis order kx, ky, kz) of vertex k
 /// into lanes; o is the origin in that order. Returns the lanes inside all three edges, ties
 /// (exact zeros) included: only those can hit, and only their zeros need the double redo.
 template <class F, class Tri>
 RS_INLINE MaskOf<F> watertight_edges(const Tri& tri, const F (&o)[3], F sx, F sy, WatertightEdges<F>& e) {
   // The shear may use fma: it maps each vertex the same way in every triangle, so shared
-  // vertices stay bit-identical. Only the edge functions must avoid fma.
+  // vertices stay bit-identical.
   const F az = tri(0, 2) - o[2];
   e.ax = fnmadd(sx, az, tri(0, 0) - o[0]), e.ay = fnmadd(sy, az, tri(0, 1) - o[1]);
   const F bz = tri(1, 2) - o[2];
   e.bx = fnmadd(sx, bz, tri(1, 0) - o[0]), e.by = fnmadd(sy, bz, tri(1, 1) - o[1]);
   const F cz = tri(2, 2) - o[2];
   e.cx = fnmadd(sx, cz, tri(2, 0) - o[0]), e.cy = fnmadd(sy, cz, tri(2, 1) - o[1]);
-  e.u = e.cx * e.by - e.cy * e.bx;
-  e.v = e.ax * e.cy - e.ay * e.cx;
-  e.w = e.bx * e.ay - e.by * e.ax;
+  e.u = diff_of_products(e.cx, e.by, e.cy, e.bx);
+  e.v = diff_of_products(e.ax, e.cy, e.ay, e.cx);
+  e.w = diff_of_products(e.bx, e.ay, e.by, e.ax);
   const F zero(0.0f);
   return (vmin(vmin(e.u, e.v), e.w) >= zero) | (vmax(vmax(e.u, e.v), e.w) <= zero);
 }

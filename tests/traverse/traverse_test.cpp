@@ -1,5 +1,7 @@
 // API behaviour of the traversal entry points on small hand-made scenes.
 #include <gtest/gtest.h>
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include "bvh/builder.h"
 #include "core/error.h"
@@ -105,6 +107,67 @@ TEST(Traverse, AxisAlignedRayThroughSharedEdgeHitsOnce) {
       Hit h = intersect1(isa, bvh, r);
       ASSERT_TRUE(h.hit()) << isa_name(isa) << " s=" << s;
       EXPECT_FLOAT_EQ(h.t, 1.0f);
+    }
+  }
+}
+
+// Long thin triangles (a 6 m x 0.7 mm sliver of wooden-staircase, a 5 m x 1.5 mm one of
+// living-room-grey-white) and the rays the full oracle caught: the edge functions cancel, and
+// plain float products put the watertight test's barycentrics up to 7e-5 off the exact ones
+// (Embree's were within 1e-6). Every kernel and both tests must be within 4e-6, plus what the
+// float rounding of the inputs allows (a few ulps of the coordinates over the vertex's altitude),
+// of the double-precision barycentrics computed here.
+TEST(Traverse, SliverBarycentricsMatchDoublePrecision) {
+  struct Case {
+    Vec3 v[3];
+    Ray ray;
+  };
+  const Case cases[] = {
+      {{{-4.09826088f, 0.250279009f, -5.16951799f}, {-4.09826088f, 0.250279009f, 0.785570979f}, {-4.09788179f, 0.249704003f, -5.16913986f}},
+       Ray{{-4.09993649f, 0.251165718f, -2.02237535f}, 0.00142892683f, {0.298387557f, -0.17472066f, 0.938316345f}, inf}},
+      {{{5.11466599f, 0.162325993f, -3.6254611f}, {0.00794100016f, 0.160820007f, -3.6248579f}, {5.11406279f, 0.160820007f, -3.6248579f}},
+       Ray{{2.77382398f, 0.193581104f, -3.59544992f}, 0.000761253294f, {-0.63865459f, -0.568203866f, -0.518907189f}, inf}},
+  };
+  for (const Case& c : cases) {
+    TriangleMesh m;
+    m.positions = {c.v[0], c.v[1], c.v[2]};
+    m.indices = {0, 1, 2};
+    m.material = {0};
+    m.valid = {1};
+    // exact barycentrics of the ray's line and the triangle's plane (Cramer's rule in double)
+    double a[3], b[3], q[3], d[3];
+    for (int i = 0; i < 3; ++i) {
+      a[i] = double(c.v[1][i]) - c.v[0][i], b[i] = double(c.v[2][i]) - c.v[0][i];
+      q[i] = double(c.ray.org[i]) - c.v[0][i], d[i] = c.ray.dir[i];
+    }
+    const auto det3 = [](const double* x, const double* y, const double* z) {
+      return x[0] * (y[1] * z[2] - y[2] * z[1]) - x[1] * (y[0] * z[2] - y[2] * z[0]) + x[2] * (y[0] * z[1] - y[1] * z[0]);
+    };
+    const double nd[3] = {-d[0], -d[1], -d[2]};
+    const double den = det3(a, b, nd), u = det3(q, b, nd) / den, v = det3(a, q, nd) / den;
+    ASSERT_GT(u, 0.0);
+    ASSERT_GT(v, 0.0);
+    ASSERT_LT(u + v, 1.0);
+    // altitude of vertex k over the opposite edge's line through v0
+    const auto altitude = [&](const double* e, const double* f) {
+      const double x[3] = {e[1] * f[2] - e[2] * f[1], e[2] * f[0] - e[0] * f[2], e[0] * f[1] - e[1] * f[0]};
+      return std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) / std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    };
+    double scale = 0.0;
+    for (const Vec3& p : {c.v[0], c.v[1], c.v[2], c.ray.org})
+      for (int i = 0; i < 3; ++i) scale = std::max(scale, double(std::fabs(p[i])));
+    const double ulps = 4.0 * scale * 0x1p-23;
+    const double tol_u = 4e-6 + ulps / altitude(a, b), tol_v = 4e-6 + ulps / altitude(b, a);
+    const test::TestBvhs bvhs(m);
+    test::RayBatch rb;
+    rb.rays.push_back(c.ray);
+    rb.finish();
+    for (const test::KernelVariant& kv : test::kernel_variants()) {
+      test::HitBatch hb(1);
+      kv.intersect(bvhs[kv], rb.soa(), nullptr, 1, hb.soa());
+      ASSERT_EQ(hb.prim[0], 0u) << kv.name;
+      EXPECT_NEAR(hb.u[0], u, tol_u) << kv.name;
+      EXPECT_NEAR(hb.v[0], v, tol_v) << kv.name;
     }
   }
 }
