@@ -134,14 +134,20 @@ static int bench_main(int argc, char** argv) {
       }
       const RaySoA rs = rb.soa();
       std::vector<Variant> vs;
-      auto ours = [&](Kernel k, size_t stream) {
-        vs.push_back({kernel_name(k), stream, [&, k](size_t b, size_t e, TraversalStats* st) {
+      // a stream call on rays [b, e) by id (the ids are the rays' indices); trace(ids, n, stats)
+      auto stream_variant = [&](std::string name, size_t stream, auto trace) {
+        vs.push_back({std::move(name), stream, [trace](size_t b, size_t e, TraversalStats* st) {
                         thread_local std::vector<uint32_t> ids;
                         ids.resize(e - b);
                         for (size_t i = b; i < e; ++i) ids[i - b] = uint32_t(i);
-                        if (occl) occluded_stream(k, isa, bvh, rs, ids.data(), e - b, occ.data(), st);
-                        else intersect_stream(k, isa, bvh, rs, ids.data(), e - b, hb.soa(), st);
+                        trace(ids.data(), e - b, st);
                       }});
+      };
+      auto ours = [&](Kernel k, size_t stream) {
+        stream_variant(kernel_name(k), stream, [&, k](const uint32_t* ids, size_t n, TraversalStats* st) {
+          if (occl) occluded_stream(k, isa, bvh, rs, ids, n, occ.data(), st);
+          else intersect_stream(k, isa, bvh, rs, ids, n, hb.soa(), st);
+        });
       };
       ours(Kernel::single, 0);
       vs.push_back({occl ? "embree Occluded1" : "embree Intersect1", 0, [&](size_t b, size_t e, TraversalStats*) {
@@ -162,13 +168,10 @@ static int bench_main(int argc, char** argv) {
         for (const research::StreamVariant& sv : research::stream_variants())
           if (sv.isa == isa)
             for (size_t s : stream_sizes)
-              vs.push_back({sv.name.substr(0, sv.name.rfind(' ')), s, [&, sv](size_t b, size_t e, TraversalStats* st) {
-                              thread_local std::vector<uint32_t> ids;
-                              ids.resize(e - b);
-                              for (size_t i = b; i < e; ++i) ids[i - b] = uint32_t(i);
-                              if (occl) sv.occluded(bvh, rs, ids.data(), e - b, occ.data(), st);
-                              else sv.intersect(bvh, rs, ids.data(), e - b, hb.soa(), st);
-                            }});
+              stream_variant(sv.name.substr(0, sv.name.rfind(' ')), s, [&, sv](const uint32_t* ids, size_t n, TraversalStats* st) {
+                if (occl) sv.occluded(bvh, rs, ids, n, occ.data(), st);
+                else sv.intersect(bvh, rs, ids, n, hb.soa(), st);
+              });
 
       // time: warm-up, then repeats with the variants interleaved
       std::vector<std::vector<double>> secs(vs.size());
