@@ -34,12 +34,17 @@ struct Ray1 {
   size_t koff[3];     ///< watertight: byte offset of axis k[i] in a TriBlock4 component row
 };
 
+/// Byte offsets of the near planes of axes 0..2 inside Bvh8Node for a ray of this octant.
+RS_INLINE void near_plane_offsets(uint32_t octant, uint32_t (&near)[3]) {
+  for (int a = 0; a < 3; ++a) near[a] = uint32_t(64 * a) + ((octant >> a) & 1u) * 32u;
+}
+
 template <TriangleTest T>
 RS_INLINE Ray1 make_ray1(const Ray& ray, bool exact) {
   Ray1 r;
   r.slab = slab_ray(ray.org, ray.dir, exact);
   r.octant = dir_octant(ray.dir);
-  for (int a = 0; a < 3; ++a) r.near[a] = uint32_t(64 * a) + ((r.octant >> a) & 1u) * 32u;
+  near_plane_offsets(r.octant, r.near);
   r.tnear = ray.tnear;
   r.org = ray.org;
   r.dir = ray.dir;

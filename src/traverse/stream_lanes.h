@@ -367,7 +367,7 @@ RS_INLINE Ray1 lane_ray1(const LaneRay& s, const LaneTri& t, uint32_t octant) {
   for (int a = 0; a < 3; ++a) r.slab.rdir[a] = s.rdir[a], r.slab.c[a] = s.c[a];
   r.slab.e = s.e;
   r.octant = octant;
-  for (int a = 0; a < 3; ++a) r.near[a] = uint32_t(64 * a) + ((octant >> a) & 1u) * 32u;
+  near_plane_offsets(octant, r.near);
   r.tnear = s.tnear;
   r.org = Vec3{t.org[0], t.org[1], t.org[2]};
   r.dir = Vec3{t.dir[0], t.dir[1], t.dir[2]};
