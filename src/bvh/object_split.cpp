@@ -256,46 +256,63 @@ Split find_binned(const PrimRef* prims, const PrimInfo& info, int max_bins) {
     for (size_t i = info.begin; i < info.end; ++i) bins.add_one(prims[i], m);
   }
   // SAH sweep in float on the node scaled to unit size; reported back in absolute units.
+  // All three axes at once, lane a = axis a (Embree's BinInfoT::best): branchless, since
+  // which candidate wins is a coin flip for the branch predictor on small nodes.
   Vec3 ext = info.geom.to_bbox().extent();
   float inv = 1.0f / std::max(ext.x, std::max(ext.y, ext.z));
   if (!std::isfinite(inv)) inv = 1.0f;
   const __m128 sc = _mm_set1_ps(inv);
-  float best_cost = std::numeric_limits<float>::infinity();
-  for (int a = 0; a < 3; ++a) {
-    if (lane(m.scale, a) == 0.0f) continue;
-    float r_cost[max_bins_cap];
-    uint32_t r_count[max_bins_cap];
-    Box4 r_box[max_bins_cap];
-    __m128 lo = bins.lo[nb - 1][a], hi = bins.hi[nb - 1][a];
-    uint32_t rc = 0;
+  const __m128i three = _mm_set1_epi32(3), zero = _mm_setzero_si128();
+  auto blocks = [&](__m128i count) { return _mm_cvtepi32_ps(_mm_srli_epi32(_mm_add_epi32(count, three), 2)); };
+  auto areas = [&](const Box4 (&b)[3]) {
+    return _mm_setr_ps(scaled_half_area(b[0].lo, b[0].hi, sc), scaled_half_area(b[1].lo, b[1].hi, sc),
+                       scaled_half_area(b[2].lo, b[2].hi, sc), 0.0f);
+  };
+  auto count_at = [&](int i) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(bins.count[i])); };
+  __m128 r_cost[max_bins_cap];
+  __m128i r_count[max_bins_cap];
+  {
+    Box4 r[3];
+    __m128i rc = zero;
     for (int i = nb - 1; i > 0; --i) {
-      lo = _mm_min_ps(lo, bins.lo[i][a]);
-      hi = _mm_max_ps(hi, bins.hi[i][a]);
-      rc += bins.count[i][a];
-      r_box[i] = Box4{lo, hi};
-      r_cost[i] = scaled_half_area(lo, hi, sc) * float((rc + 3) >> 2);
+      for (int a = 0; a < 3; ++a) r[a].extend(Box4{bins.lo[i][a], bins.hi[i][a]});
+      rc = _mm_add_epi32(rc, count_at(i));
+      r_cost[i] = _mm_mul_ps(areas(r), blocks(rc));
       r_count[i] = rc;
     }
-    lo = bins.lo[0][a];
-    hi = bins.hi[0][a];
-    uint32_t lc = 0;
+  }
+  // axes whose centroids spread (lane 3 is never one: its scale is 0)
+  const __m128 axis_ok = _mm_cmpneq_ps(m.scale, _mm_setzero_ps());
+  const __m128 pinf = _mm_set1_ps(std::numeric_limits<float>::infinity());
+  __m128 best_cost = pinf;
+  __m128i best_pos = zero;
+  {
+    Box4 l[3];
+    __m128i lc = zero;
     for (int i = 1; i < nb; ++i) {
-      lo = _mm_min_ps(lo, bins.lo[i - 1][a]);
-      hi = _mm_max_ps(hi, bins.hi[i - 1][a]);
-      lc += bins.count[i - 1][a];
-      if (lc == 0 || r_count[i] == 0) continue;
-      float cost = scaled_half_area(lo, hi, sc) * float((lc + 3) >> 2) + r_cost[i];
-      if (cost < best_cost) {
-        best_cost = cost;
-        best.kind = SplitKind::binned;
-        best.axis = a;
-        best.pos = i;
-        best.left_box = Box4{lo, hi};
-        best.right_box = r_box[i];
-      }
+      for (int a = 0; a < 3; ++a) l[a].extend(Box4{bins.lo[i - 1][a], bins.hi[i - 1][a]});
+      lc = _mm_add_epi32(lc, count_at(i - 1));
+      const __m128 cost = _mm_add_ps(_mm_mul_ps(areas(l), blocks(lc)), r_cost[i]);
+      const __m128i both = _mm_andnot_si128(_mm_or_si128(_mm_cmpeq_epi32(lc, zero), _mm_cmpeq_epi32(r_count[i], zero)),
+                                            _mm_set1_epi32(-1));
+      const __m128 better = _mm_and_ps(_mm_and_ps(_mm_cmplt_ps(cost, best_cost), axis_ok), _mm_castsi128_ps(both));
+      best_cost = _mm_blendv_ps(best_cost, cost, better);
+      best_pos = _mm_castps_si128(_mm_blendv_ps(_mm_castsi128_ps(best_pos), _mm_castsi128_ps(_mm_set1_epi32(i)), better));
     }
   }
-  if (best.kind == SplitKind::binned) best.sah = double(best_cost) / (double(inv) * double(inv));
+  // the cheapest axis, ties to the lowest one (the order of the former per-axis loops)
+  int axis = -1;
+  float cost = std::numeric_limits<float>::infinity();
+  for (int a = 0; a < 3; ++a)
+    if (lane(best_cost, a) < cost) cost = lane(best_cost, a), axis = a;
+  if (axis < 0) return best;
+  alignas(16) int32_t pos[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(pos), best_pos);
+  best.kind = SplitKind::binned;
+  best.axis = axis;
+  best.pos = pos[axis];
+  for (int i = 0; i < nb; ++i) (i < best.pos ? best.left_box : best.right_box).extend(Box4{bins.lo[i][axis], bins.hi[i][axis]});
+  best.sah = double(cost) / (double(inv) * double(inv));
   return best;
 }
 
