@@ -247,7 +247,7 @@ Split find_binned(const PrimRef* prims, const PrimInfo& info, int max_bins) {
           a.merge(b, nb);
           return a;
         });
-  } else if (info.size() >= 64) {
+  } else if (info.size() >= 16) {
     Bins alt;
     alt.clear(nb);
     bins.add(prims, info.begin, info.end, m, alt);

@@ -1,4 +1,5 @@
 #include "bvh/tri_block.h"
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -17,7 +18,9 @@ void put(float (&dst)[3][4], int j, double x, double y, double z) {
 /// two edges meet at 60 degrees or more in a well-shaped triangle, |p x q|^2 < 1e-3 |p|^2 |q|^2.
 /// A unit normal rounded to float is then off by enough that t from the plane loses more than
 /// a few ulps for hits far from the anchor vertex (2e-6 relative seen on test slivers).
-bool is_cap(Vec3 v0, Vec3 v1, Vec3 v2) {
+/// |p x q|^2 is twice the area squared at every corner, so the normal's nn serves; p and q
+/// are the two shorter edges.
+bool is_cap(Vec3 v0, Vec3 v1, Vec3 v2, double nn) {
   const Vec3 v[3] = {v0, v1, v2};
   double len[3];  // squared length of the edge opposite vertex i
   for (int i = 0; i < 3; ++i) {
@@ -25,12 +28,9 @@ bool is_cap(Vec3 v0, Vec3 v1, Vec3 v2) {
     const double d[3] = {double(b.x) - a.x, double(b.y) - a.y, double(b.z) - a.z};
     len[i] = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
   }
-  const int c = len[0] >= len[1] && len[0] >= len[2] ? 0 : (len[1] >= len[2] ? 1 : 2);
-  const Vec3 o = v[c], a = v[(c + 1) % 3], b = v[(c + 2) % 3];
-  const double p[3] = {double(a.x) - o.x, double(a.y) - o.y, double(a.z) - o.z};
-  const double q[3] = {double(b.x) - o.x, double(b.y) - o.y, double(b.z) - o.z};
-  const double x = p[1] * q[2] - p[2] * q[1], y = p[2] * q[0] - p[0] * q[2], z = p[0] * q[1] - p[1] * q[0];
-  return x * x + y * y + z * z < 1e-3 * (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) * (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+  const double longest = std::max({len[0], len[1], len[2]});
+  const double shorter = len[0] == longest ? len[1] * len[2] : (len[1] == longest ? len[0] * len[2] : len[0] * len[1]);
+  return nn < 1e-3 * shorter;
 }
 
 }  // namespace
@@ -47,11 +47,12 @@ void write_triangle(TriBlock4& b, int j, Vec3 v0, Vec3 v1, Vec3 v2, TriangleTest
     put(b.p[1], j, v1.x, v1.y, v1.z);
     put(b.p[2], j, v2.x, v2.y, v2.z);
     const double nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
-    if (is_cap(v0, v1, v2) || !(nn > 0.0) || !std::isfinite(nn)) {
+    if (!(nn > 0.0) || !std::isfinite(nn) || is_cap(v0, v1, v2, nn)) {
       // no float normal gives t to a few ulps here: NaN sends the kernels to their exact path
       for (double& c : n) c = std::numeric_limits<double>::quiet_NaN();
     } else {
-      for (double& c : n) c /= std::sqrt(nn);
+      const double inv = 1.0 / std::sqrt(nn);
+      for (double& c : n) c *= inv;
     }
   } else {
     // Embree's Triangle4 edges, in float: e1 = v0 - v1, e2 = v2 - v0

@@ -18,8 +18,11 @@ struct StreamVariant {
   OccludedStreamFn occluded;
 };
 
-/// Every research tuning of DRST and ORST for each ISA the CPU supports.
+/// Every research tuning of DRST and ORST for each ISA the CPU supports; none in a build
+/// configured with -DRS_RESEARCH_KERNELS=OFF.
 std::vector<StreamVariant> stream_variants();
+/// False in a build configured with -DRS_RESEARCH_KERNELS=OFF.
+bool kernels_built();
 
 }  // namespace rs::research
 

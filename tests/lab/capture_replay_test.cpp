@@ -201,7 +201,9 @@ TEST(CompareKernels, NoDisagreementOnASmallCapture) {
     EXPECT_EQ(r.recorded_disagreements, 0) << r.file << " " << r.kernel;
     EXPECT_GT(r.mrays, 0.0);
     EXPECT_GE(r.nodes, 1.0) << "every ray visits the root";
-    if (r.kernel == std::string("single")) EXPECT_DOUBLE_EQ(r.ratio, 1.0);
+    if (r.kernel == std::string("single")) {
+      EXPECT_DOUBLE_EQ(r.ratio, 1.0);
+    }
   }
   // the CSV has one line per row plus the header
   const std::string csv = lab::rows_csv(rows);

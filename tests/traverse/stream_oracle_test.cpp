@@ -137,6 +137,15 @@ TriangleMesh random_soup(size_t count, uint64_t seed) {
 
 constexpr size_t unit_rays = 4096;
 
+// The research tunings take part in every suite below; a build without them says so.
+TEST(StreamVsEmbree, ResearchTuningsAreIncluded) {
+  if (!research::kernels_built()) GTEST_SKIP() << "research tunings not built (-DRS_RESEARCH_KERNELS=OFF)";
+  size_t drst = 0, orst = 0;
+  for (const KernelVariant& kv : test::research_kernel_variants(true)) (kv.kernel == Kernel::orst ? orst : drst) += 1;
+  EXPECT_GT(drst, 0u);
+  EXPECT_GT(orst, 0u);
+}
+
 TEST(StreamVsEmbree, ClosedSphere) {
   const TriangleMesh m = test::closed_sphere(48, 24);
   run_stream_suite("sphere", m, nullptr, test::bounds_camera(test::mesh_bounds(m)), unit_rays, 31, 0.0, true, true);
