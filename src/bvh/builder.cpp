@@ -150,12 +150,19 @@ class Builder {
       ch[n++] = Child{r, {}, false, false};
     }
     // slots by increasing box area: any-hit kernels visit the hit children from the last
-    // slot down, largest first (a large box is the likeliest to hold an occluder)
-    // slot[i] is child i's slot; the children are still created (laid out in memory) in
-    // the order of splitting
+    // slot down, largest first (a large box is the likeliest to hold an occluder). slot[k]
+    // is the child in slot k; the children are still created (laid out in memory) in the
+    // order of splitting. A stable insertion sort: std::stable_sort allocates a buffer on
+    // every call.
     int slot[8];
-    for (int i = 0; i < n; ++i) slot[i] = i;
-    std::stable_sort(slot, slot + n, [&](int a, int b) { return half_area(ch[a].info.geom) < half_area(ch[b].info.geom); });
+    double area[8];
+    for (int i = 0; i < n; ++i) {
+      const double a = half_area(ch[i].info.geom);
+      int j = i;
+      for (; j > 0 && area[j - 1] > a; --j) area[j] = area[j - 1], slot[j] = slot[j - 1];
+      area[j] = a;
+      slot[j] = i;
+    }
     int slot_of[8];
     for (int k = 0; k < n; ++k) slot_of[slot[k]] = k;
     // create the children: leaves now, small subtrees recursively, large ones as tasks
@@ -320,29 +327,29 @@ void collect(Segment* s, std::vector<Segment*>& out, size_t& nodes, size_t& bloc
   for (auto& l : s->links) collect(l.child.get(), out, nodes, blocks);
 }
 
-/// Concatenates the segments depth-first, rebasing their references (in place, in
-/// parallel), then appending (serially; appending to reserved storage skips the zeroing
-/// that resize would do).
+/// Concatenates the segments depth-first, each copied to its place with its references
+/// rebased, in parallel: the copy is the first touch of the output's pages (fresh memory,
+/// page faults and zeroing by the kernel), which serially was a tenth of a 2-thread build.
 void assemble(Segment& root, Bvh8& bvh) {
   std::vector<Segment*> segs;
   size_t nodes = 0, blocks = 0;
   collect(&root, segs, nodes, blocks);
+  bvh.nodes.resize(nodes);  // unwritten (uninit_aligned_vector); large arrays get huge pages (core/aligned.h)
+  bvh.blocks.resize(blocks);
   tbb::parallel_for(size_t(0), segs.size(), [&](size_t si) {
-    Segment& s = *segs[si];
-    for (Bvh8Node& n : s.nodes)
-      for (NodeRef& r : n.child) {
+    const Segment& s = *segs[si];
+    Bvh8Node* out = bvh.nodes.data() + s.node_offset;
+    for (size_t i = 0; i < s.nodes.size(); ++i) {
+      out[i] = s.nodes[i];
+      for (NodeRef& r : out[i].child) {
         if (r == bvh8_empty) continue;
         r = is_leaf(r) ? make_leaf_ref(uint32_t(leaf_first_block(r) + s.block_offset), leaf_block_count(r))
                        : make_inner_ref(uint32_t(node_index(r) + s.node_offset));
       }
-    for (const auto& l : s.links) s.nodes[l.node].child[l.slot] = make_inner_ref(uint32_t(l.child->node_offset));
+    }
+    for (const auto& l : s.links) out[l.node].child[l.slot] = make_inner_ref(uint32_t(l.child->node_offset));
+    std::copy(s.blocks.begin(), s.blocks.end(), bvh.blocks.begin() + ptrdiff_t(s.block_offset));
   });
-  bvh.nodes.reserve(nodes);  // large aligned_vectors get huge pages (core/aligned.h)
-  bvh.blocks.reserve(blocks);
-  for (Segment* s : segs) {
-    bvh.nodes.insert(bvh.nodes.end(), s->nodes.begin(), s->nodes.end());
-    bvh.blocks.insert(bvh.blocks.end(), s->blocks.begin(), s->blocks.end());
-  }
 }
 
 }  // namespace

@@ -78,8 +78,9 @@ static_assert(sizeof(TriBlock4) == 208);
 /// A BVH8 over a triangle mesh. nodes[0] is always the root (an inner node; a scene with no
 /// valid triangle gives a root whose 8 slots are empty, so every ray misses).
 struct Bvh8 {
-  aligned_vector<Bvh8Node> nodes;
-  aligned_vector<TriBlock4> blocks;
+  // resize() leaves them unwritten: the builder fills them from several threads
+  uninit_aligned_vector<Bvh8Node> nodes;
+  uninit_aligned_vector<TriBlock4> blocks;
   Bbox3 bounds;
   float reach = 0.0f;  ///< largest |coordinate| of bounds (the box test's overflow check)
   TriangleTest triangle_test = TriangleTest::watertight;  ///< the layout of blocks

@@ -3,6 +3,7 @@
 #include <sys/mman.h>
 #include <cstddef>
 #include <new>
+#include <utility>
 #include <vector>
 
 namespace rs {
@@ -42,5 +43,30 @@ struct AlignedAllocator {
 /// std::vector whose data() is 64-byte aligned.
 template <class T>
 using aligned_vector = std::vector<T, AlignedAllocator<T, 64>>;
+
+/// AlignedAllocator whose resize(n) default-initialises: trivial elements stay unwritten, so
+/// an array can be sized first and its pages first touched by the threads that fill it.
+template <class T>
+struct UninitAllocator : AlignedAllocator<T, 64> {
+  template <class U>
+  struct rebind {
+    using other = UninitAllocator<U>;
+  };
+  UninitAllocator() = default;
+  template <class U>
+  UninitAllocator(const UninitAllocator<U>&) {}
+  template <class U>
+  void construct(U* p) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
+/// aligned_vector whose resize() leaves trivial elements uninitialised (UninitAllocator).
+template <class T>
+using uninit_aligned_vector = std::vector<T, UninitAllocator<T>>;
 
 }  // namespace rs
