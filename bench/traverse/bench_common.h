@@ -1,5 +1,6 @@
-// Shared by bench_traverse and bench_stream: the default scene list, the calling thread's CPU
-// clock, the options both take, and a main() that turns a bad scene into a one-line error.
+// Shared by bench_traverse and bench_stream: the default scene list, the three ray sets, the
+// calling thread's CPU clock, the options both take, and a main() that turns a bad scene into
+// a one-line error.
 #pragma once
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -8,7 +9,11 @@
 #include <exception>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
+#include "scene/scene.h"
+#include "traverse/embree_oracle.h"
+#include "traverse/ray_sets.h"
 
 namespace rs::bench {
 
@@ -24,6 +29,23 @@ inline std::vector<std::string> default_scenes() {
   std::sort(out.begin(), out.end());
   out.push_back("builtin:materials-100");
   return out;
+}
+
+/// The benchmarks' ray sets, n rays each: "camera" (the scene's camera), "diffuse" (cosine
+/// bounces from the camera rays' first hits, found with emb) and "shadow" (from those hits to
+/// the scene's lights or points in its bounds). Not yet finish()ed.
+inline std::vector<std::pair<std::string, test::RayBatch>> ray_sets(const Scene& scene, const test::EmbreeScene& emb, size_t n) {
+  const Bbox3 bounds = test::mesh_bounds(scene.mesh);
+  const float eps = 1e-4f * length(bounds.extent());
+  std::vector<std::pair<std::string, test::RayBatch>> sets(3);
+  sets[0].first = "camera";
+  sets[0].second.rays = test::camera_rays(scene.camera, n, 1);
+  const std::vector<test::SurfacePoint> pts = test::first_hits(emb, scene.mesh, sets[0].second.rays);
+  sets[1].first = "diffuse";
+  sets[1].second.rays = test::diffuse_rays(pts, n, eps, 2);
+  sets[2].first = "shadow";
+  sets[2].second.rays = test::shadow_rays(pts, &scene, bounds, n, eps, 3);
+  return sets;
 }
 
 /// CPU time of the calling thread (the --cpu / --cpu-time modes: robust on a shared machine).

@@ -109,16 +109,7 @@ static int bench_main(int argc, char** argv) {
     const std::string name = spec.rfind("builtin:", 0) == 0 ? spec : std::filesystem::path(spec).stem().string();
     const Bvh8 bvh = build_bvh8(scene.mesh);
     const EmbreeScene emb(scene.mesh, /*robust=*/false, RTC_BUILD_QUALITY_MEDIUM);
-    const Bbox3 bounds = mesh_bounds(scene.mesh);
-    const float eps = 1e-4f * length(bounds.extent());
-    std::vector<std::pair<std::string, RayBatch>> sets(3);
-    sets[0].first = "camera";
-    sets[0].second.rays = camera_rays(scene.camera, n, 1);
-    const std::vector<SurfacePoint> pts = first_hits(emb, scene.mesh, sets[0].second.rays);
-    sets[1].first = "diffuse";
-    sets[1].second.rays = diffuse_rays(pts, n, eps, 2);
-    sets[2].first = "shadow";
-    sets[2].second.rays = shadow_rays(pts, &scene, bounds, n, eps, 3);
+    std::vector<std::pair<std::string, RayBatch>> sets = ray_sets(scene, emb, n);
 
     for (auto& [set_name, rb] : sets) {
       rb.finish();

@@ -133,16 +133,7 @@ static int bench_main(int argc, char** argv) {
         emb[int(isa)][robust] = std::make_unique<EmbreeScene>(scene.mesh, robust != 0, RTC_BUILD_QUALITY_MEDIUM,
                                                               isa == Isa::avx2 ? "isa=avx2" : nullptr);
     const EmbreeScene& native = *emb[int(isas.back())][0];
-    const Bbox3 bounds = mesh_bounds(scene.mesh);
-    const float eps = 1e-4f * length(bounds.extent());
-    std::vector<std::pair<std::string, RayBatch>> sets(3);
-    sets[0].first = "camera";
-    sets[0].second.rays = camera_rays(scene.camera, n, 1);
-    const std::vector<SurfacePoint> pts = first_hits(native, scene.mesh, sets[0].second.rays);
-    sets[1].first = "diffuse";
-    sets[1].second.rays = diffuse_rays(pts, n, eps, 2);
-    sets[2].first = "shadow";
-    sets[2].second.rays = shadow_rays(pts, &scene, bounds, n, eps, 3);
+    std::vector<std::pair<std::string, RayBatch>> sets = ray_sets(scene, native, n);
     for (auto& [set_name, rb] : sets) {
       rb.finish();
       if (!dump_dir.empty()) write_rays(dump_dir + "/" + name + "-" + set_name + ".rays", rb.rays);
