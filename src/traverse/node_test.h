@@ -37,7 +37,10 @@ constexpr float slab_scale_near = 1.0f - slab_pad, slab_scale_far = 1.0f + slab_
 /// the BVH bounds and the origin, slab_reach). Plain compares: std::fmin is a libm call.
 RS_INLINE bool slab_exact(Vec3 dir, float reach) {
   const float ax = std::fabs(dir.x), ay = std::fabs(dir.y), az = std::fabs(dir.z);
-  const float m = ax < ay ? (ax < az ? ax : az) : (ay < az ? ay : az);
+  // two minss; the nested form ax < ay ? (ax < az ? ax : az) : (ay < az ? ay : az), the same
+  // value for every input, NaN included, compiled to branches that random directions mispredict
+  float m = ax < ay ? ax : ay;
+  m = m < az ? m : az;
   return !(m * 0x1p100f > reach);  // also true for NaN
 }
 
@@ -45,7 +48,8 @@ RS_INLINE bool slab_exact(Vec3 dir, float reach) {
 /// BVH's (Bvh8::reach).
 RS_INLINE float slab_reach(const Bvh8& bvh, Vec3 org) {
   const float ax = std::fabs(org.x), ay = std::fabs(org.y), az = std::fabs(org.z);
-  const float m = ax > ay ? (ax > az ? ax : az) : (ay > az ? ay : az);
+  float m = ax > ay ? ax : ay;  // maxss, as in slab_exact
+  m = m > az ? m : az;
   return m > bvh.reach ? m : bvh.reach;
 }
 

@@ -52,15 +52,23 @@ struct WatertightSetup {
 RS_INLINE WatertightSetup watertight_setup(Vec3 org, Vec3 dir) {
   WatertightSetup s;
   const float ax = std::fabs(dir.x), ay = std::fabs(dir.y), az = std::fabs(dir.z);
-  const int kz = (ax >= ay && ax >= az) ? 0 : (ay >= az ? 1 : 2);
-  int kx = kz == 2 ? 0 : kz + 1, ky = kx == 2 ? 0 : kx + 1;
-  if (dir[kz] < 0.0f) std::swap(kx, ky);
+  // kz = (ax >= ay && ax >= az) ? 0 : (ay >= az ? 1 : 2), NaN included, the swap of kx and ky
+  // by the sign of dir[kz], and the lookups by axis, as arithmetic and array loads: written as
+  // selects (and through Vec3::operator[]) GCC made them branches that random directions
+  // mispredict, once per ray
+  const int gxy = ax >= ay, gxz = ax >= az, gyz = ay >= az;
+  const int kz = 2 - 2 * (gxy & gxz) - ((gxy ^ 1) & gyz);
+  const float o[3] = {org.x, org.y, org.z}, d[3] = {dir.x, dir.y, dir.z};
+  static constexpr int next[3] = {1, 2, 0};
+  const int neg = d[kz] < 0.0f;
+  const int k1 = next[kz], k2 = next[k1];
+  const int kx = neg * k2 + (1 - neg) * k1, ky = neg * k1 + (1 - neg) * k2;
   s.k[0] = kx, s.k[1] = ky, s.k[2] = kz;
   // one division: the shear only has to be the same for every triangle the ray meets
-  const float sz = 1.0f / dir[kz];
-  s.sx = dir[kx] * sz;
-  s.sy = dir[ky] * sz;
-  for (int i = 0; i < 3; ++i) s.org[i] = org[s.k[i]], s.dir[i] = dir[s.k[i]];
+  const float sz = 1.0f / d[kz];
+  s.sx = d[kx] * sz;
+  s.sy = d[ky] * sz;
+  for (int i = 0; i < 3; ++i) s.org[i] = o[s.k[i]], s.dir[i] = d[s.k[i]];
   s.dd = dot(dir, dir);
   return s;
 }
