@@ -101,7 +101,7 @@ RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32
 }
 
 #if defined(RS_ISA_avx512)
-/// The pop's in-place partition of ids[0, count), 16 ids per op: ids whose frame has `slot`
+/// The pop's in-place partition of ids[0, count), 16 ids per op (orst_partition8: 8, AVX2): ids whose frame has `slot`
 /// (and, any hit, that are not occluded) first, the others after them in order. Returns the
 /// number of the first. The frame and occluded bytes are gathered as 32-bit words (their
 /// buffers carry 4 bytes of padding); inactive lanes read nothing.
@@ -132,6 +132,38 @@ RS_INLINE uint32_t orst_partition16(uint32_t* ids, uint32_t count, const uint8_t
 }
 #endif
 
+#if !defined(RS_ISA_avx512)
+/// orst_partition16 on AVX2: 8 ids per op, the compress by a permutation table, masked
+/// stores (none past count, none above the ids already read).
+template <bool Any>
+RS_INLINE uint32_t orst_partition8(uint32_t* ids, uint32_t count, const uint8_t* frame, const uint8_t* occluded,
+                                   uint32_t slot, uint32_t* rest) {
+  uint32_t k = 0, m = 0;
+  const __m256i bit = _mm256_set1_epi32(int(1u << slot)), zero = _mm256_setzero_si256();
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const auto prefix = [&](uint32_t n) { return _mm256_cmpgt_epi32(_mm256_set1_epi32(int(n)), lane); };
+  for (uint32_t i = 0; i < count; i += 8) {
+    const __m256i valid = prefix(count - i >= 8 ? 8u : count - i);
+    const __m256i v = _mm256_maskload_epi32(reinterpret_cast<const int*>(ids + i), valid);
+    const __m256i f = _mm256_mask_i32gather_epi32(zero, reinterpret_cast<const int*>(frame), v, valid, 1);
+    __m256i act = _mm256_and_si256(valid, _mm256_cmpeq_epi32(_mm256_and_si256(f, bit), bit));
+    if constexpr (Any) {
+      const __m256i o = _mm256_mask_i32gather_epi32(zero, reinterpret_cast<const int*>(occluded), v, act, 1);
+      act = _mm256_and_si256(act, _mm256_cmpeq_epi32(_mm256_and_si256(o, _mm256_set1_epi32(0xFF)), zero));
+    }
+    const uint32_t am = uint32_t(_mm256_movemask_ps(_mm256_castsi256_ps(act)));
+    const uint32_t im = uint32_t(_mm256_movemask_ps(_mm256_castsi256_ps(valid))) & ~am;
+    const uint32_t na = uint32_t(__builtin_popcount(am)), ni = uint32_t(__builtin_popcount(im));
+    _mm256_maskstore_epi32(reinterpret_cast<int*>(ids + k), prefix(na), _mm256_permutevar8x32_epi32(v, compress_permutation8(am)));
+    _mm256_maskstore_epi32(reinterpret_cast<int*>(rest + m), prefix(ni), _mm256_permutevar8x32_epi32(v, compress_permutation8(im)));
+    k += na;
+    m += ni;
+  }
+  std::copy(rest, rest + m, ids + k);
+  return k;
+}
+#endif
+
 template <int W, TriangleTest T, OrstTuning Tn, bool Any, bool Stats>
 void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t* ids, uint32_t count, uint32_t octant, uint32_t stream_n,
                 TraversalStats& st) {
@@ -153,6 +185,10 @@ void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t* ids, uint32_t count,
 #if defined(RS_ISA_avx512)
     if constexpr (W == 16 && Tn.vector_partition)
       k = orst_partition16<Any>(ids, e.count, frame, occluded, e.slot, sc.rest.data());
+    else
+#else
+    if constexpr (Tn.vector_partition)
+      k = orst_partition8<Any>(ids, e.count, frame, occluded, e.slot, sc.rest.data());
     else
 #endif
     for (uint32_t i = 0; i < e.count; ++i) {

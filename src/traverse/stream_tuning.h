@@ -29,7 +29,7 @@ struct OrstTuning {
   uint32_t min_rays = 4;
   /// Leaves reached by fewer rays are finished per ray by the single-ray kernel.
   uint32_t leaf_min_rays = 8;
-  /// AVX-512: the pop's partition runs 16 ids per instruction (else one id at a time).
+  /// The pop's partition runs 16 (AVX-512) or 8 (AVX2) ids per instruction (else one id at a time).
   bool vector_partition = true;
   /// The children hit at a visit are prefetched.
   bool prefetch = true;
