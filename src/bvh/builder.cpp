@@ -329,7 +329,7 @@ void collect(Segment* s, std::vector<Segment*>& out, size_t& nodes, size_t& bloc
 
 /// Concatenates the segments depth-first, each copied to its place with its references
 /// rebased, in parallel: the copy is the first touch of the output's pages (fresh memory,
-/// page faults and zeroing by the kernel), which serially was a tenth of a 2-thread build.
+/// page faults and zeroing by the kernel), which serially took 4-11 % of a 2-thread build.
 void assemble(Segment& root, Bvh8& bvh) {
   std::vector<Segment*> segs;
   size_t nodes = 0, blocks = 0;

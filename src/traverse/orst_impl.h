@@ -101,10 +101,10 @@ RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32
 }
 
 #if defined(RS_ISA_avx512)
-/// The pop's in-place partition of ids[0, count), 16 ids per op (orst_partition8: 8, AVX2): ids whose frame has `slot`
-/// (and, any hit, that are not occluded) first, the others after them in order. Returns the
-/// number of the first. The frame and occluded bytes are gathered as 32-bit words (their
-/// buffers carry 4 bytes of padding); inactive lanes read nothing.
+/// The pop's in-place partition of ids[0, count), 16 ids per op (orst_partition8: 8, AVX2):
+/// ids whose frame has `slot` (and, any hit, that are not occluded) first, the others after
+/// them in order. Returns the number of the first. The frame and occluded bytes are gathered
+/// as 32-bit words (their buffers carry 4 bytes of padding); inactive lanes read nothing.
 template <bool Any>
 RS_INLINE uint32_t orst_partition16(uint32_t* ids, uint32_t count, const uint8_t* frame, const uint8_t* occluded,
                                     uint32_t slot, uint32_t* rest) {
@@ -154,8 +154,10 @@ RS_INLINE uint32_t orst_partition8(uint32_t* ids, uint32_t count, const uint8_t*
     const uint32_t am = uint32_t(_mm256_movemask_ps(_mm256_castsi256_ps(act)));
     const uint32_t im = uint32_t(_mm256_movemask_ps(_mm256_castsi256_ps(valid))) & ~am;
     const uint32_t na = uint32_t(__builtin_popcount(am)), ni = uint32_t(__builtin_popcount(im));
-    _mm256_maskstore_epi32(reinterpret_cast<int*>(ids + k), prefix(na), _mm256_permutevar8x32_epi32(v, compress_permutation8(am)));
-    _mm256_maskstore_epi32(reinterpret_cast<int*>(rest + m), prefix(ni), _mm256_permutevar8x32_epi32(v, compress_permutation8(im)));
+    const __m256i packed_act = _mm256_permutevar8x32_epi32(v, compress_permutation8(am));
+    const __m256i packed_inact = _mm256_permutevar8x32_epi32(v, compress_permutation8(im));
+    _mm256_maskstore_epi32(reinterpret_cast<int*>(ids + k), prefix(na), packed_act);
+    _mm256_maskstore_epi32(reinterpret_cast<int*>(rest + m), prefix(ni), packed_inact);
     k += na;
     m += ni;
   }
