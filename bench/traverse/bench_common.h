@@ -31,21 +31,15 @@ inline std::vector<std::string> default_scenes() {
   return out;
 }
 
-/// The benchmarks' ray sets, n rays each: "camera" (the scene's camera), "diffuse" (cosine
-/// bounces from the camera rays' first hits, found with emb) and "shadow" (from those hits to
-/// the scene's lights or points in its bounds). Not yet finish()ed.
+/// The benchmarks' ray sets, n rays each: the oracle's camera, diffuse and shadow sets
+/// (test::make_ray_sets with seed 1, no adversarial sets), as batches not yet finish()ed.
 inline std::vector<std::pair<std::string, test::RayBatch>> ray_sets(const Scene& scene, const test::EmbreeScene& emb, size_t n) {
-  const Bbox3 bounds = test::mesh_bounds(scene.mesh);
-  const float eps = 1e-4f * length(bounds.extent());
-  std::vector<std::pair<std::string, test::RayBatch>> sets(3);
-  sets[0].first = "camera";
-  sets[0].second.rays = test::camera_rays(scene.camera, n, 1);
-  const std::vector<test::SurfacePoint> pts = test::first_hits(emb, scene.mesh, sets[0].second.rays);
-  sets[1].first = "diffuse";
-  sets[1].second.rays = test::diffuse_rays(pts, n, eps, 2);
-  sets[2].first = "shadow";
-  sets[2].second.rays = test::shadow_rays(pts, &scene, bounds, n, eps, 3);
-  return sets;
+  std::vector<std::pair<std::string, test::RayBatch>> out;
+  for (test::NamedRays& s : test::make_ray_sets(scene.mesh, &scene, scene.camera, emb, n, 1, false)) {
+    out.emplace_back(std::move(s.name), test::RayBatch{});
+    out.back().second.rays = std::move(s.rays);
+  }
+  return out;
 }
 
 /// CPU time of the calling thread (the --cpu / --cpu-time modes: robust on a shared machine).

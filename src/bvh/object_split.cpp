@@ -293,9 +293,9 @@ Split find_binned(const PrimRef* prims, const PrimInfo& info, int max_bins) {
       for (int a = 0; a < 3; ++a) l[a].extend(Box4{bins.lo[i - 1][a], bins.hi[i - 1][a]});
       lc = _mm_add_epi32(lc, count_at(i - 1));
       const __m128 cost = _mm_add_ps(_mm_mul_ps(areas(l), blocks(lc)), r_cost[i]);
-      const __m128i both = _mm_andnot_si128(_mm_or_si128(_mm_cmpeq_epi32(lc, zero), _mm_cmpeq_epi32(r_count[i], zero)),
-                                            _mm_set1_epi32(-1));
-      const __m128 better = _mm_and_ps(_mm_and_ps(_mm_cmplt_ps(cost, best_cost), axis_ok), _mm_castsi128_ps(both));
+      const __m128i one_side_empty = _mm_or_si128(_mm_cmpeq_epi32(lc, zero), _mm_cmpeq_epi32(r_count[i], zero));
+      const __m128 better =
+          _mm_andnot_ps(_mm_castsi128_ps(one_side_empty), _mm_and_ps(_mm_cmplt_ps(cost, best_cost), axis_ok));
       best_cost = _mm_blendv_ps(best_cost, cost, better);
       best_pos = _mm_castps_si128(_mm_blendv_ps(_mm_castsi128_ps(best_pos), _mm_castsi128_ps(_mm_set1_epi32(i)), better));
     }

@@ -89,38 +89,6 @@ inline Hit closest_with(const KernelVariant& kv, const Bvh8& bvh, const Ray& r) 
   return hb.at(0);
 }
 
-struct NamedRays {
-  std::string name;
-  std::vector<Ray> rays;
-};
-
-/// Whether ray set `name` is checked: all unless RS_ORACLE_SETS lists names (comma-separated),
-/// for re-running or profiling single sets of the full suite by hand.
-inline bool set_selected(const std::string& name) {
-  const char* v = std::getenv("RS_ORACLE_SETS");
-  if (!v || !*v) return true;
-  const std::string list = std::string(",") + v + ",";
-  return list.find("," + name + ",") != std::string::npos;
-}
-
-/// The standard ray sets for a mesh: camera, diffuse, shadow, then each adversarial set (those
-/// not selected by RS_ORACLE_SETS are left empty, except camera rays, which the others need).
-inline std::vector<NamedRays> make_ray_sets(const TriangleMesh& m, const Scene* scene, const Camera& cam,
-                                            const EmbreeScene& emb, size_t n, uint64_t seed, bool adversarial = true) {
-  const Bbox3 b = mesh_bounds(m);
-  const float eps = 1e-4f * length(b.extent());
-  std::vector<NamedRays> sets;
-  sets.push_back({"camera", camera_rays(cam, n, seed)});
-  const std::vector<SurfacePoint> pts = first_hits(emb, m, sets[0].rays);
-  sets.push_back({"diffuse", set_selected("diffuse") ? diffuse_rays(pts, n, eps, seed + 1) : std::vector<Ray>{}});
-  sets.push_back({"shadow", set_selected("shadow") ? shadow_rays(pts, scene, b, n, eps, seed + 2) : std::vector<Ray>{}});
-  if (!set_selected("camera")) sets[0].rays.clear();
-  if (adversarial)
-    for (const std::string& a : adversarial_set_names())
-      sets.push_back({a, set_selected(a) ? adversarial_rays(a, m, emb, n, seed + 3) : std::vector<Ray>{}});
-  return sets;
-}
-
 /// Wall-clock seconds since `t0`, for the suite's timing lines.
 inline double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

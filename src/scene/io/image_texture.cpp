@@ -29,14 +29,13 @@ std::string stb_reason() {
   return std::string("cannot decode image (") + (r ? r : "unknown format") + ")";
 }
 
+/// sRGB transfer function decode of each 8-bit channel value.
 const std::array<float, 256>& srgb_table() {
   static const std::array<float, 256> table = make_srgb_table();
   return table;
 }
 
 }  // namespace
-
-float srgb8_to_linear(unsigned char v) { return srgb_table()[v]; }
 
 bool decode_texture(const unsigned char* bytes, size_t size, Texture* out, std::string* error) {
   if (size == 0 || size > size_t(INT_MAX)) {
@@ -62,7 +61,7 @@ bool decode_texture(const unsigned char* bytes, size_t size, Texture* out, std::
   out->width = w;
   out->height = h;
   out->rgb.resize(n);
-  const std::array<float, 256>& table = srgb_table();  // once: a call per texel was a sixth of a textured scene's load
+  const std::array<float, 256>& table = srgb_table();
   for (size_t i = 0; i < n; ++i) out->rgb[i] = table[pixels[i]];
   stbi_image_free(pixels);
   return true;

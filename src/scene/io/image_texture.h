@@ -33,7 +33,4 @@ struct TextureJob {
 /// load time of textured scenes). Never throws; failures land in each job's error.
 void decode_textures(std::vector<TextureJob>* jobs);
 
-/// sRGB transfer function decode of one 8-bit channel value.
-float srgb8_to_linear(unsigned char v);
-
 }  // namespace rs
