@@ -30,9 +30,11 @@ Environment Environment::from_pixels(int width, int height, std::vector<float> r
   return e;
 }
 
-Vec3 escaped_radiance(const Environment& env, const EnvLightView& nee, Vec3 d, float prev_pdf) {
+Vec3 escaped_radiance(const Environment& env, const EnvLightView& nee, Vec3 d, float prev_pdf, float prev_env_pdf) {
   if (env.black()) return Vec3(0.0f);
-  const float pdf_light = nee.select_prob > 0.0f ? nee.select_prob * env_pdf(nee, d) : 0.0f;
+  const float pdf_light = !(nee.select_prob > 0.0f) ? 0.0f
+                          : nee.constant           ? prev_env_pdf
+                                                   : nee.select_prob * env_pdf(nee, d);
   return env.radiance(d) * bsdf_sampled_weight<1>(prev_pdf, pdf_light);
 }
 

@@ -35,7 +35,9 @@ class Environment {
 /// Radiance that a ray escaping the scene along d brings back: the environment, weighted by
 /// multiple importance sampling against next-event estimation of it (`nee`, the view the
 /// shading kernel samples; select_prob 0 = not sampled, weight 1). prev_pdf is the solid-angle
-/// pdf of the BSDF sample that made the ray, 0 for camera rays and delta bounces (weight 1).
-Vec3 escaped_radiance(const Environment& env, const EnvLightView& nee, Vec3 d, float prev_pdf);
+/// pdf of the BSDF sample that made the ray, 0 for camera rays and delta bounces (weight 1);
+/// prev_env_pdf that of next-event estimation for the same direction at the same vertex, which
+/// only a constant environment needs (env_cosine_pdf; a map's is computed from d).
+Vec3 escaped_radiance(const Environment& env, const EnvLightView& nee, Vec3 d, float prev_pdf, float prev_env_pdf);
 
 }  // namespace rs

@@ -45,9 +45,9 @@ LightPath sample_area_light(const ShadingContext& ctx, const SurfacePoint<1>& sp
   return s;
 }
 
-/// A direction importance-sampled from the environment map; the shadow ray goes to infinity.
+/// A direction toward the environment (sample_env_nee); the shadow ray goes to infinity.
 LightPath sample_environment(const EnvLightView& env, const SurfacePoint<1>& sp, float u1, float u2) {
-  const EnvSample<1> es = sample_env<1>(env, u1, u2);
+  const EnvSample<1> es = sample_env_nee<1>(env, sp.outward(), u1, u2);
   LightPath s;
   s.org = offset_origin(sp.p, sp.ng, es.dir);
   s.wi = es.dir;
@@ -94,6 +94,7 @@ Vec3 PathTracer::trace_path(int x, int y, uint32_t sample) {
 
   V throughput(1.0f), radiance(0.0f);
   float prev_pdf = 0.0f;  // solid-angle pdf of the BSDF sample that made `ray`; 0: camera ray or delta lobe
+  float prev_env_pdf = 0.0f;  // next-event estimation's pdf of the same direction (constant sky only)
   for (uint32_t bounce = 0;; ++bounce) {
     clock.enter(Stage::intersection);
     ++counters_.trace_batches;
@@ -103,7 +104,7 @@ Vec3 PathTracer::trace_path(int x, int y, uint32_t sample) {
     // An escaped ray sees the environment, weighted against its next-event estimation.
     if (!hit.hit()) {
       clock.enter(Stage::accumulation);
-      radiance = radiance + throughput * V(escaped_radiance(env_, ctx.env, ray.dir, prev_pdf));
+      radiance = radiance + throughput * V(escaped_radiance(env_, ctx.env, ray.dir, prev_pdf, prev_env_pdf));
       break;
     }
 
@@ -171,6 +172,7 @@ Vec3 PathTracer::trace_path(int x, int y, uint32_t sample) {
     if (!(max_component(next) > 0.0f) || !is_finite_(next.x + next.y + next.z)) break;
     throughput = next;
     prev_pdf = s.delta ? 0.0f : s.pdf;
+    if (ctx.env.constant) prev_env_pdf = env_cosine_pdf<1>(ctx.env, sp.outward(), s.wi);
     ray = make_ray(offset_origin(sp.p, sp.ng, s.wi), s.wi);
     ++counters_.extension_rays;
   }

@@ -161,6 +161,7 @@ size_t TileTracer::generate_camera_rays(SampleCursor& cursor, size_t max_new) {
     paths_.sample[slot] = uint32_t(s);
     paths_.bounce[slot] = 0;
     paths_.prev_pdf[slot] = 0.0f;
+    paths_.env_pdf[slot] = 0.0f;
     ++made;
   }
   counters_.camera_rays += made;
@@ -253,7 +254,7 @@ void TileTracer::handle_escaped_rays(IdQueue escaped) {
     const uint32_t i = escaped.ids[k], p = cur_.path[i];
     if (!env_.black()) {
       const Vec3 d{cur_.dir[0][i], cur_.dir[1][i], cur_.dir[2][i]};
-      const Vec3 le = escaped_radiance(env_, nee, d, paths_.prev_pdf[p]);
+      const Vec3 le = escaped_radiance(env_, nee, d, paths_.prev_pdf[p], paths_.env_pdf[p]);
       for (int c = 0; c < 3; ++c) paths_.radiance[c][p] += paths_.throughput[c][p] * le[c];
     }
     fin.path[fin.count++] = p;

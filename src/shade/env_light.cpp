@@ -45,6 +45,7 @@ bool map_pixel(const EnvLightView& env, Vec3 d, int& x, int& y, float& sin_theta
 Vec3 env_radiance(const EnvLightView& env, Vec3 d) {
   int x, y;
   float s;
+  if (env.constant && dot(d, d) > 0.0f) return {env.rgb[0], env.rgb[1], env.rgb[2]};  // no atan2 / acos for a uniform sky
   if (!env.rgb || !map_pixel(env, d, x, y, s)) return Vec3(0.0f);
   const float* p = env.rgb + (size_t(y) * size_t(env.width) + size_t(x)) * 3;
   return {p[0], p[1], p[2]};
@@ -95,7 +96,9 @@ EnvLight EnvLight::constant(Vec3 radiance) {
   std::vector<float> rgb;
   rgb.reserve(rows * 3);
   for (int i = 0; i < rows; ++i) rgb.insert(rgb.end(), {radiance.x, radiance.y, radiance.z});
-  return EnvLight(1, rows, std::move(rgb), 1.0f);
+  EnvLight e(1, rows, std::move(rgb), 1.0f);
+  e.constant_ = true;
+  return e;
 }
 
 EnvLightView EnvLight::view() const {
@@ -108,6 +111,7 @@ EnvLightView EnvLight::view() const {
   v.marginal_cdf = marginal_.data();
   v.conditional_cdf = conditional_.data();
   v.integral = float(integral_);
+  v.constant = constant_;
   return v;
 }
 

@@ -20,6 +20,9 @@ struct EnvLightView {
   const float* conditional_cdf = nullptr;  ///< height rows of width + 1 entries, 0 .. 1, over columns
   float integral = 0;     ///< mean of func over the map; the (u, v) pdf is func / integral
   float select_prob = 0;  ///< probability that next-event estimation picks the environment (set by ShadingData)
+  /// The same radiance in every direction (EnvLight::constant): rgb[0..2] is it, and
+  /// next-event estimation samples cosine-weighted about the surface (env_sample.h), not the map.
+  bool constant = false;
 };
 
 /// Radiance seen looking along d (need not be unit); nearest-pixel lookup.
@@ -37,7 +40,9 @@ class EnvLight {
   /// Map of width x height RGB pixels (row-major, row 0 at the zenith), multiplied by scale.
   /// Requires width, height >= 1, rgb.size() == 3 * width * height, finite non-negative values.
   EnvLight(int width, int height, std::vector<float> rgb, float scale = 1.0f);
-  /// Uniform radiance (a one-column map of a few rows, so sampling follows sin(theta)).
+  /// Uniform radiance. Next-event estimation samples it cosine-weighted about the surface
+  /// (EnvLightView::constant); the one-column map it also holds keeps sample_env and env_pdf
+  /// meaningful for it (uniform over the sphere to within a few percent).
   static EnvLight constant(Vec3 radiance);
 
   bool black() const { return integral_ <= 0.0; }
@@ -53,6 +58,7 @@ class EnvLight {
   int width_ = 0, height_ = 0;
   std::vector<float> rgb_, func_, marginal_, conditional_;
   double integral_ = 0, power_ = 0;
+  bool constant_ = false;
 };
 
 }  // namespace rs

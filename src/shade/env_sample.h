@@ -1,7 +1,9 @@
 // Environment-map importance sampling for next-event estimation, templated on the lane width:
 // invert the marginal CDF over rows, then the row's conditional CDF over columns (branchless
 // binary searches with gathers), map (u, v) to a direction (env_light.h for the convention).
+// A constant environment is sampled cosine-weighted about the surface instead (sample_env_nee).
 #pragma once
+#include "shade/bsdf_lobes.h"
 #include "shade/env_light.h"
 #include "shade/vec3v.h"
 #include "simd/vmath.h"
@@ -63,6 +65,33 @@ RS_INLINE EnvSample<W> sample_env(const EnvLightView& env, vfloat<W> u1, vfloat<
   s.radiance = gather3<W>(env.rgb, pixel);
   const F pdf_uv = gather(env.func, pixel) * F(env.integral > 0.0f ? 1.0f / env.integral : 0.0f);
   s.pdf = select(sin_t > F(0.0f), pdf_uv / (F(2.0f * pi_f * pi_f) * vmax(sin_t, F(1e-30f))), F(0.0f));
+  return s;
+}
+
+/// Solid-angle pdf with which sample_env_nee picks wi (unit) at a surface whose outward side is
+/// up, select_prob included, for a constant environment: cos(up, wi) / pi above the surface, 0
+/// below. (For a map the pdf depends on wi alone: select_prob * env_pdf, computed at the miss.)
+template <int W>
+RS_INLINE vfloat<W> env_cosine_pdf(const EnvLightView& env, const Vec3v<W>& up, const Vec3v<W>& wi) {
+  using F = vfloat<W>;
+  return vmax(dot(up, wi), F(0.0f)) * F(env.select_prob * inv_pi_f);
+}
+
+/// The environment's next-event-estimation sample at a surface point whose outward side (the
+/// side of wo) is the unit normal up. A map: importance-sampled by its luminance (sample_env).
+/// A constant environment: cosine-weighted about up, the distribution of its cosine-weighted
+/// radiance, so no sample is wasted below the surface (sampling the sphere wastes half) and there
+/// is no CDF search; the pdf is cos / pi (env_cosine_pdf), which the miss of a BSDF-sampled ray
+/// needs from the vertex that sampled it. pdf excludes select_prob, as in sample_env.
+template <int W>
+RS_INLINE EnvSample<W> sample_env_nee(const EnvLightView& env, const Vec3v<W>& up, vfloat<W> u1, vfloat<W> u2) {
+  using F = vfloat<W>;
+  if (!env.constant) return sample_env<W>(env, u1, u2);
+  const Vec3v<W> local = sample_cosine_hemisphere<W>(u1, u2);
+  EnvSample<W> s;
+  s.dir = normalize(Frame<W>(up).to_world(local));
+  s.radiance = Vec3v<W>(F(env.rgb[0]), F(env.rgb[1]), F(env.rgb[2]));
+  s.pdf = local.z * F(inv_pi_f);
   return s;
 }
 

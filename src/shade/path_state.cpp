@@ -8,6 +8,7 @@ void PathBuffers::resize(size_t n) {
     radiance[c].resize(n);
   }
   prev_pdf.resize(n);
+  env_pdf.resize(n);
   pixel.resize(n);
   sample.resize(n);
   bounce.resize(n);
@@ -23,6 +24,7 @@ PathStateSoA PathBuffers::view() {
   v.sample = sample.data();
   v.bounce = bounce.data();
   v.prev_pdf = prev_pdf.data();
+  v.env_pdf = env_pdf.data();
   return v;
 }
 

@@ -23,6 +23,11 @@ struct PathStateSoA {
   /// Solid-angle pdf of the BSDF sample that generated the current ray, for MIS on hitting a
   /// light. 0 = camera ray or delta lobe: emission is then added with weight 1.
   float* prev_pdf;
+  /// For a constant environment: the pdf with which next-event estimation at the previous
+  /// vertex would have sampled the current ray's direction (env_cosine_pdf), for MIS when the
+  /// ray escapes; it depends on that vertex's normal, so the shading kernel stores it. Unused
+  /// for maps, whose pdf the miss computes from the direction.
+  float* env_pdf;
 };
 
 /// Rays with their closest hits (input of shade()), indexed by ray id. Directions need not be
@@ -78,7 +83,7 @@ struct ShadeOutputs {
 
 /// Owning storage for n paths.
 struct PathBuffers {
-  aligned_vector<float> throughput[3], radiance[3], prev_pdf;
+  aligned_vector<float> throughput[3], radiance[3], prev_pdf, env_pdf;
   aligned_vector<uint32_t> pixel, sample, bounce;
   void resize(size_t n);
   PathStateSoA view();

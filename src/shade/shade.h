@@ -11,14 +11,17 @@
 //     between prev_pdf and the light-sampling pdf of x converted to solid angle.
 //  3. If b >= max_depth: the path finishes (step 2 is all that happens).
 //  4. Next-event estimation (skipped for all-delta BSDFs): picks the environment with
-//     probability ctx.env.select_prob (a direction importance-sampled from its map, shadow ray
-//     to infinity), else an area light by power and a point uniformly on it, and appends a
-//     shadow ray whose contrib = throughput * f*cos * Le * w / pdf (w = power heuristic against
-//     the BSDF pdf). The integrator adds contrib if unoccluded, and weights the environment seen
-//     by BSDF-sampled misses by the power heuristic against select_prob * env_pdf.
+//     probability ctx.env.select_prob (a direction importance-sampled from its map, or for a
+//     constant sky cosine-weighted about the outward geometric normal; shadow ray to infinity),
+//     else an area light by power and a point uniformly on it, and appends a shadow ray whose
+//     contrib = throughput * f*cos * Le * w / pdf (w = power heuristic against the BSDF pdf).
+//     The integrator adds contrib if unoccluded, and weights the environment seen by
+//     BSDF-sampled misses by the power heuristic against select_prob * env_pdf (a map) or the
+//     env_pdf stored in the path state (a constant sky, whose pdf depends on the vertex).
 //  5. Samples the BSDF; throughput *= f*cos/pdf; Russian roulette for b + 1 >= rr_start_bounce
 //     (survival probability min(1, max component of throughput), throughput divided by it);
-//     appends the extension ray, and updates bounce = b + 1 and prev_pdf in the path state.
+//     appends the extension ray, and updates bounce = b + 1, prev_pdf and (constant sky)
+//     env_pdf in the path state.
 //     Lanes that fail (absorbed, rejected sample, roulette) are appended to `finished`.
 // So max_depth is the number of scattering events: max_depth = 1 gives direct lighting only.
 //
@@ -35,7 +38,7 @@
 //           add the radiance of out.finished paths to the image, then out.ext is the next ray stream.
 // Packet mode: shade_mixed() on the packet's W ray ids. Scalar reference / single ray: call
 // shade(Isa::scalar, ...) with count 1, or use the W = 1 templates directly (surface_point<1>,
-// make_bsdf<1>, Bsdf<1>::eval/pdf/sample, sample_light<1>, sample_env<1>, emitted<1>: shader.h,
+// make_bsdf<1>, Bsdf<1>::eval/pdf/sample, sample_light<1>, sample_env_nee<1>, emitted<1>: shader.h,
 // bsdf.h, light_sample.h, env_sample.h), which are the same code as the SIMD kernels.
 #pragma once
 #include <cstddef>

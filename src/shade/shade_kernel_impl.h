@@ -67,11 +67,11 @@ RS_INLINE NeeSample<W> nee_area(const ShadingContext& ctx, const SurfacePoint<W>
   return s;
 }
 
-/// A direction importance-sampled from the environment map (shadow ray to infinity).
+/// A direction toward the environment (sample_env_nee; shadow ray to infinity).
 template <int W>
 RS_INLINE NeeSample<W> nee_env(const EnvLightView& env, const SurfacePoint<W>& sp, vfloat<W> u1, vfloat<W> u2) {
   using F = vfloat<W>;
-  EnvSample<W> es = sample_env<W>(env, u1, u2);
+  EnvSample<W> es = sample_env_nee<W>(env, sp.outward(), u1, u2);
   NeeSample<W> s;
   s.org = offset_origin<W>(sp.p, sp.ng, es.dir);
   s.wi = es.dir;
@@ -191,6 +191,7 @@ RS_INLINE void shade_lanes(const ShadingContext& ctx, const ShadeConfig& cfg, co
       scatter3<W>(cont, paths.throughput, path, tpn);
       scatter(cont, reinterpret_cast<int32_t*>(paths.bounce), path, nb);
       scatter(cont, paths.prev_pdf, path, select(s.delta, zero, s.pdf));
+      if (ctx.env.constant) scatter(cont, paths.env_pdf, path, env_cosine_pdf<W>(ctx.env, sp.outward(), s.wi));
     }
   }
   M fin = andnot(cont, active);

@@ -20,6 +20,10 @@ struct SurfacePoint {
   Vec3v<W> ns;   ///< unit shading normal (interpolated, or ng)
   vfloat<W> u, v;  ///< texture coordinates (barycentrics when the mesh has none)
   Vec3v<W> wo;   ///< unit direction toward the viewer (-ray dir)
+
+  /// The geometric normal on the viewer's side: the hemisphere that reflected light leaves
+  /// into, and that next-event estimation of a constant sky samples (sample_env_nee).
+  RS_INLINE Vec3v<W> outward() const { return ng * copysign_(vfloat<W>(1.0f), dot(ng, wo)); }
 };
 
 /// The per-lane parameters of MaterialDesc (the fields ShaderKind does not fix).

@@ -2,7 +2,8 @@
 // pdf (chi-square over pixels), sample_env and env_pdf / env_radiance agree, all-zero rows
 // and maps are handled, the 8- and 16-wide samplers match the scalar one (a width this run
 // does not cover is a skip naming it), and ShadingData splits light selection between the
-// environment and the area lights.
+// environment and the area lights. A constant sky's next-event estimation is cosine-weighted
+// about the surface and its pdf is the one misses weight against.
 #include <gtest/gtest.h>
 #include <algorithm>
 #include <cmath>
@@ -150,6 +151,44 @@ TEST(EnvLight, ConstantIsNearlyUniformAndIntegratesItsRadiance) {
   EXPECT_EQ(env.radiance(Vec3(0.3f, -0.9f, 0.1f)).z, 1.5f);
   // away from the poles the pdf is within a few percent of uniform 1 / 4π
   for (double v : {0.1, 0.3, 0.5, 0.8}) EXPECT_NEAR(env.pdf(dir_of(0.37, v)) * 4 * pi, 1.0, 0.05) << v;
+}
+
+TEST(EnvLight, ConstantSkyNeeIsCosineWeightedAboutTheSurface) {
+  const EnvLight env = EnvLight::constant(Vec3(0.5f, 1.0f, 1.5f));
+  EnvLightView view = env.view();
+  ASSERT_TRUE(view.constant);
+  view.select_prob = 0.4f;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  for (const Vec3 up_raw : {Vec3(0, 1, 0), Vec3(0, 0, -1), Vec3(0.3f, -0.5f, 0.81f)}) {
+    const Vec3 up = normalize(up_raw);
+    const Vec3v<1> upv(up);
+    const int n = 200000;
+    double sum_cos = 0, sum_cos2 = 0, sum_side = 0;
+    const Vec3 side = normalize(cross(up, Vec3(0.6f, 0.7f, 0.2f)));  // a tangent: azimuths must average out
+    for (int k = 0; k < n; ++k) {
+      const EnvSample<1> s = sample_env_nee<1>(view, upv, U(rng), U(rng));
+      const Vec3 d = s.dir.lane3(0);
+      ASSERT_NEAR(length(d), 1.0f, 1e-5f);
+      const float c = dot(d, up);
+      ASSERT_GE(c, 0.0f) << "a sample below the surface";
+      ASSERT_EQ(s.radiance.lane3(0).z, 1.5f);
+      // the pdf the miss of a BSDF-sampled ray uses for MIS is the one the sample was drawn with
+      ASSERT_NEAR(env_cosine_pdf<1>(view, upv, s.dir), s.pdf * view.select_prob, 2e-5f) << k;
+      sum_cos += c, sum_cos2 += double(c) * c, sum_side += dot(d, side);
+    }
+    // cosine-weighted: E[cos] = 2/3, E[cos^2] = 1/2, E[tangent component] = 0 (sd of each mean < 1e-3)
+    EXPECT_NEAR(sum_cos / n, 2.0 / 3.0, 4e-3);
+    EXPECT_NEAR(sum_cos2 / n, 0.5, 4e-3);
+    EXPECT_NEAR(sum_side / n, 0.0, 6e-3);
+    EXPECT_EQ(env_cosine_pdf<1>(view, upv, Vec3v<1>(-up)), 0.0f);  // never sampled below
+  }
+  // a map is still importance-sampled from its luminance, whatever the normal
+  const EnvLight map = test_map(16, 8, 12);
+  const EnvSample<1> a = sample_env_nee<1>(map.view(), Vec3v<1>(Vec3(0, 1, 0)), 0.3f, 0.6f);
+  const EnvSample<1> b = sample_env<1>(map.view(), 0.3f, 0.6f);
+  EXPECT_EQ(a.dir.lane3(0).x, b.dir.lane3(0).x);
+  EXPECT_EQ(a.pdf, b.pdf);
 }
 
 class EnvLightWide : public test::PerIsa {};
