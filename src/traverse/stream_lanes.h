@@ -276,8 +276,9 @@ RS_INLINE void lane_leaf(const Bvh8& bvh, NodeRef ref, LaneScratch& sc, const ui
     F hu(0.0f), hv(0.0f);
     vint<W> hprim(0);
     M hit(false);
-    // Tests every triangle against the lanes `act` whose triangle data tri(k, i) / nrm(i) and
-    // ray (o, d, dd) are in lanes; updates hit/tfar/hu/hv/hprim. Returns the lanes left.
+    // Tests every triangle against the lanes `act` whose ray (o, d, dd) is in lanes;
+    // pick(axes, ax, j) is component ax (in the lanes' axis order) of triangle j of a block
+    // array axes[3][4]. Updates hit/tfar/hu/hv/hprim. Returns the lanes left.
     const auto test_blocks = [&](M act, const auto& ray_o, const auto& ray_d, F dd, F sx, F sy, const auto& pick) {
       for (uint32_t b = 0; b < nblocks; ++b) {
         const TriBlock4& blk = blocks[b];
@@ -287,8 +288,8 @@ RS_INLINE void lane_leaf(const Bvh8& bvh, NodeRef ref, LaneScratch& sc, const ui
           F t, bu, bv;
           M ok;
           if constexpr (T == TriangleTest::watertight) {
-            const auto tri = [&](int v, int ax) { return F(blk.p[v][pick(ax)][j]); };
-            const auto nrm = [&](int ax) { return F(blk.n[pick(ax)][j]); };
+            const auto tri = [&](int v, int ax) { return pick(blk.p[v], ax, j); };
+            const auto nrm = [&](int ax) { return pick(blk.n, ax, j); };
             WatertightEdges<F> e;
             const M cand = watertight_edges(tri, ray_o, sx, sy, e) & act;
             if (none(cand)) continue;
@@ -322,27 +323,36 @@ RS_INLINE void lane_leaf(const Bvh8& bvh, NodeRef ref, LaneScratch& sc, const ui
       return act;
     };
     if constexpr (T == TriangleTest::watertight) {
-      // one pass per distinct axis permutation among the lanes (one for coherent rays): the
-      // triangle's components are then picked once for all lanes of the pass
+      // The test runs in each ray's own axis order (kx, ky, kz). Lanes that share one order
+      // (coherent rays) pick the triangle's components once for all; lanes of mixed orders
+      // (incoherent rays: up to six) pick them per lane with two blends, the same values, so
+      // the results are those of the single-ray kernel either way. (One pass per distinct
+      // order instead: ORST's extension-ray time in a breakfast-room render was 0.44 s against
+      // Moller's 0.31 s; with per-lane picks 0.38 s.)
       const vint<W> kcode = gather(reinterpret_cast<const int32_t*>(tris) + 9, rec);
-      alignas(64) int32_t kc[W];
-      kcode.store(kc);
-      M remaining = lanes;
-      while (any(remaining)) {
-        const int32_t code = kc[__builtin_ctz(movemask(remaining))];
-        const M act = remaining & (kcode == vint<W>(code));
-        remaining = andnot(act, remaining);
+      const F dd = lane_field<W>(tris, rec, 8), sx = lane_field<W>(tris, rec, 6), sy = lane_field<W>(tris, rec, 7);
+      const int32_t code = lane(kcode, 0);
+      if (none(andnot(kcode == vint<W>(code), lanes))) {
         const int kk[3] = {code & 3, (code >> 2) & 3, (code >> 4) & 3};
         const F o[3] = {lane_field<W>(tris, rec, kk[0]), lane_field<W>(tris, rec, kk[1]), lane_field<W>(tris, rec, kk[2])};
         const F d[3] = {lane_field<W>(tris, rec, 3 + kk[0]), lane_field<W>(tris, rec, 3 + kk[1]),
                         lane_field<W>(tris, rec, 3 + kk[2])};
-        test_blocks(act, o, d, lane_field<W>(tris, rec, 8), lane_field<W>(tris, rec, 6), lane_field<W>(tris, rec, 7),
-                    [&](int ax) { return kk[ax]; });
+        test_blocks(lanes, o, d, dd, sx, sy, [&](const float (*axes)[4], int ax, int j) { return F(axes[kk[ax]][j]); });
+      } else {
+        const vint<W> k[3] = {kcode & vint<W>(3), (kcode >> 2) & vint<W>(3), (kcode >> 4) & vint<W>(3)};
+        const M is0[3] = {k[0] == vint<W>(0), k[1] == vint<W>(0), k[2] == vint<W>(0)};
+        const M is1[3] = {k[0] == vint<W>(1), k[1] == vint<W>(1), k[2] == vint<W>(1)};
+        const float* tf = reinterpret_cast<const float*>(tris);
+        const F o[3] = {gather(tf, rec + k[0]), gather(tf, rec + k[1]), gather(tf, rec + k[2])};
+        const F d[3] = {gather(tf + 3, rec + k[0]), gather(tf + 3, rec + k[1]), gather(tf + 3, rec + k[2])};
+        test_blocks(lanes, o, d, dd, sx, sy, [&](const float (*axes)[4], int ax, int j) {
+          return select(is0[ax], F(axes[0][j]), select(is1[ax], F(axes[1][j]), F(axes[2][j])));
+        });
       }
     } else {
       const F o[3] = {lane_field<W>(tris, rec, 0), lane_field<W>(tris, rec, 1), lane_field<W>(tris, rec, 2)};
       const F d[3] = {lane_field<W>(tris, rec, 3), lane_field<W>(tris, rec, 4), lane_field<W>(tris, rec, 5)};
-      test_blocks(lanes, o, d, F(0.0f), F(0.0f), F(0.0f), [](int ax) { return ax; });
+      test_blocks(lanes, o, d, F(0.0f), F(0.0f), F(0.0f), [](const float (*axes)[4], int ax, int j) { return F(axes[ax][j]); });
     }
     if (none(hit)) continue;
     if constexpr (Any) {
