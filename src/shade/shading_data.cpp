@@ -89,8 +89,11 @@ ShadingData::ShadingData(const Scene& scene, const EnvLight* env) {
   materials_.reserve(scene.materials.size());
   for (const Material& m : scene.materials) materials_.push_back(make_material_desc(m));
   for (const Texture& t : scene.textures) {
-    RS_CHECK(t.rgb.size() == size_t(t.width) * size_t(t.height) * 3, "texture size mismatch");
-    textures_.push_back({t.rgb.data(), t.width, t.height});
+    RS_CHECK(t.consistent(), "texture size mismatch");
+    if (t.srgb8.empty())
+      textures_.push_back({t.rgb.data(), t.width, t.height});
+    else
+      textures_.push_back({nullptr, t.width, t.height, t.srgb8.data(), srgb8_table()});
   }
   for (MaterialDesc& d : materials_)
     if (d.texture >= int(textures_.size()) || (d.texture >= 0 && textures_[d.texture].width <= 0)) d.texture = -1;

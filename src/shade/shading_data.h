@@ -52,10 +52,13 @@ constexpr float smooth_roughness = 0.03f;
 /// Smallest GGX alpha used for rough lobes (keeps D finite in float).
 constexpr float min_alpha = 1e-3f;
 
-/// Image texture view: linear RGB floats, row-major, row 0 at v = 0.
+/// Image texture view, row-major, row 0 at v = 0: linear RGB floats (rgb), or 8-bit sRGB texels
+/// (srgb8, R | G << 8 | B << 16) decoded through srgb_table (scene/texture.h) at lookup.
 struct TextureDesc {
   const float* rgb = nullptr;
   int width = 0, height = 0;
+  const uint32_t* srgb8 = nullptr;
+  const float* srgb_table = nullptr;
 };
 
 /// Mesh attributes for building surface points from hits.

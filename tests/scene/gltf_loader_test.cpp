@@ -306,10 +306,12 @@ void expect_tiny_png_texture(const Scene& s) {
   const Texture& t = s.textures[0];
   ASSERT_EQ(t.width, 2);
   ASSERT_EQ(t.height, 1);
-  EXPECT_FLOAT_EQ(t.rgb[0], 1.0f);
-  EXPECT_NEAR(t.rgb[1], 0.2158605f, 1e-5);  // sRGB 128 decoded
-  EXPECT_FLOAT_EQ(t.rgb[2], 0.0f);
-  EXPECT_FLOAT_EQ(t.rgb[5], 1.0f);
+  ASSERT_TRUE(t.consistent());
+  EXPECT_EQ(t.srgb8.size(), 2u);  // kept 8-bit
+  EXPECT_FLOAT_EQ(t.texel(0).x, 1.0f);
+  EXPECT_NEAR(t.texel(0).y, 0.2158605f, 1e-5);  // sRGB 128 decoded
+  EXPECT_FLOAT_EQ(t.texel(0).z, 0.0f);
+  EXPECT_FLOAT_EQ(t.texel(1).z, 1.0f);
   ASSERT_TRUE(s.mesh.has_uvs());
   EXPECT_FLOAT_EQ(s.mesh.uvs[s.mesh.indices[1]].x, 1.0f);
 }

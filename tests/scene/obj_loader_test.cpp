@@ -137,8 +137,9 @@ TEST(ObjLoader, LoadsMapKdAsLinearTexture) {
   ASSERT_EQ(s.textures.size(), 1u);  // shared by both materials
   EXPECT_EQ(s.materials[0].base_color_texture, 0);
   EXPECT_EQ(s.materials[1].base_color_texture, 0);
-  EXPECT_NEAR(s.textures[0].rgb[1], 0.2158605f, 1e-5);
-  EXPECT_FLOAT_EQ(s.textures[0].rgb[5], 1.0f);
+  ASSERT_TRUE(s.textures[0].consistent());
+  EXPECT_NEAR(s.textures[0].texel(0).y, 0.2158605f, 1e-5);
+  EXPECT_FLOAT_EQ(s.textures[0].texel(1).z, 1.0f);
 }
 
 TEST(ObjLoader, MissingTextureAndMtlOnlyWarn) {

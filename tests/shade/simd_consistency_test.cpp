@@ -90,6 +90,32 @@ TEST_P(ShadeSimd, TextureBilinearMatchesScalarAndWraps) {
   EXPECT_NEAR(c.y, rgb[(1 * 7 + 2) * 3 + 1], 1e-5f);
 }
 
+TEST_P(ShadeSimd, EightBitSrgbTextureLooksUpAsItsFloatDecode) {
+  // The same texels as 8-bit sRGB and decoded to floats up front: bit-identical lookups, at
+  // every width (so keeping image textures 8-bit changes no image).
+  std::mt19937 rng(4);
+  std::vector<uint32_t> srgb8(7 * 5);
+  std::vector<float> rgb;
+  for (uint32_t& c : srgb8) {
+    c = rng() & 0xFFFFFFu;
+    for (int k = 0; k < 3; ++k) rgb.push_back(srgb8_table()[(c >> (8 * k)) & 255u]);
+  }
+  const TextureDesc as_float{rgb.data(), 7, 5};
+  const TextureDesc as_byte{nullptr, 7, 5, srgb8.data(), srgb8_table()};
+  std::uniform_real_distribution<float> U(-3.0f, 3.0f);
+  for (int i = 0; i < 500; ++i) {
+    const float u = U(rng), v = U(rng);
+    const Vec3 a = texture_bilinear<1>(as_float, u, v).lane3(0), b = texture_bilinear<1>(as_byte, u, v).lane3(0);
+    ASSERT_EQ(a.x, b.x) << u << " " << v;
+    ASSERT_EQ(a.y, b.y);
+    ASSERT_EQ(a.z, b.z);
+  }
+  Table in = random_table(2, 4, -3.0f, 3.0f);
+  check_width(GetParam(), TextureKernel{&as_byte}, in, 3, "8-bit texture");
+  EXPECT_NEAR(srgb8_table()[128], 0.2158605f, 1e-6f);
+  EXPECT_EQ(srgb8_table()[255], 1.0f);
+}
+
 TEST_P(ShadeSimd, EveryBsdfMatchesScalar) {
   std::vector<BsdfConfig> configs = rough_configs();
   configs.push_back({"mirror", MaterialType::conductor, true, false, 0, 1.5f, Vec3(0.7f), Vec3(0.9f, 0.5f, 0.2f)});

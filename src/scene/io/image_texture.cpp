@@ -1,9 +1,7 @@
 #include "scene/io/image_texture.h"
 #include <algorithm>
-#include <array>
 #include <atomic>
 #include <climits>
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -15,24 +13,9 @@ namespace rs {
 
 namespace {
 
-std::array<float, 256> make_srgb_table() {
-  std::array<float, 256> t{};
-  for (int i = 0; i < 256; ++i) {
-    float c = float(i) / 255.0f;
-    t[size_t(i)] = c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-  }
-  return t;
-}
-
 std::string stb_reason() {
   const char* r = stbi_failure_reason();
   return std::string("cannot decode image (") + (r ? r : "unknown format") + ")";
-}
-
-/// sRGB transfer function decode of each 8-bit channel value.
-const std::array<float, 256>& srgb_table() {
-  static const std::array<float, 256> table = make_srgb_table();
-  return table;
 }
 
 }  // namespace
@@ -57,12 +40,16 @@ bool decode_texture(const unsigned char* bytes, size_t size, Texture* out, std::
     *error = stb_reason();
     return false;
   }
-  const size_t n = size_t(w) * size_t(h) * 3;
+  // Kept 8-bit: lookups decode through srgb8_table, to the same floats a decode here would give.
+  const size_t n = size_t(w) * size_t(h);
   out->width = w;
   out->height = h;
-  out->rgb.resize(n);
-  const std::array<float, 256>& table = srgb_table();
-  for (size_t i = 0; i < n; ++i) out->rgb[i] = table[pixels[i]];
+  out->rgb.clear();
+  out->srgb8.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const unsigned char* p = pixels + 3 * i;
+    out->srgb8[i] = uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16;
+  }
   stbi_image_free(pixels);
   return true;
 }
