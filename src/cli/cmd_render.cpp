@@ -51,8 +51,10 @@ CLI::App* add_render(CLI::App& app, RenderArgs& a) {
   c->add_option("--camera", a.camera, "eye_x,eye_y,eye_z,target_x,target_y,target_z,up_x,up_y,up_z,vfov_deg");
   c->add_option("--mode", a.mode, "single | packet | stream")
       ->check(CLI::IsMember({"single", "packet", "stream"}))->capture_default_str();
-  c->add_option("--traversal", a.traversal, "Stream-mode extension-ray traversal: single | drst | orst")
-      ->check(CLI::IsMember({"single", "drst", "orst"}))->capture_default_str();
+  c->add_option("--traversal", a.traversal,
+                 "Stream-mode traversal: auto (orst, the fastest measured, where the ISA has stream kernels; "
+                 "else single) | single | drst | orst")
+      ->check(CLI::IsMember({"auto", "single", "drst", "orst"}))->capture_default_str();
   add_triangle_option(c, a.triangle);
   c->add_option("--simd", a.simd, "Packet / stream SIMD width: 8 or 16 (default: widest available)")
       ->check(CLI::IsMember({0, 8, 16}));
@@ -145,8 +147,10 @@ static RenderSettings make_settings(const RenderArgs& a) {
   s.seed = a.seed;
   s.threads = a.threads;
   s.mode = a.mode == "single" ? RenderMode::single : a.mode == "packet" ? RenderMode::packet : RenderMode::stream;
-  s.traversal = a.traversal == "drst" ? StreamTraversal::drst
-                : a.traversal == "orst" ? StreamTraversal::orst : StreamTraversal::single;
+  s.traversal = a.traversal == "drst"     ? StreamTraversal::drst
+                : a.traversal == "orst"   ? StreamTraversal::orst
+                : a.traversal == "single" ? StreamTraversal::single
+                                          : StreamTraversal::automatic;
   s.simd_width = a.simd;
   if (s.simd_width == 16 && !cpu_supports(Isa::avx512))
     throw InputError("--simd 16 needs AVX-512, which this CPU lacks");
@@ -169,7 +173,7 @@ static void write_stats(const std::string& path, const RenderArgs& a, const Rend
   nlohmann::json j;
   j["scene"] = a.scene;
   j["mode"] = mode_name(s.mode);
-  j["traversal"] = s.mode == RenderMode::stream ? traversal_name(s.traversal) : (s.mode == RenderMode::packet ? "packet" : "single");
+  j["traversal"] = kernel_name(render_traversal_kernel(s));  // what ran (auto resolved)
   j["triangle"] = a.triangle;
   j["simd_width"] = st.simd_width;
   j["width"] = s.width;

@@ -18,7 +18,7 @@ struct RenderArgs {
   std::string exr_out, png_out, stats_out;
   std::string res = "640x360";
   std::string camera;
-  std::string mode = "stream", traversal = "single", tonemap = "aces";
+  std::string mode = "stream", traversal = "auto", tonemap = "aces";
   std::string triangle = "watertight";
   std::string region, sample_range;
   int spp = 16, max_depth = 8, threads = 0, simd = 0, stream_size = 2048;

@@ -24,6 +24,7 @@ const char* mode_name(RenderMode m) {
 
 const char* traversal_name(StreamTraversal t) {
   switch (t) {
+    case StreamTraversal::automatic: return "auto";
     case StreamTraversal::single: return "single";
     case StreamTraversal::drst: return "drst";
     case StreamTraversal::orst: return "orst";
@@ -76,7 +77,9 @@ TracerConfig make_config(const RenderSettings& s, int frame_width) {
       c.capacity = size_t(s.stream_size);
       c.kernel = s.traversal == StreamTraversal::drst   ? Kernel::drst
                  : s.traversal == StreamTraversal::orst ? Kernel::orst
-                                                        : Kernel::single;
+                 : s.traversal == StreamTraversal::single ? Kernel::single
+                 : kernel_available(Kernel::orst, active_isa()) ? Kernel::orst
+                                                                : Kernel::single;
       c.shade_isa = w == 16 ? Isa::avx512 : Isa::avx2;
       c.sort_by_material = true;
       c.regenerate = s.regenerate;

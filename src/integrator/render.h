@@ -14,7 +14,10 @@
 namespace rs {
 
 enum class RenderMode { single, packet, stream };
-enum class StreamTraversal { single, drst, orst };
+/// Stream-mode traversal of extension and shadow rays. automatic: ORST, the fastest measured on
+/// the shared interiors (bench/RESULTS.md section 9), where the ISA has stream kernels (AVX2 and
+/// up), else the single-ray kernel (RS_FORCE_ISA=scalar).
+enum class StreamTraversal { automatic, single, drst, orst };
 
 const char* mode_name(RenderMode m);
 const char* traversal_name(StreamTraversal t);
@@ -34,7 +37,7 @@ struct RenderSettings {
   uint32_t seed = 0;
   int threads = 0;               ///< 0 = all hardware threads
   RenderMode mode = RenderMode::stream;
-  StreamTraversal traversal = StreamTraversal::single;
+  StreamTraversal traversal = StreamTraversal::automatic;
   int simd_width = 0;            ///< packet / stream shading width: 8 or 16; 0 = widest available
   int stream_size = 2048;
   bool regenerate = false;

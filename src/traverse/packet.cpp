@@ -168,12 +168,13 @@ struct PacketTracer {
       const int i = __builtin_ctz(m);
       const Ray1 r = make_ray1<T>(p.ray[i], Exact);
       HitAcc acc;
+      if constexpr (!Any) acc.prim = prim[i];  // the best so far, for the tie rule (closer_hit)
       [[maybe_unused]] const TraversalStats before = st;
       const bool occ = traverse1<T, Any, Exact, Stats>(bvh, r, ref, tfar[i], acc, st);
       if constexpr (Stats) lane_cost[i] += st.cost_since(before);
       if constexpr (Any) {
         if (occ) done = done | M::from_bits(1u << i);
-      } else if (acc.prim != invalid_prim) {
+      } else if (acc.prim != prim[i]) {
         hu[i] = acc.bu / acc.bd;
         hv[i] = acc.bv / acc.bd;
         prim[i] = acc.prim;
@@ -239,7 +240,8 @@ struct PacketTracer {
           if (b.prim[s] == invalid_prim) continue;
           if constexpr (Stats) charge(movemask(lanes), RayCost{0, 0, 0, 1, 0, 0});
           F t, bu, bv;
-          const M h = packet_tri<W, T>(b, s, p, vtfar, lanes, t, bu, bv);
+          M h = packet_tri<W, T>(b, s, p, vtfar, lanes, t, bu, bv);
+          if constexpr (!Any) h = h & closer_hit(t, vint<W>(int32_t(b.prim[s])), vtfar, hit_prim);
           if (none(h)) continue;
           if constexpr (Any) {
             done = done | h;

@@ -102,6 +102,7 @@ RS_INLINE vfloat8 load_pair(const float* lo, const float* hi) {
 struct Tri8Hits {
   uint32_t bits;
   vfloat8 t, bu, bv, bd;
+  vint8 prim;
 };
 
 template <TriangleTest T, bool Pair>
@@ -112,6 +113,7 @@ RS_INLINE Tri8Hits test_tri8(const TriBlock4& b0, const TriBlock4& b1, const Ray
   constexpr uint32_t lanes = Pair ? 0xFFu : 0x0Fu;
   const vint8 prim = _mm256_castps_si256(ld(reinterpret_cast<const float*>(b0.prim), reinterpret_cast<const float*>(b1.prim)));
   const vmask8 valid = prim != vint8(int32_t(invalid_prim));
+  h.prim = prim;
   if constexpr (T == TriangleTest::watertight) {
     const WatertightSetup& w = r.w;
     // base + index loads: the pointers are opaque so that the compiler cannot hoist the 24
@@ -261,9 +263,19 @@ RS_INLINE bool traverse1(const Bvh8& bvh, const Ray1& r, NodeRef root, float& tf
         const Tri8Hits h = pair ? test_tri8<T, true>(b0, b1, r, tnear, tfar) : test_tri8<T, false>(b0, b1, r, tnear, tfar);
         if (h.bits == 0) continue;
         if constexpr (Any) return true;
-        const vfloat8 tm = select(vmask8::from_bits(h.bits), h.t, vfloat8(inf));
+        const vmask8 ok =
+            vmask8::from_bits(h.bits) & closer_hit(h.t, h.prim, vfloat8(tfar), vint8(int32_t(acc.prim)));
+        if (none(ok)) continue;
+        const vfloat8 tm = select(ok, h.t, vfloat8(inf));
         const float tmin = reduce_min(tm);
-        const int lane = __builtin_ctz(movemask(tm == vfloat8(tmin)));
+        const uint32_t nearest = movemask(ok & (tm == vfloat8(tmin)));
+        int lane = __builtin_ctz(nearest);
+        if (RS_UNLIKELY(nearest & (nearest - 1))) {  // as near in this pair: the smallest index
+          alignas(32) int32_t pr[8];
+          h.prim.store(pr);
+          for (uint32_t m = nearest & (nearest - 1); m; m &= m - 1)
+            if (uint32_t(pr[__builtin_ctz(m)]) < uint32_t(pr[lane])) lane = __builtin_ctz(m);
+        }
         alignas(32) float f[3][8];
         h.bu.store(f[0]);
         h.bv.store(f[1]);

@@ -275,6 +275,7 @@ RS_INLINE void lane_leaf(const Bvh8& bvh, NodeRef ref, LaneScratch& sc, const ui
     F tfar = gather(base + 8, rec);
     F hu(0.0f), hv(0.0f);
     vint<W> hprim(0);
+    if constexpr (!Any) hprim = gather(reinterpret_cast<const int32_t*>(base) + 11, rec);  // the best so far
     M hit(false);
     // Tests every triangle against the lanes `act` whose ray (o, d, dd) is in lanes;
     // pick(axes, ax, j) is component ax (in the lanes' axis order) of triangle j of a block
@@ -307,6 +308,10 @@ RS_INLINE void lane_leaf(const Bvh8& bvh, NodeRef ref, LaneScratch& sc, const ui
             t = T_ / absden;
             bu = U / absden;
             bv = V / absden;
+          }
+          if constexpr (!Any) {
+            ok = ok & closer_hit(t, vint<W>(int32_t(prim)), tfar, hprim);
+            if (none(ok)) continue;
           }
           hit |= ok;
           if constexpr (Any) {
@@ -407,8 +412,9 @@ RS_INLINE void lane_finish_single(const Bvh8& bvh, LaneScratch& sc, uint32_t r, 
       s.tfar = -inf;
     }
   } else {
+    acc.prim = s.prim;  // the best so far, for the tie rule (closer_hit)
     traverse1<T, false, false, Stats>(bvh, tr, ref, s.tfar, acc, st);
-    if (acc.prim != invalid_prim) {
+    if (acc.prim != s.prim) {
       s.u = acc.bu / acc.bd;
       s.v = acc.bv / acc.bd;
       s.prim = acc.prim;

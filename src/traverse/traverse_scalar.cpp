@@ -99,8 +99,9 @@ bool traverse(const Bvh8& bvh, const ScalarRay& r, float tfar, Hit& hit, Travers
         if constexpr (Stats) ++st.tri_tests;
         float t, u, v;
         if (!tri_hit<T>(blk, s, r, tfar, t, u, v)) continue;
-        found = true;
         if constexpr (Any) return true;
+        if (!closer_hit(t, blk.prim[s], tfar, hit.prim)) continue;
+        found = true;
         tfar = t;
         hit = {t, u, v, blk.prim[s]};
       }

@@ -38,6 +38,22 @@ template <class F> RS_INLINE F load_lanes(const float* in) {
 }
 template <class F> constexpr int lanes_of = std::is_same_v<F, float> ? 1 : int(sizeof(F) / sizeof(float));
 
+/// Whether a closest-hit candidate (t, prim), already inside [tnear, tfar], beats the best so
+/// far (tfar, best): nearer, or as near with a smaller triangle index (unsigned: invalid_prim,
+/// no hit yet, loses to every triangle). The tie rule makes a ray's hit independent of the
+/// order in which a kernel tests triangles, and ORST's order depends on the other rays of its
+/// stream: without it a ray through a shared edge could report either triangle, and a render's
+/// image would depend on how its tiles were grouped into streams (regions, deferred batches).
+template <class F, class I>
+RS_INLINE MaskOf<F> closer_hit(F t, I prim, F tfar, I best) {
+  if constexpr (std::is_same_v<F, float>) {
+    return t < tfar || (t == tfar && uint32_t(prim) < uint32_t(best));
+  } else {
+    const I bias(int32_t(0x80000000u));  // unsigned order by a signed compare
+    return (t < tfar) | ((t == tfar) & ((prim ^ bias) < (best ^ bias)));
+  }
+}
+
 // ---- watertight ---------------------------------------------------------------------------
 
 /// Per-ray setup of the watertight test: kz is the axis of the largest |dir| component; kx, ky

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include "cli/cli_run.h"
+#include "simd/isa.h"
 
 namespace rs::test {
 namespace {
@@ -30,7 +31,8 @@ TEST(CliStats, RenderStatsHoldEveryFieldAndAddUp) {
     SCOPED_TRACE(j.dump());
     EXPECT_EQ(j.at("scene"), "builtin:materials-16");
     EXPECT_EQ(j.at("mode"), "stream");
-    EXPECT_EQ(j.at("traversal"), "single");
+    // the default traversal: ORST where the ISA has stream kernels (not under RS_FORCE_ISA=scalar)
+    EXPECT_EQ(j.at("traversal"), rs::active_isa() == rs::Isa::scalar ? "single" : "orst");
     EXPECT_TRUE(j.at("simd_width") == 8 || j.at("simd_width") == 16);
     EXPECT_EQ(j.at("width"), 32);
     EXPECT_EQ(j.at("height"), 32);
@@ -63,7 +65,8 @@ TEST(CliStats, RenderStatsHoldEveryFieldAndAddUp) {
       stage_sum += t;
     }
     EXPECT_GT(stage_sum, 0.0);
-    EXPECT_LT(uint64_t(j.at("stream_bytes_per_thread")), 400000u);
+    // default ORST at 2K rays: 389 KB of stream buffers + ORST's scratch, within 1 MiB (Zen 5's L2)
+    EXPECT_LT(uint64_t(j.at("stream_bytes_per_thread")), 1u << 20);
     // A tile row (2 tiles) is one job: 32 x 16 pixels x 8 samples x RGB floats.
     EXPECT_EQ(uint64_t(j.at("sample_buffer_bytes_per_thread")), 32u * 16 * 8 * 3 * 4);
     EXPECT_EQ(j.at("samples_accumulated"), 32 * 32 * 8);

@@ -18,8 +18,13 @@ inline Kernel render_kernel(const RenderSettings& s) {
     case RenderMode::packet: return w == 16 ? Kernel::packet16 : Kernel::packet8;
     case RenderMode::stream: break;
   }
-  return s.traversal == StreamTraversal::drst ? Kernel::drst
-         : s.traversal == StreamTraversal::orst ? Kernel::orst : Kernel::single;
+  switch (s.traversal) {
+    case StreamTraversal::drst: return Kernel::drst;
+    case StreamTraversal::orst: return Kernel::orst;
+    case StreamTraversal::single: return Kernel::single;
+    case StreamTraversal::automatic: break;
+  }
+  return kernel_available(Kernel::orst, active_isa()) ? Kernel::orst : Kernel::single;
 }
 
 /// Why s cannot render under the active ISA (RS_FORCE_ISA), or "" when it can.
@@ -30,11 +35,13 @@ inline std::string why_unavailable(const std::string& variant, const RenderSetti
          " (RS_FORCE_ISA or the CPU)";
 }
 
-/// Settings `base` changed as the named variant says: "packet", "packet8", "stream_single",
+/// Settings `base` changed as the named variant says: "packet", "packet8", "stream" (the default
+/// traversal), "stream_single",
 /// "stream_drst", "stream_orst", "stream_regenerate", "stream_no_merge", "stream_no_merge_no_defer".
 inline RenderSettings mode_variant(RenderSettings s, const std::string& v) {
   s.mode = v.rfind("packet", 0) == 0 ? RenderMode::packet : RenderMode::stream;
   if (v == "packet8") s.simd_width = 8;
+  if (v == "stream_single") s.traversal = StreamTraversal::single;
   if (v == "stream_drst") s.traversal = StreamTraversal::drst;
   if (v == "stream_orst") s.traversal = StreamTraversal::orst;
   if (v == "stream_regenerate") s.regenerate = true;

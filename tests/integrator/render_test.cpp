@@ -339,15 +339,24 @@ TEST(Render, DeferringPartialBatchesRaisesUtilizationOnly) {
 }
 
 TEST(Render, StreamBytesPerThreadUnder400KBAt2K) {
+  // The stream itself (single-ray traversal, which has no scratch) stays under 400 KB; the
+  // default ORST adds its per-thread scratch and stays within 1 MiB (Zen 5's L2).
   Loaded l("builtin:cornell");
-  const RenderStats st = render(l.scene, l.bvh, small(RenderMode::stream, 16, 16, 8)).stats;
+  RenderSettings s = small(RenderMode::stream, 16, 16, 8);
+  s.traversal = StreamTraversal::single;
+  const RenderStats st = render(l.scene, l.bvh, s).stats;
   EXPECT_GT(st.stream_bytes_per_thread, 2048u * 64);
   EXPECT_LT(st.stream_bytes_per_thread, 400u * 1024);
+  const RenderStats def = render(l.scene, l.bvh, small(RenderMode::stream, 16, 16, 8)).stats;
+  EXPECT_GE(def.stream_bytes_per_thread, st.stream_bytes_per_thread);
+  EXPECT_LT(def.stream_bytes_per_thread, 1u << 20);
 }
 
 TEST(Render, StreamBytesPerThreadCountTheStreamKernelsScratch) {
   Loaded l("builtin:cornell");
-  const RenderStats plain = render(l.scene, l.bvh, small(RenderMode::stream, 16, 16, 8)).stats;
+  RenderSettings single = small(RenderMode::stream, 16, 16, 8);
+  single.traversal = StreamTraversal::single;
+  const RenderStats plain = render(l.scene, l.bvh, single).stats;
   bool compared = false;
   for (StreamTraversal t : {StreamTraversal::drst, StreamTraversal::orst}) {
     RenderSettings s = small(RenderMode::stream, 16, 16, 8);

@@ -1,6 +1,6 @@
 // Ray capture: a capturing render is the normal render; its files replay through the kernels
-// with the render's results (exactly with the render's kernel, up to equal-t ties with every
-// other) and agree with Embree; the subsample is deterministic; compare-kernels finds no
+// with the render's results bit for bit, whatever the kernel (equal-t ties go to the smaller
+// triangle index in every kernel) and agree with Embree; the subsample is deterministic; compare-kernels finds no
 // disagreement on it.
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
@@ -104,14 +104,14 @@ TEST(RayCapture, CapturingRenderIsTheNormalRender) {
 
 class CaptureReplay : public ::testing::TestWithParam<std::tuple<RenderMode, Kernel>> {};
 
-TEST_P(CaptureReplay, RenderKernelExactOthersUpToTies) {
+TEST_P(CaptureReplay, EveryKernelReplaysTheRenderExactly) {
   const auto [mode, k] = GetParam();
   if (!kernel_available(k, active_isa())) GTEST_SKIP() << kernel_name(k) << " replay not run: not available on this CPU";
   const lab::Capture& cap = captured(mode);
   ASSERT_GE(cap.files.size(), 4u);
-  // single and stream mode trace with the single-ray kernel, whose results do not depend on
-  // which rays are traced together: exact
-  const bool exact = k == Kernel::single;
+  // every kernel finds the same hit bit for bit: one triangle test, and equal-t ties go to the
+  // smaller triangle index (closer_hit), whatever order a kernel tests the triangles in
+  const bool exact = true;
   for (const lab::CaptureFile& f : cap.files) {
     const std::vector<Ray> rays = read_rays(f.rays);
     ASSERT_EQ(rays.size(), f.count) << f.name;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include "cli/cli_run.h"
+#include "simd/isa.h"
 
 namespace rs {
 namespace {
@@ -33,7 +34,7 @@ TEST(LabCli, CaptureCountHeatmapCompare) {
   const test::RunResult r = run_cli(render);
   ASSERT_EQ(r.code, 0) << test::describe(render, r);
   const nlohmann::json info = nlohmann::json::parse(test::slurp(cap + "/capture.json"));
-  EXPECT_EQ(info["kernel"], "single");
+  EXPECT_EQ(info["kernel"], active_isa() == Isa::scalar ? "single" : "orst");  // the default: auto
   EXPECT_EQ(info["width"], 32);
   ASSERT_GE(info["files"].size(), 3u);
   EXPECT_EQ(info["files"][0]["name"], "camera");
