@@ -263,18 +263,18 @@ RS_INLINE bool traverse1(const Bvh8& bvh, const Ray1& r, NodeRef root, float& tf
         const Tri8Hits h = pair ? test_tri8<T, true>(b0, b1, r, tnear, tfar) : test_tri8<T, false>(b0, b1, r, tnear, tfar);
         if (h.bits == 0) continue;
         if constexpr (Any) return true;
-        const vmask8 ok =
-            vmask8::from_bits(h.bits) & closer_hit(h.t, h.prim, vfloat8(tfar), vint8(int32_t(acc.prim)));
-        if (none(ok)) continue;
-        const vfloat8 tm = select(ok, h.t, vfloat8(inf));
+        const vfloat8 tm = select(vmask8::from_bits(h.bits), h.t, vfloat8(inf));
         const float tmin = reduce_min(tm);
-        const uint32_t nearest = movemask(ok & (tm == vfloat8(tmin)));
+        const uint32_t nearest = movemask(tm == vfloat8(tmin));
         int lane = __builtin_ctz(nearest);
-        if (RS_UNLIKELY(nearest & (nearest - 1))) {  // as near in this pair: the smallest index
+        // (t > tfar can pass the Moller test by rounding of T / det; closer_hit rejects it)
+        if (RS_UNLIKELY((nearest & (nearest - 1)) || tmin >= tfar)) {
+          // ties (closer_hit): the smallest index among the nearest, which must also beat the best so far
           alignas(32) int32_t pr[8];
           h.prim.store(pr);
           for (uint32_t m = nearest & (nearest - 1); m; m &= m - 1)
             if (uint32_t(pr[__builtin_ctz(m)]) < uint32_t(pr[lane])) lane = __builtin_ctz(m);
+          if (!closer_hit(tmin, uint32_t(pr[lane]), tfar, acc.prim)) continue;
         }
         alignas(32) float f[3][8];
         h.bu.store(f[0]);
