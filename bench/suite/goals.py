@@ -109,8 +109,8 @@ def check(main, scenes, mat, mat_counts, sweep, thr, thr_counts, paper_scenes, w
                          _verdict(all(v >= target for v in sp.values()))])
 
     # 6. stream memory per thread at 2K rays (stream buffers + the traversal kernel's per-thread
-    # scratch), judged on the default kernel (single-ray traversal inside the stream); DRST / ORST
-    # add their scratch and get a row of their own
+    # scratch): the < 400 KB goal is judged on the stream itself (single-ray traversal, which has no
+    # scratch); ORST (the default) and DRST add their scratch and get rows of their own
     mem = {}
     for runs in list(sweep.values()) + [main[k] for k in main if k[1] == "stream"]:
         for d in runs:

@@ -22,7 +22,7 @@ from common import log, save_json  # noqa: E402
 from render_suite import scene_name  # noqa: E402
 
 MODES = ["single", "packet", "stream"]
-TRAVERSALS = ["single", "drst", "orst"]
+TRAVERSALS = ["orst", "single", "drst"]  # the first is the renderer's default (--traversal auto)
 # Stream mode at other SIMD widths / stream sizes for section 2: (label, --simd, --stream-size,
 # extra flags). The default merges the remainders of one shader kind and defers each partial
 # batch to the next stage; "paper" turns both off: one masked last call per material and stage.
