@@ -8,7 +8,7 @@ per path sample.
     python3 bench/suite/ab_embree.py --binary base=/tmp/raystream.base --binary new=build/raystream \\
         --scenes breakfast-room,modern-hall --modes single,stream:orst --threads 1 --repeats 3
 
-A mode is MODE or MODE:TRAVERSAL (stream:single, stream:orst, ...). With RS_FORCE_ISA=avx2 in the
+A mode is MODE[:TRAVERSAL[:TRIANGLE]] (stream:single, stream:orst, single::moller, ...). With RS_FORCE_ISA=avx2 in the
 environment both sides run AVX2 (raystream by the variable, Embree by --rtcore isa=avx2).
 """
 import argparse
@@ -52,9 +52,10 @@ def main():
                 for b, _ in builds:
                     rd = renderers[b]
                     for m in modes:
-                        mode, _, trav = m.partition(":")
+                        mode, trav, tri = (m.split(":") + ["", ""])[:3]
+                        extra = list(embree_suite.raystream_extra()) + (["--triangle", tri] if tri else [])
                         d = rd.render(obj, mode, res, spp, a.threads, traversal=trav or None, max_depth=depth,
-                                      extra=embree_suite.raystream_extra())
+                                      extra=extra)
                         if d and e:
                             out.setdefault((name, b, m), []).append(
                                 (d["mrays_per_second"], d["mrays_per_second"] / e["mrays_per_second"],
