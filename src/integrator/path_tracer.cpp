@@ -72,6 +72,7 @@ void keep(std::vector<std::vector<CapturedRay>>& by_bounce, uint32_t bounce, con
 PathTracer::PathTracer(const Bvh8& bvh, const ShadingData& shading, const Environment& env, const CameraFrame& camera,
                        const ShadeConfig& cfg, int frame_width, RayCapture* capture)
     : bvh_(bvh),
+      kernels_(single_ray_kernels(active_isa())),
       shading_(shading),
       env_(env),
       camera_(camera),
@@ -98,7 +99,7 @@ Vec3 PathTracer::trace_path(int x, int y, uint32_t sample) {
   for (uint32_t bounce = 0;; ++bounce) {
     clock.enter(Stage::intersection);
     ++counters_.trace_batches;
-    const Hit hit = intersect1(bvh_, ray);
+    const Hit hit = kernels_.intersect(bvh_, ray);
     if (capture_) keep(captured_[0], bounce, CapturedRay{0, ray, hit, 0, pixel, sample});
 
     // An escaped ray sees the environment, weighted against its next-event estimation.
@@ -151,7 +152,7 @@ Vec3 PathTracer::trace_path(int x, int y, uint32_t sample) {
           clock.enter(Stage::shadow);
           ++counters_.shadow_rays;
           const Ray shadow = make_ray(lp.org, lp.wi, lp.tfar);
-          const bool occluded = occluded1(bvh_, shadow);
+          const bool occluded = kernels_.occluded(bvh_, shadow);
           if (capture_) keep(captured_[1], bounce + 1, CapturedRay{0, shadow, Hit{}, uint8_t(occluded), pixel, sample});
           if (!occluded) radiance = radiance + c;
           clock.enter(Stage::shading);

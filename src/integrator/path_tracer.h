@@ -14,6 +14,7 @@
 #include "scene/camera.h"
 #include "shade/shade.h"
 #include "shade/shading_data.h"
+#include "traverse/traverse.h"
 
 namespace rs {
 
@@ -38,6 +39,7 @@ class PathTracer final : public JobTracer {
   Vec3 trace_path(int x, int y, uint32_t sample);
 
   const Bvh8& bvh_;
+  SingleRayKernels kernels_;  ///< intersect1 / occluded1 of the active ISA
   const ShadingData& shading_;
   const Environment& env_;
   const CameraFrame& camera_;

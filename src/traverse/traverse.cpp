@@ -76,6 +76,11 @@ bool occluded1(Isa isa, const Bvh8& bvh, const Ray& ray, TraversalStats* stats) 
 }
 bool occluded1(const Bvh8& bvh, const Ray& ray) { return occluded1(active_isa(), bvh, ray); }
 
+SingleRayKernels single_ray_kernels(Isa isa) {
+  const KernelTable& t = table(isa);
+  return {t.intersect1, t.occluded1};
+}
+
 void intersect_stream(Kernel kernel, Isa isa, const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, size_t count,
                       const HitSoA& hits, TraversalStats* stats) {
   IntersectStreamFn fn = table(isa).intersect[int(kernel)];

@@ -139,6 +139,21 @@ struct TraversalStats {
 [[nodiscard]] bool occluded1(const Bvh8& bvh, const Ray& ray);
 [[nodiscard]] bool occluded1(Isa isa, const Bvh8& bvh, const Ray& ray, TraversalStats* stats = nullptr);
 
+/// The single-ray kernels of one ISA as plain function pointers, for a caller that traces one ray
+/// at a time in its hot loop (single mode): resolved once, they skip the per-call table lookup
+/// and CPU check of intersect1 / occluded1. Throws InputError if the CPU lacks isa.
+struct SingleRayKernels {
+  void (*intersect1)(const Bvh8&, const Ray&, Hit&, TraversalStats*) = nullptr;
+  bool (*occluded1)(const Bvh8&, const Ray&, TraversalStats*) = nullptr;
+  [[nodiscard]] Hit intersect(const Bvh8& bvh, const Ray& ray) const {
+    Hit hit;
+    intersect1(bvh, ray, hit, nullptr);
+    return hit;
+  }
+  [[nodiscard]] bool occluded(const Bvh8& bvh, const Ray& ray) const { return occluded1(bvh, ray, nullptr); }
+};
+SingleRayKernels single_ray_kernels(Isa isa);
+
 /// Traces rays ids[0..count) of `rays` (ids == nullptr means 0..count-1) and writes the result
 /// of ray ids[i] at index ids[i] of `hits`. Runs on the calling thread only (split a large
 /// batch across threads yourself; distinct ids may be traced concurrently). packet16 needs
