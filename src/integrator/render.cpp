@@ -75,11 +75,7 @@ TracerConfig make_config(const RenderSettings& s, int frame_width) {
       const int w = resolve_width(s.simd_width);
       if (s.stream_size < 256 || s.stream_size > 16384) throw InputError("--stream-size must be in 256..16384");
       c.capacity = size_t(s.stream_size);
-      c.kernel = s.traversal == StreamTraversal::drst   ? Kernel::drst
-                 : s.traversal == StreamTraversal::orst ? Kernel::orst
-                 : s.traversal == StreamTraversal::single ? Kernel::single
-                 : kernel_available(Kernel::orst, active_isa()) ? Kernel::orst
-                                                                : Kernel::single;
+      c.kernel = stream_traversal_kernel(s.traversal);
       c.shade_isa = w == 16 ? Isa::avx512 : Isa::avx2;
       c.sort_by_material = true;
       c.regenerate = s.regenerate;
@@ -96,6 +92,16 @@ TracerConfig make_config(const RenderSettings& s, int frame_width) {
 }  // namespace
 
 Kernel render_traversal_kernel(const RenderSettings& s) { return make_config(s, s.width).kernel; }
+
+Kernel stream_traversal_kernel(StreamTraversal t) {
+  switch (t) {
+    case StreamTraversal::single: return Kernel::single;
+    case StreamTraversal::drst: return Kernel::drst;
+    case StreamTraversal::orst: return Kernel::orst;
+    case StreamTraversal::automatic: break;
+  }
+  return kernel_available(Kernel::orst, active_isa()) ? Kernel::orst : Kernel::single;
+}
 
 RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s, const ProgressFn& progress,
                     const std::atomic<bool>* cancel) {

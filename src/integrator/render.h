@@ -86,6 +86,8 @@ struct RenderOutput {
 /// are those of the passes completed (the pass in flight is dropped). Throws InputError on bad settings.
 /// The traversal kernel a render with settings s traces with.
 Kernel render_traversal_kernel(const RenderSettings& s);
+/// The kernel of a stream-mode traversal, automatic resolved for the active ISA.
+Kernel stream_traversal_kernel(StreamTraversal t);
 
 RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& settings,
                     const ProgressFn& progress = {}, const std::atomic<bool>* cancel = nullptr);

@@ -112,19 +112,22 @@ RS_INLINE Vec3v<W> texture_bilinear(const TextureDesc& t, vfloat<W> u, vfloat<W>
   x1 = select(x1 >= w, x1 - w, x1);
   y1 = select(y1 >= h, y1 - h, y1);
   I r0 = y0 * w, r1 = y1 * w;
+  const I i00 = r0 + x0, i10 = r0 + x1, i01 = r1 + x0, i11 = r1 + x1;  // texel indices
+  const auto filter = [&](const auto& texel) {
+    return lerp<W>(ay, lerp<W>(ax, texel(i00), texel(i10)), lerp<W>(ax, texel(i01), texel(i11)));
+  };
   if (t.srgb8) {
     const I byte(255);
-    auto texel = [&](I o) {
-      const I c = as_int(gather(t.srgb8, o));
+    return filter([&](I i) {
+      const I c = as_int(gather(t.srgb8, i));
       return Vec3v<W>(gather(t.srgb_table, c & byte), gather(t.srgb_table, (c >> 8) & byte),
                       gather(t.srgb_table, (c >> 16) & byte));
-    };
-    I q00 = r0 + x0, q10 = r0 + x1, q01 = r1 + x0, q11 = r1 + x1;
-    return lerp<W>(ay, lerp<W>(ax, texel(q00), texel(q10)), lerp<W>(ax, texel(q01), texel(q11)));
+    });
   }
-  I o00 = (r0 + x0) * I(3), o10 = (r0 + x1) * I(3), o01 = (r1 + x0) * I(3), o11 = (r1 + x1) * I(3);
-  auto texel = [&](I o) { return Vec3v<W>(gather(t.rgb, o), gather(t.rgb + 1, o), gather(t.rgb + 2, o)); };
-  return lerp<W>(ay, lerp<W>(ax, texel(o00), texel(o10)), lerp<W>(ax, texel(o01), texel(o11)));
+  return filter([&](I i) {
+    const I o = i * I(3);
+    return Vec3v<W>(gather(t.rgb, o), gather(t.rgb + 1, o), gather(t.rgb + 2, o));
+  });
 }
 
 /// Base-colour texture of each lane at (u, v): one bilinear lookup per distinct texture in

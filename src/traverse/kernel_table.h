@@ -6,8 +6,7 @@
 
 namespace rs {
 
-using Intersect1Fn = void (*)(const Bvh8&, const Ray&, Hit&, TraversalStats*);
-using Occluded1Fn = bool (*)(const Bvh8&, const Ray&, TraversalStats*);
+// Intersect1Fn, Occluded1Fn: traverse.h (SingleRayKernels hands them out)
 using IntersectStreamFn = void (*)(const Bvh8&, const RaySoA&, const uint32_t*, size_t, const HitSoA&,
                                    TraversalStats*);
 using OccludedStreamFn = void (*)(const Bvh8&, const RaySoA&, const uint32_t*, size_t, uint8_t*, TraversalStats*);

@@ -241,8 +241,7 @@ struct PacketTracer {
           if constexpr (Stats) charge(movemask(lanes), RayCost{0, 0, 0, 1, 0, 0});
           F t, bu, bv;
           M h = packet_tri<W, T>(b, s, p, vtfar, lanes, t, bu, bv);
-          if constexpr (!Any)  // ties with the best so far (rare): closer_hit
-            if (RS_UNLIKELY(any(h & (t >= vtfar)))) h = h & closer_hit(t, vint<W>(int32_t(b.prim[s])), vtfar, hit_prim);
+          if constexpr (!Any) h = keep_closer(h, t, b.prim[s], vtfar, hit_prim);
           if (none(h)) continue;
           if constexpr (Any) {
             done = done | h;

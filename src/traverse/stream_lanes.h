@@ -309,8 +309,8 @@ RS_INLINE void lane_leaf(const Bvh8& bvh, NodeRef ref, LaneScratch& sc, const ui
             bu = U / absden;
             bv = V / absden;
           }
-          if constexpr (!Any) {  // ties with the best so far (rare): closer_hit
-            if (RS_UNLIKELY(any(ok & (t >= tfar)))) ok = ok & closer_hit(t, vint<W>(int32_t(prim)), tfar, hprim);
+          if constexpr (!Any) {
+            ok = keep_closer(ok, t, prim, tfar, hprim);
             if (none(ok)) continue;
           }
           hit |= ok;

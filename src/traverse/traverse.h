@@ -142,9 +142,11 @@ struct TraversalStats {
 /// The single-ray kernels of one ISA as plain function pointers, for a caller that traces one ray
 /// at a time in its hot loop (single mode): resolved once, they skip the per-call table lookup
 /// and CPU check of intersect1 / occluded1. Throws InputError if the CPU lacks isa.
+using Intersect1Fn = void (*)(const Bvh8&, const Ray&, Hit&, TraversalStats*);
+using Occluded1Fn = bool (*)(const Bvh8&, const Ray&, TraversalStats*);
 struct SingleRayKernels {
-  void (*intersect1)(const Bvh8&, const Ray&, Hit&, TraversalStats*) = nullptr;
-  bool (*occluded1)(const Bvh8&, const Ray&, TraversalStats*) = nullptr;
+  Intersect1Fn intersect1 = nullptr;
+  Occluded1Fn occluded1 = nullptr;
   [[nodiscard]] Hit intersect(const Bvh8& bvh, const Ray& ray) const {
     Hit hit;
     intersect1(bvh, ray, hit, nullptr);

@@ -54,6 +54,15 @@ RS_INLINE MaskOf<F> closer_hit(F t, I prim, F tfar, I best) {
   }
 }
 
+/// The candidates `ok` (W rays x 1 triangle prim) that beat their best so far (closer_hit), for
+/// callers whose triangle test already keeps t <= tfar: the compare runs only when a lane is at
+/// or beyond its tfar (a tie, or a Moller t rounded past tfar), which is rare.
+template <class M, class F, class I>
+RS_INLINE M keep_closer(M ok, F t, uint32_t prim, F tfar, I best) {
+  if (RS_UNLIKELY(any(ok & (t >= tfar)))) ok = ok & closer_hit(t, I(int32_t(prim)), tfar, best);
+  return ok;
+}
+
 // ---- watertight ---------------------------------------------------------------------------
 
 /// Per-ray setup of the watertight test: kz is the axis of the largest |dir| component; kx, ky

@@ -18,13 +18,7 @@ inline Kernel render_kernel(const RenderSettings& s) {
     case RenderMode::packet: return w == 16 ? Kernel::packet16 : Kernel::packet8;
     case RenderMode::stream: break;
   }
-  switch (s.traversal) {
-    case StreamTraversal::drst: return Kernel::drst;
-    case StreamTraversal::orst: return Kernel::orst;
-    case StreamTraversal::single: return Kernel::single;
-    case StreamTraversal::automatic: break;
-  }
-  return kernel_available(Kernel::orst, active_isa()) ? Kernel::orst : Kernel::single;
+  return stream_traversal_kernel(s.traversal);
 }
 
 /// Why s cannot render under the active ISA (RS_FORCE_ISA), or "" when it can.
