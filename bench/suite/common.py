@@ -2,6 +2,7 @@
 import csv
 import json
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -11,6 +12,17 @@ import time
 def log(msg):
     """Progress line on stderr (stdout stays clean)."""
     print(f"[bench {time.strftime('%H:%M:%S')}] {msg}", file=sys.stderr, flush=True)
+
+
+def pinned(cmd, threads):
+    """cmd run on one fixed CPU when it uses one thread: the vCPUs of a shared VM can differ in
+    speed (on the Zen 5 VM of 2026-12-18 vCPU 1 rendered 15-20 % slower than vCPU 0, the same
+    binary back to back), so unpinned 1-thread runs land on either and their ratios scatter.
+    RS_BENCH_CPU picks the CPU (default 0; 'none': no pinning)."""
+    cpu = os.environ.get("RS_BENCH_CPU", "0")
+    if threads != 1 or cpu == "none" or not shutil.which("taskset"):
+        return list(cmd)
+    return ["taskset", "-c", cpu] + list(cmd)
 
 
 def run(cmd, env=None, timeout=None, check=True):

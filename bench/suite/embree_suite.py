@@ -17,7 +17,7 @@ import os
 import re
 import shutil
 
-from common import log, run
+from common import log, pinned, run
 from render_suite import meta_camera
 
 INTERIORS = ["breakfast-room", "living-room-grey-white", "sponza-dabrovic", "modern-hall"]
@@ -54,9 +54,9 @@ def embree_command(pathtracer, obj, res, threads, max_depth, frames):
     w, h = res.split("x")
     f = lambda v: [repr(x) for x in v]  # noqa: E731
     isa = ["--rtcore", f"isa={embree_isa()}"] if embree_isa() else []
-    return ([pathtracer, "-i", obj, "--size", w, h, "--vp", *f(cam[0:3]), "--vi", *f(cam[3:6]), "--vu", *f(cam[6:9]),
+    return pinned([pathtracer, "-i", obj, "--size", w, h, "--vp", *f(cam[0:3]), "--vi", *f(cam[3:6]), "--vu", *f(cam[6:9]),
              "--fov", repr(cam[9]), "--ambientlight", *f(SKY), "--max-path-length", str(max_depth),
-             "--threads", str(threads), *isa, "--benchmark", str(frames[0]), str(frames[1])])
+             "--threads", str(threads), *isa, "--benchmark", str(frames[0]), str(frames[1])], threads)
 
 
 def raystream_extra():

@@ -5,7 +5,7 @@ so every figure gets a median and min-max across runs and every ratio is taken i
 import json
 import os
 
-from common import log, num, parse_md_tables, run
+from common import log, num, parse_md_tables, pinned, run
 from render_suite import scene_name
 
 
@@ -31,7 +31,7 @@ def traversal(build, scenes, rays, runs, repeats, threads, errors):
             log(f"traversal: {name}, run {r + 1}/{runs}")
             if bt:
                 try:
-                    out, _ = run([bt, "--rays", str(rays), "--repeats", str(repeats), "--threads", str(threads), s], timeout=1200)
+                    out, _ = run(pinned([bt, "--rays", str(rays), "--repeats", str(repeats), "--threads", str(threads), s], threads), timeout=1200)
                     for t in parse_md_tables(out):
                         for row in t:
                             rows.append({"scene": name, "set": row["rays"], "kernel": row["kernel"], "stream": 1,
@@ -47,7 +47,7 @@ def traversal(build, scenes, rays, runs, repeats, threads, errors):
                     log(f"bench_traverse failed: {e}")
             if bs:
                 try:
-                    out, _ = run([bs, "--rays", str(rays), "--repeats", str(repeats), "--threads", str(threads), s], timeout=1200)
+                    out, _ = run(pinned([bs, "--rays", str(rays), "--repeats", str(repeats), "--threads", str(threads), s], threads), timeout=1200)
                     for t in parse_md_tables(out):
                         for row in t:
                             set_name = row["_title"].split(",")[1].split()[0] if "," in row["_title"] else "?"

@@ -5,7 +5,7 @@ import json
 import os
 import time
 
-from common import log, run
+from common import log, pinned, run
 
 STAGES = ["ray_generation", "intersection", "sorting", "shading", "shadow_intersection", "accumulation"]
 
@@ -65,7 +65,7 @@ class Renderer:
         cmd += list(extra)
         t0 = time.time()
         try:
-            run(cmd, timeout=900)
+            run(pinned(cmd, threads), timeout=900)
             with open(stats) as f:
                 d = json.load(f)
             os.remove(stats)
