@@ -10,13 +10,18 @@ scenes=${RS_SCENES:-$(cd "$(dirname "$0")/../../.." && pwd)/shared/scenes}
 files=("$scenes/modern-hall/modern-hall.obj" "$scenes/sponza-dabrovic/sponza-dabrovic.obj"
        "$scenes/breakfast-room/breakfast-room.obj" "$scenes/living-room-grey-white/living-room-grey-white.obj"
        "$scenes/stanford-dragon/stanford-dragon.glb")
+# one thread: pinned to one CPU (RS_BENCH_CPU, default 0; 'none' to turn off); the vCPUs of a shared VM
+# can differ in speed (bench/suite/common.py pinned)
+pin=""
+cpu=${RS_BENCH_CPU:-0}
+if [ "$threads" = 1 ] && [ "$cpu" != none ] && command -v taskset >/dev/null; then pin="taskset -c $cpu"; fi
 out=$(mktemp)
 trap 'rm -f "$out"' EXIT
 for _ in $(seq "$rounds"); do
   for v in A B; do
     bin=$a
     [ "$v" = B ] && bin=$b
-    "$bin" --repeats 7 --threads "$threads" --no-embree --no-spatial "${files[@]}" 2>/dev/null |
+    $pin "$bin" --repeats 7 --threads "$threads" --no-embree --no-spatial "${files[@]}" 2>/dev/null |
       awk -F'|' -v v="$v" '/^\| [a-z]/ && $2 !~ /scene/ {gsub(/ /, "", $2); print v, $2, $5}' >> "$out"
   done
 done
