@@ -104,6 +104,13 @@ struct Child {
   Split split;
   bool decided = false;  ///< split and leaf are valid
   bool leaf = false;
+  double area = 0.0;     ///< half_area(info.geom), read at every step of filling a node
+  static Child of(const PrimInfo& info) {
+    Child c;
+    c.info = info;
+    c.area = half_area(info.geom);
+    return c;
+  }
 };
 
 class Builder {
@@ -126,9 +133,8 @@ class Builder {
       double best_area = -1.0;
       for (int i = 0; i < n; ++i) {
         if (ch[i].leaf || ch[i].info.size() <= size_t(cfg_.min_leaf_size)) continue;
-        double a = half_area(ch[i].info.geom);
-        if (a > best_area) {
-          best_area = a;
+        if (ch[i].area > best_area) {
+          best_area = ch[i].area;
           best = i;
         }
       }
@@ -146,8 +152,8 @@ class Builder {
       else
         partition(bufs_, parent, ch[best].split, l, r);
       spread_free_space(bufs_, parent, l, r);
-      ch[best] = Child{l, {}, false, false};
-      ch[n++] = Child{r, {}, false, false};
+      ch[best] = Child::of(l);
+      ch[n++] = Child::of(r);
     }
     // slots by increasing box area: any-hit kernels visit the hit children from the last
     // slot down, largest first (a large box is the likeliest to hold an occluder). slot[k]
@@ -157,7 +163,7 @@ class Builder {
     int slot[8];
     double area[8];
     for (int i = 0; i < n; ++i) {
-      const double a = half_area(ch[i].info.geom);
+      const double a = ch[i].area;
       int j = i;
       for (; j > 0 && area[j - 1] > a; --j) area[j] = area[j - 1], slot[j] = slot[j - 1];
       area[j] = a;
@@ -382,7 +388,7 @@ Bvh8 build_bvh8(const TriangleMesh& mesh, const BuildConfig& cfg) {
   Segment top;
   reserve(top, root.size());
   Builder builder(mesh, cfg, prims.get(), other.get(), half_area(root.geom));
-  builder.build_node(top, Child{root, {}, false, false}, 0);
+  builder.build_node(top, Child::of(root), 0);
   builder.wait();
   assemble(top, bvh);
   return bvh;

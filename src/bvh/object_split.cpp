@@ -126,14 +126,40 @@ PrimInfo bounds_of(const PrimRef* prims, size_t begin, size_t end) {
 }
 
 /// In-place partition of a binned split without a data-dependent branch per reference (the
-/// side is a coin flip for the branch predictor): every reference is swapped with the first
-/// right-side one and the left count advances by the side, the unstable Lomuto scheme. The
-/// children's boxes are the split's (the union of their bins), their center bounds one more
-/// pass over each side.
+/// side is a coin flip for the branch predictor): BlockQuicksort's scheme (Edelkamp and Weiss
+/// 2016). Blocks of block_size references are scanned from both ends, the offsets of those on
+/// the wrong side collected branchlessly, and those pairs swapped, so only misplaced references
+/// move; the unstable Lomuto scheme finishes the middle. The children's boxes are the split's
+/// (the union of their bins), their center bounds one more pass over each side.
 void partition_serial(PrimRef* prims, const PrimInfo& info, const Split& s, PrimInfo& left, PrimInfo& right) {
+  constexpr size_t block_size = 64;
   const SideTest test(s);
-  size_t k = info.begin;  // [begin, k) is left
-  for (size_t i = info.begin; i < info.end; ++i) {
+  size_t lo = info.begin, hi = info.end;  // [begin, lo) is left, [hi, end) right
+  uint8_t off_l[block_size], off_r[block_size];
+  size_t nl = 0, nr = 0, sl = 0, sr = 0;  // pending offsets (count, first) of each side's block
+  while (hi - lo > 2 * block_size) {
+    if (nl == 0) {
+      sl = 0;
+      for (size_t j = 0; j < block_size; ++j) {
+        off_l[nl] = uint8_t(j);
+        nl += !test.left(prims[lo + j]);
+      }
+    }
+    if (nr == 0) {
+      sr = 0;
+      for (size_t j = 0; j < block_size; ++j) {
+        off_r[nr] = uint8_t(j);
+        nr += test.left(prims[hi - 1 - j]);
+      }
+    }
+    const size_t m = std::min(nl, nr);
+    for (size_t j = 0; j < m; ++j) std::swap(prims[lo + off_l[sl + j]], prims[hi - 1 - off_r[sr + j]]);
+    nl -= m, nr -= m, sl += m, sr += m;
+    if (nl == 0) lo += block_size;
+    if (nr == 0) hi -= block_size;
+  }
+  size_t k = lo;  // Lomuto over the rest, [lo, k) left
+  for (size_t i = lo; i < hi; ++i) {
     const PrimRef p = prims[i];
     const bool l = test.left(p);
     prims[i] = prims[k];
