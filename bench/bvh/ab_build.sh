@@ -10,10 +10,10 @@ scenes=${RS_SCENES:-$(cd "$(dirname "$0")/../../.." && pwd)/shared/scenes}
 files=("$scenes/modern-hall/modern-hall.obj" "$scenes/sponza-dabrovic/sponza-dabrovic.obj"
        "$scenes/breakfast-room/breakfast-room.obj" "$scenes/living-room-grey-white/living-room-grey-white.obj"
        "$scenes/stanford-dragon/stanford-dragon.glb")
-# one thread: pinned to one CPU (RS_BENCH_CPU, default 0; 'none' to turn off); the vCPUs of a shared VM
+# one thread: pinned to one CPU (RS_BENCH_CPU, default the lowest allowed one; 'none' to turn off); the vCPUs of a shared VM
 # can differ in speed (bench/suite/common.py pinned)
 pin=""
-cpu=${RS_BENCH_CPU:-0}
+cpu=${RS_BENCH_CPU:-$(python3 -c 'import os; print(min(os.sched_getaffinity(0)))')}
 if [ "$threads" = 1 ] && [ "$cpu" != none ] && command -v taskset >/dev/null; then pin="taskset -c $cpu"; fi
 out=$(mktemp)
 trap 'rm -f "$out"' EXIT

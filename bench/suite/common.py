@@ -18,8 +18,9 @@ def pinned(cmd, threads):
     """cmd run on one fixed CPU when it uses one thread: the vCPUs of a shared VM can differ in
     speed (on the Zen 5 VM of 2026-12-18 vCPU 1 rendered 15-20 % slower than vCPU 0, the same
     binary back to back), so unpinned 1-thread runs land on either and their ratios scatter.
-    RS_BENCH_CPU picks the CPU (default 0; 'none': no pinning)."""
-    cpu = os.environ.get("RS_BENCH_CPU", "0")
+    RS_BENCH_CPU picks the CPU (default: the lowest this process may run on, CPU 0 on a whole machine;
+    'none': no pinning)."""
+    cpu = os.environ.get("RS_BENCH_CPU") or str(min(os.sched_getaffinity(0)))
     if threads != 1 or cpu == "none" or not shutil.which("taskset"):
         return list(cmd)
     return ["taskset", "-c", cpu] + list(cmd)
