@@ -134,7 +134,11 @@ static int bench_main(int argc, char** argv) {
                                                               isa == Isa::avx2 ? "isa=avx2" : nullptr);
     const EmbreeScene& native = *emb[int(isas.back())][0];
     std::vector<std::pair<std::string, RayBatch>> sets = ray_sets(scene, native, n);
-    for (auto& [set_name, rb] : sets) {
+    for (auto& set : sets) {
+      // named references, not a structured binding: lambdas below capture rb, which clang 14
+      // does not allow for bindings (C++20 does; GCC accepts it)
+      const auto& set_name = set.first;
+      auto& rb = set.second;
       rb.finish();
       if (!dump_dir.empty()) write_rays(dump_dir + "/" + name + "-" + set_name + ".rays", rb.rays);
       if (rb.size() == 0 || (!set_filter.empty() && set_name != set_filter)) continue;
