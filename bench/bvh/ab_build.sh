@@ -10,11 +10,9 @@ scenes=${RS_SCENES:-$(cd "$(dirname "$0")/../../.." && pwd)/shared/scenes}
 files=("$scenes/modern-hall/modern-hall.obj" "$scenes/sponza-dabrovic/sponza-dabrovic.obj"
        "$scenes/breakfast-room/breakfast-room.obj" "$scenes/living-room-grey-white/living-room-grey-white.obj"
        "$scenes/stanford-dragon/stanford-dragon.glb")
-# one thread: pinned to one CPU (RS_BENCH_CPU, default the lowest allowed one; 'none' to turn off); the vCPUs of a shared VM
-# can differ in speed (bench/suite/common.py pinned)
-pin=""
-cpu=${RS_BENCH_CPU:-$(python3 -c 'import os; print(min(os.sched_getaffinity(0)))')}
-if [ "$threads" = 1 ] && [ "$cpu" != none ] && command -v taskset >/dev/null; then pin="taskset -c $cpu"; fi
+# the suite's CPU pinning of 1-thread runs (bench/suite/common.py pinned; RS_BENCH_CPU)
+pin=$(python3 -c 'import sys; sys.path.insert(0, sys.argv[1]); import common; print(" ".join(common.pinned([], int(sys.argv[2]))))' \
+  "$(dirname "$0")/../suite" "$threads")
 out=$(mktemp)
 trap 'rm -f "$out"' EXIT
 for _ in $(seq "$rounds"); do

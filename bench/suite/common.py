@@ -20,8 +20,10 @@ def pinned(cmd, threads):
     binary back to back), so unpinned 1-thread runs land on either and their ratios scatter.
     RS_BENCH_CPU picks the CPU (default: the lowest this process may run on, CPU 0 on a whole machine;
     'none': no pinning)."""
+    if threads != 1:
+        return list(cmd)
     cpu = os.environ.get("RS_BENCH_CPU") or str(min(os.sched_getaffinity(0)))
-    if threads != 1 or cpu == "none" or not shutil.which("taskset"):
+    if cpu == "none" or not shutil.which("taskset"):
         return list(cmd)
     return ["taskset", "-c", cpu] + list(cmd)
 
