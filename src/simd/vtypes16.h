@@ -167,6 +167,31 @@ RS_INLINE void scatter(vmask16 m, int32_t* base, vint16 idx, vint16 v) {
 /// Result lane i = a[idx[i] & 15].
 RS_INLINE vfloat16 permute(vfloat16 a, vint16 idx) { return _mm512_permutexvar_ps(idx, a); }
 RS_INLINE vint16 permute(vint16 a, vint16 idx) { return _mm512_permutexvar_epi32(idx, a); }
+/// Transposes the 16x16 matrix of rows r[0..16): afterwards r[i] lane j is the old r[j] lane i
+/// (W vectors of fields into W records; 64 shuffles).
+RS_INLINE void transpose(vfloat16 (&r)[16]) {
+  __m512 t[16], u[16];
+  for (int i = 0; i < 16; i += 2) {  // per 128-bit lane q: (a0 b0 a1 b1), (a2 b2 a3 b3)
+    t[i] = _mm512_unpacklo_ps(r[i], r[i + 1]);
+    t[i + 1] = _mm512_unpackhi_ps(r[i], r[i + 1]);
+  }
+  for (int i = 0; i < 16; i += 4) {  // u[i + m], lane q: column 4q + m of rows i..i+3
+    const auto pd = [](__m512 a) { return _mm512_castps_pd(a); };
+    u[i] = _mm512_castpd_ps(_mm512_unpacklo_pd(pd(t[i]), pd(t[i + 2])));
+    u[i + 1] = _mm512_castpd_ps(_mm512_unpackhi_pd(pd(t[i]), pd(t[i + 2])));
+    u[i + 2] = _mm512_castpd_ps(_mm512_unpacklo_pd(pd(t[i + 1]), pd(t[i + 3])));
+    u[i + 3] = _mm512_castpd_ps(_mm512_unpackhi_pd(pd(t[i + 1]), pd(t[i + 3])));
+  }
+  for (int m = 0; m < 4; ++m) {  // row 4q + m = lane q of u[m], u[4 + m], u[8 + m], u[12 + m]
+    const __m512 even0 = _mm512_shuffle_f32x4(u[m], u[4 + m], 0x88), odd0 = _mm512_shuffle_f32x4(u[m], u[4 + m], 0xDD);
+    const __m512 even1 = _mm512_shuffle_f32x4(u[8 + m], u[12 + m], 0x88),
+                 odd1 = _mm512_shuffle_f32x4(u[8 + m], u[12 + m], 0xDD);
+    r[m] = _mm512_shuffle_f32x4(even0, even1, 0x88);
+    r[8 + m] = _mm512_shuffle_f32x4(even0, even1, 0xDD);
+    r[4 + m] = _mm512_shuffle_f32x4(odd0, odd1, 0x88);
+    r[12 + m] = _mm512_shuffle_f32x4(odd0, odd1, 0xDD);
+  }
+}
 /// Native compress-store: writes only the active lanes, packed, at dst. Returns their count.
 RS_INLINE int compress_store(vmask16 m, float* dst, vfloat16 v) {
   _mm512_mask_compressstoreu_ps(dst, m, v);

@@ -214,6 +214,25 @@ RS_INLINE void scatter(vmask8 m, int32_t* base, vint8 idx, vint8 v) {
 /// Permutes lanes: result lane i = a[idx[i] & 7].
 RS_INLINE vfloat8 permute(vfloat8 a, vint8 idx) { return _mm256_permutevar8x32_ps(a, idx); }
 RS_INLINE vint8 permute(vint8 a, vint8 idx) { return _mm256_permutevar8x32_epi32(a, idx); }
+/// Transposes the 8x8 matrix of rows r[0..8): afterwards r[i] lane j is the old r[j] lane i
+/// (W vectors of fields into W records; 24 shuffles).
+RS_INLINE void transpose(vfloat8 (&r)[8]) {
+  __m256 t[8], u[8];
+  for (int i = 0; i < 8; i += 2) {
+    t[i] = _mm256_unpacklo_ps(r[i], r[i + 1]);
+    t[i + 1] = _mm256_unpackhi_ps(r[i], r[i + 1]);
+  }
+  for (int i = 0; i < 8; i += 4) {
+    u[i] = _mm256_shuffle_ps(t[i], t[i + 2], 0x44);
+    u[i + 1] = _mm256_shuffle_ps(t[i], t[i + 2], 0xEE);
+    u[i + 2] = _mm256_shuffle_ps(t[i + 1], t[i + 3], 0x44);
+    u[i + 3] = _mm256_shuffle_ps(t[i + 1], t[i + 3], 0xEE);
+  }
+  for (int i = 0; i < 4; ++i) {
+    r[i] = _mm256_permute2f128_ps(u[i], u[i + 4], 0x20);
+    r[i + 4] = _mm256_permute2f128_ps(u[i], u[i + 4], 0x31);
+  }
+}
 /// Packs the active lanes of v to the front (AVX2 has no compress: a 256-entry permutation
 /// table indexed by the movemask, as in Embree/protoray) and stores all 8 lanes unaligned at
 /// dst, so dst needs 8 writable slots. Returns the number of active lanes.

@@ -61,6 +61,107 @@ struct LaneScratch {
   }
 };
 
+/// Writes local ray n from origin o, direction d and [tnear, tfar] (a ray of the fast slab
+/// form): the scalar setup, for the rays load_lane_group leaves.
+template <TriangleTest T, bool Any>
+RS_INLINE void store_lane(LaneScratch& sc, uint32_t n, uint32_t id, Vec3 o, Vec3 d, float tnear, float tfar) {
+  LaneRay& s = sc.rays[n];
+  const SlabRay slab = slab_ray(o, d, false);
+  for (int a = 0; a < 3; ++a) s.rdir[a] = slab.rdir[a], s.c[a] = slab.c[a];
+  s.e = slab.e;
+  s.tnear = tnear;
+  s.tfar = tfar;
+  s.u = s.v = 0.0f;
+  s.prim = invalid_prim;
+  s.id = id;
+  LaneTri& t = sc.tris[n];
+  for (int a = 0; a < 3; ++a) t.org[a] = o[a], t.dir[a] = d[a];
+  if constexpr (T == TriangleTest::watertight) {
+    const WatertightSetup w = watertight_setup(o, d);
+    t.sx = w.sx, t.sy = w.sy, t.dd = w.dd;
+    t.kcode = w.k[0] | w.k[1] << 2 | w.k[2] << 4;
+  }
+  sc.octant[n] = uint8_t(dir_octant(d));
+  if constexpr (Any) sc.occluded[n] = 0;
+}
+
+/// Stores W 64-byte records from their 16 fields (f[k] holds field k of the W records).
+template <int W>
+RS_INLINE void store_records(float* records, vfloat<W> (&f)[16]) {
+  if constexpr (W == 16) {
+    transpose(f);
+    for (int l = 0; l < 16; ++l) f[l].store(records + 16 * l);
+  } else {
+    vfloat8 lo[8], hi[8];  // fields 0..7 and 8..15
+    for (int k = 0; k < 8; ++k) lo[k] = f[k], hi[k] = f[8 + k];
+    transpose(lo);
+    transpose(hi);
+    for (int l = 0; l < 8; ++l) lo[l].store(records + 16 * l), hi[l].store(records + 16 * l + 8);
+  }
+}
+
+/// Local rays n..n+W from rays ids[j..j+W) (j.. when ids is null): store_lane's setup, W rays per
+/// instruction, the same operations in the same order, so the records are bit-identical.
+/// Writes nothing and returns false when one of the W rays needs the exact slab form.
+/// (The scalar setup, with its lookups by axis through stack arrays and four divisions per ray,
+/// was 7 % of a stream render of modern-hall; this form renders it 1.03-1.14x faster, AVX-512.)
+template <TriangleTest T, bool Any>
+RS_INLINE bool load_lane_group(const Bvh8& bvh, LaneScratch& sc, uint32_t n, const RaySoA& rs, const uint32_t* ids,
+                               size_t j) {
+  constexpr int W = stream_width;
+  using F = vfloat<W>;
+  using I = vint<W>;
+  using M = vmask<W>;
+  const I id = ids ? loadu<W>(reinterpret_cast<const int32_t*>(ids) + j) : I(int32_t(j)) + lane_index<W>();
+  const auto field = [&](const float* p) { return ids ? gather(p, id) : loadu<W>(p + j); };
+  const F o[3] = {field(rs.org_x), field(rs.org_y), field(rs.org_z)};
+  const F d[3] = {field(rs.dir_x), field(rs.dir_y), field(rs.dir_z)};
+  const F ad[3] = {vabs(d[0]), vabs(d[1]), vabs(d[2])};
+  // slab_reach and slab_exact: maxps / minps take the scalar selects' operand order
+  const F reach = vmax(vmax(vmax(vabs(o[0]), vabs(o[1])), vabs(o[2])), F(bvh.reach));
+  if (!all(vmin(vmin(ad[0], ad[1]), ad[2]) * F(0x1p100f) > reach)) return false;
+  // slab_ray, fast form
+  F rdir[3], c[3], qmax(0.0f);
+  for (int a = 0; a < 3; ++a) {
+    rdir[a] = F(1.0f) / d[a];
+    const F q = o[a] * rdir[a];
+    c[a] = -q;
+    qmax = vmax(vabs(q), qmax);
+  }
+  const F e = qmax * F(slab_pad);
+  // watertight_setup: kz, then kx, ky cyclically after it, swapped when dir[kz] < 0
+  F sx(0.0f), sy(0.0f), dd(0.0f);
+  I kcode(0);
+  if constexpr (T == TriangleTest::watertight) {
+    const M gxy = ad[0] >= ad[1], gxz = ad[0] >= ad[2], gyz = ad[1] >= ad[2];
+    const I kz = select(gxy, select(gxz, I(0), I(2)), select(gyz, I(1), I(2)));
+    const M z0 = kz == I(0), z1 = kz == I(1);
+    const auto pick = [](M k0, M k1, const F (&v)[3]) { return select(k0, v[0], select(k1, v[1], v[2])); };
+    const M neg = pick(z0, z1, d) < F(0.0f);
+    const I k1 = select(z0, I(1), select(z1, I(2), I(0))), k2 = select(z0, I(2), select(z1, I(0), I(1)));
+    const I kx = select(neg, k2, k1), ky = select(neg, k1, k2);
+    const F sz = pick(z0, z1, rdir);  // = 1 / dir[kz], the scalar setup's one division
+    sx = pick(kx == I(0), kx == I(1), d) * sz;
+    sy = pick(ky == I(0), ky == I(1), d) * sz;
+    dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    kcode = kx | ky << 2 | kz << 4;
+  }
+  // lanes to records: fields in the order of LaneRay and LaneTri, transposed
+  const F zero(0.0f);
+  F ray[16] = {rdir[0], rdir[1], rdir[2], c[0], c[1], c[2], e, field(rs.tnear), field(rs.tfar), zero, zero,
+               as_float(I(int32_t(invalid_prim))), as_float(id), zero, zero, zero};
+  F tri[16] = {o[0], o[1], o[2], d[0], d[1], d[2], sx, sy, dd, as_float(kcode), zero, zero, zero, zero, zero, zero};
+  store_records<W>(reinterpret_cast<float*>(&sc.rays[n]), ray);
+  store_records<W>(reinterpret_cast<float*>(&sc.tris[n]), tri);
+  // octants: bit a of ray l is the sign of dir[a] of lane l
+  const uint32_t sign[3] = {movemask(as_int(d[0]) < I(0)), movemask(as_int(d[1]) < I(0)),
+                            movemask(as_int(d[2]) < I(0))};
+  for (int l = 0; l < W; ++l)
+    sc.octant[n + l] = uint8_t((sign[0] >> l & 1u) | (sign[1] >> l & 1u) << 1 | (sign[2] >> l & 1u) << 2);
+  if constexpr (Any) std::fill_n(sc.occluded.data() + n, W, uint8_t(0));
+  return true;
+}
+
 /// Loads rays ids[first..first+count) (the ids themselves when ids is null) as local rays.
 /// Rays that need the exact slab form (zero or tiny direction components) are listed in
 /// sc.exact instead: they are traced by the single-ray kernel, so the lane tests have one form.
@@ -76,34 +177,22 @@ RS_INLINE uint32_t load_lanes(const Bvh8& bvh, LaneScratch& sc, const RaySoA& rs
   }
   sc.exact.clear();
   uint32_t n = 0;
-  for (size_t i = 0; i < count; ++i) {
-    const size_t j = first + i;
+  const auto load_one = [&](size_t j) {
     const uint32_t id = ids ? ids[j] : uint32_t(j);
     const Vec3 o{rs.org_x[id], rs.org_y[id], rs.org_z[id]}, d{rs.dir_x[id], rs.dir_y[id], rs.dir_z[id]};
-    if (RS_UNLIKELY(slab_exact(d, slab_reach(bvh, o)))) {
+    if (RS_UNLIKELY(slab_exact(d, slab_reach(bvh, o))))
       sc.exact.push_back(id);
-      continue;
-    }
-    LaneRay& s = sc.rays[n];
-    const SlabRay slab = slab_ray(o, d, false);
-    for (int a = 0; a < 3; ++a) s.rdir[a] = slab.rdir[a], s.c[a] = slab.c[a];
-    s.e = slab.e;
-    s.tnear = rs.tnear[id];
-    s.tfar = rs.tfar[id];
-    s.u = s.v = 0.0f;
-    s.prim = invalid_prim;
-    s.id = id;
-    LaneTri& t = sc.tris[n];
-    for (int a = 0; a < 3; ++a) t.org[a] = o[a], t.dir[a] = d[a];
-    if constexpr (T == TriangleTest::watertight) {
-      const WatertightSetup w = watertight_setup(o, d);
-      t.sx = w.sx, t.sy = w.sy, t.dd = w.dd;
-      t.kcode = w.k[0] | w.k[1] << 2 | w.k[2] << 4;
-    }
-    sc.octant[n] = uint8_t(dir_octant(d));
-    if constexpr (Any) sc.occluded[n] = 0;
-    ++n;
+    else
+      store_lane<T, Any>(sc, n++, id, o, d, rs.tnear[id], rs.tfar[id]);
+  };
+  size_t i = 0;
+  for (; i + stream_width <= count; i += stream_width) {
+    if (load_lane_group<T, Any>(bvh, sc, n, rs, ids, first + i))
+      n += stream_width;
+    else  // a group with an exact-form ray: ray by ray
+      for (int l = 0; l < stream_width; ++l) load_one(first + i + l);
   }
+  for (; i < count; ++i) load_one(first + i);
   return n;
 }
 

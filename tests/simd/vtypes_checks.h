@@ -166,6 +166,22 @@ void gather_scatter_permute() {
 }
 
 template <int W>
+void transpose_swaps_rows_and_columns() {
+  vfloat<W> r[W];
+  for (int i = 0; i < W; ++i) {
+    float row[16];
+    for (int j = 0; j < W; ++j) row[j] = float(100 * i + j);
+    r[i] = loadu<W>(row);
+  }
+  transpose(r);
+  for (int i = 0; i < W; ++i) {
+    float row[16];
+    storeu(row, r[i]);
+    for (int j = 0; j < W; ++j) EXPECT_EQ(row[j], float(100 * j + i)) << "row " << i << " lane " << j;
+  }
+}
+
+template <int W>
 void rng_bits_identical_to_scalar() {
   using U = vuint<W>;
   for (uint32_t base = 0; base < 4096; base += W) {
@@ -194,5 +210,6 @@ void arithmetic_matches_scalar_lane_by_lane();
 void integer_and_mask_ops_match_scalar();
 void compress_store_packs_active_lanes_in_order();
 void gather_scatter_permute();
+void transpose_swaps_rows_and_columns();
 void rng_bits_identical_to_scalar();
 }  // namespace rs::avx512

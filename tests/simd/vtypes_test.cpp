@@ -1,4 +1,4 @@
-// vtypes at W = 8 / 16 against the W = 1 scalar definitions, lane by lane; pack-stores,
+// vtypes at W = 8 / 16 against the W = 1 scalar definitions, lane by lane; pack-stores, transposes,
 // gathers, permutes; the counter-based RNG bit-identical across widths. One test case per
 // width: a width this run does not cover (the CPU, or RS_FORCE_ISA) is a skip naming it.
 #include <gtest/gtest.h>
@@ -42,6 +42,15 @@ TEST(SimdOps8, GatherScatterPermute) {
 TEST(SimdOps16, GatherScatterPermute) {
   RS_NEED_ISA(Isa::avx512);
   avx512::gather_scatter_permute();
+}
+
+TEST(SimdOps8, TransposeSwapsRowsAndColumns) {
+  RS_NEED_ISA(Isa::avx2);
+  transpose_swaps_rows_and_columns<8>();
+}
+TEST(SimdOps16, TransposeSwapsRowsAndColumns) {
+  RS_NEED_ISA(Isa::avx512);
+  avx512::transpose_swaps_rows_and_columns();
 }
 
 TEST(SimdOps8, RngBitsIdenticalToScalar) {
