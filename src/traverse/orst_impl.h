@@ -7,9 +7,10 @@
 // Bvh8Node::order[octant], the order each ray of the group prefers, and for any hit the
 // single-ray kernel's largest box first (slot order). Every ray keeps a stack of 8-bit frames, one per tree level,
 // holding the children it hit at that level (ORST's per-ray bit stack with fixed frames, so a
-// visit reads one byte instead of shifting). The ray-index array is partitioned in place at
-// each node visit, rays with the node's bit first: a node's active rays are always a prefix
-// [0, k) of its parent's prefix, so no index lists are copied. Leaves reached by 8+ rays are
+// visit reads one byte instead of shifting). At each pop the parent's ray indices are filtered
+// into the next free stretch of one index stack (OrstScratch::ids): the rays whose frame has
+// the child's bit. Siblings reuse the stretch, as the stack holds them until the subtree
+// before them is done, so the parent's list is never changed and never copied back. Leaves reached by 8+ rays are
 // tested 16 (AVX-512) or 8 rays per op (stream_lanes.h); groups that shrink below a few rays,
 // and smaller leaves, are finished per ray by the single-ray kernel.
 // Templates over the lane width, the triangle test and the compile-time tuning (OrstTuning);
@@ -25,14 +26,17 @@ struct OrstEntry {
   NodeRef ref;
   uint32_t slot;   ///< the child slot of ref in its parent
   uint32_t depth;  ///< the parent's level: frame that holds the hit bits for ref
-  uint32_t count;  ///< the parent's active rays, ids[0, count)
+  uint32_t base;   ///< the parent's active rays: OrstScratch::ids[base, base + count)
+  uint32_t count;
 };
 
 struct OrstScratch : LaneScratch {
-  aligned_vector<uint32_t> ids;    ///< local ray indices, grouped by octant (+16 readable padding)
+  /// Local ray indices: [0, n) grouped by octant, then the index stack of the group in flight.
+  /// Every stretch has 16 readable entries after it (lane loads of a list's last W ids; those
+  /// lanes are masked, and every value ever stored here is a valid local index).
+  aligned_vector<uint32_t> ids;
   aligned_vector<uint8_t> frames;  ///< frames[d * n + r]: children hit by ray r at its level-d node
   std::vector<OrstEntry> stack;
-  aligned_vector<uint32_t> rest;   ///< orst_partition16: the inactive ids of a partition
 };
 
 /// One per thread, shared by every tuning of this ISA.
@@ -69,9 +73,10 @@ RS_INLINE uint32_t orst_test_rays(const Bvh8Node& n, uint32_t octant, const Lane
 /// Tests the k active rays ids[0, k) against the children of n (a level-d node), records their
 /// hit frames and pushes the children hit by any of them, farthest in `order` first.
 template <int W, TriangleTest T, OrstTuning Tn, bool Any, bool Stats>
-RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32_t octant, OrstScratch& sc, const uint32_t* ids,
+RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32_t octant, OrstScratch& sc, uint32_t base,
                           uint32_t k, uint32_t stream_n, TraversalStats& st) {
-  // + 4 bytes: orst_partition16 gathers 32-bit words
+  const uint32_t* ids = sc.ids.data() + base;
+  // + 4 bytes: orst_filter16 gathers 32-bit words
   if (sc.frames.size() < size_t(d + 1) * stream_n + 4) sc.frames.resize(size_t(d + 2) * stream_n + 4);
   uint8_t* frame = sc.frames.data() + size_t(d) * stream_n;
   const uint32_t any_hit = orst_test_rays<(W > 8), robust_boxes(T)>(n, octant, sc.rays.data(), ids, k, frame);
@@ -88,12 +93,12 @@ RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32
     // any hit: the largest hit box first, as the single-ray kernel (the builder sorts slots by
     // increasing box area; a large box is the likeliest occluder): the last slot on top
     for (uint32_t s = 0; s < 8; ++s)
-      if ((any_hit >> s) & 1u) sc.stack.push_back({n.child[s], s, d, k});
+      if ((any_hit >> s) & 1u) sc.stack.push_back({n.child[s], s, d, base, k});
   } else {
     const uint32_t order = n.order[octant];
     for (int j = 7; j >= 0; --j) {
       const uint32_t s = (order >> (4 * j)) & 15u;
-      if ((any_hit >> s) & 1u) sc.stack.push_back({n.child[s], s, d, k});
+      if ((any_hit >> s) & 1u) sc.stack.push_back({n.child[s], s, d, base, k});
     }
   }
   if constexpr (Tn.prefetch)
@@ -101,50 +106,46 @@ RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32
 }
 
 #if defined(RS_ISA_avx512)
-/// The pop's in-place partition of ids[0, count), 16 ids per op (orst_partition8: 8, AVX2):
-/// ids whose frame has `slot` (and, any hit, that are not occluded) first, the others after
-/// them in order. Returns the number of the first. The frame and occluded bytes are gathered
-/// as 32-bit words (their buffers carry 4 bytes of padding); inactive lanes read nothing.
+/// The pop's filter of the parent's ids in[0, count) into out, 16 ids per op (orst_filter8: 8,
+/// AVX2): the ids whose frame has `slot` (and, any hit, that are not occluded), in order.
+/// Returns their number. The frame and occluded bytes are gathered as 32-bit words (their
+/// buffers carry 4 bytes of padding); inactive lanes read nothing, and nothing is stored past
+/// the result.
 template <bool Any>
-RS_INLINE uint32_t orst_partition16(uint32_t* ids, uint32_t count, const uint8_t* frame, const uint8_t* occluded,
-                                    uint32_t slot, uint32_t* rest) {
-  uint32_t k = 0, m = 0;
+RS_INLINE uint32_t orst_filter16(const uint32_t* in, uint32_t count, const uint8_t* frame, const uint8_t* occluded,
+                                 uint32_t slot, uint32_t* out) {
+  uint32_t k = 0;
   const __m512i bit = _mm512_set1_epi32(int(1u << slot));
   for (uint32_t i = 0; i < count; i += 16) {
     const __mmask16 valid = count - i >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (count - i)) - 1);
-    const __m512i v = _mm512_maskz_loadu_epi32(valid, ids + i);
+    const __m512i v = _mm512_maskz_loadu_epi32(valid, in + i);
     const __m512i f = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), valid, v, frame, 1);
     __mmask16 act = _mm512_mask_test_epi32_mask(valid, f, bit);
     if constexpr (Any) {
       const __m512i o = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), act, v, occluded, 1);
       act = _mm512_mask_testn_epi32_mask(act, o, _mm512_set1_epi32(0xFF));
     }
-    const __mmask16 inact = __mmask16(valid & ~act);
-    const uint32_t na = uint32_t(__builtin_popcount(act)), ni = uint32_t(__builtin_popcount(inact));
-    // stores below i + 16 only: the lanes read are consumed; masked, so nothing past count
-    _mm512_mask_storeu_epi32(ids + k, __mmask16((1u << na) - 1), _mm512_maskz_compress_epi32(act, v));
-    _mm512_mask_storeu_epi32(rest + m, __mmask16((1u << ni) - 1), _mm512_maskz_compress_epi32(inact, v));
+    const uint32_t na = uint32_t(__builtin_popcount(act));
+    // register-form compress and a masked store: the memory form is microcoded on Zen 4
+    _mm512_mask_storeu_epi32(out + k, __mmask16((1u << na) - 1), _mm512_maskz_compress_epi32(act, v));
     k += na;
-    m += ni;
   }
-  std::copy(rest, rest + m, ids + k);
   return k;
 }
 #endif
 
 #if !defined(RS_ISA_avx512)
-/// orst_partition16 on AVX2: 8 ids per op, the compress by a permutation table, masked
-/// stores (none past count, none above the ids already read).
+/// orst_filter16 on AVX2: 8 ids per op, the compress by a permutation table, a masked store.
 template <bool Any>
-RS_INLINE uint32_t orst_partition8(uint32_t* ids, uint32_t count, const uint8_t* frame, const uint8_t* occluded,
-                                   uint32_t slot, uint32_t* rest) {
-  uint32_t k = 0, m = 0;
+RS_INLINE uint32_t orst_filter8(const uint32_t* in, uint32_t count, const uint8_t* frame, const uint8_t* occluded,
+                                uint32_t slot, uint32_t* out) {
+  uint32_t k = 0;
   const __m256i bit = _mm256_set1_epi32(int(1u << slot)), zero = _mm256_setzero_si256();
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   const auto prefix = [&](uint32_t n) { return _mm256_cmpgt_epi32(_mm256_set1_epi32(int(n)), lane); };
   for (uint32_t i = 0; i < count; i += 8) {
     const __m256i valid = prefix(count - i >= 8 ? 8u : count - i);
-    const __m256i v = _mm256_maskload_epi32(reinterpret_cast<const int*>(ids + i), valid);
+    const __m256i v = _mm256_maskload_epi32(reinterpret_cast<const int*>(in + i), valid);
     const __m256i f = _mm256_mask_i32gather_epi32(zero, reinterpret_cast<const int*>(frame), v, valid, 1);
     __m256i act = _mm256_and_si256(valid, _mm256_cmpeq_epi32(_mm256_and_si256(f, bit), bit));
     if constexpr (Any) {
@@ -152,52 +153,51 @@ RS_INLINE uint32_t orst_partition8(uint32_t* ids, uint32_t count, const uint8_t*
       act = _mm256_and_si256(act, _mm256_cmpeq_epi32(_mm256_and_si256(o, _mm256_set1_epi32(0xFF)), zero));
     }
     const uint32_t am = uint32_t(_mm256_movemask_ps(_mm256_castsi256_ps(act)));
-    const uint32_t im = uint32_t(_mm256_movemask_ps(_mm256_castsi256_ps(valid))) & ~am;
-    const uint32_t na = uint32_t(__builtin_popcount(am)), ni = uint32_t(__builtin_popcount(im));
-    const __m256i packed_act = _mm256_permutevar8x32_epi32(v, compress_permutation8(am));
-    const __m256i packed_inact = _mm256_permutevar8x32_epi32(v, compress_permutation8(im));
-    _mm256_maskstore_epi32(reinterpret_cast<int*>(ids + k), prefix(na), packed_act);
-    _mm256_maskstore_epi32(reinterpret_cast<int*>(rest + m), prefix(ni), packed_inact);
+    const uint32_t na = uint32_t(__builtin_popcount(am));
+    _mm256_maskstore_epi32(reinterpret_cast<int*>(out + k), prefix(na),
+                           _mm256_permutevar8x32_epi32(v, compress_permutation8(am)));
     k += na;
-    m += ni;
   }
-  std::copy(rest, rest + m, ids + k);
   return k;
 }
 #endif
 
+/// Traverses the octant group sc.ids[base, base + count); the index stack starts at `stack0`.
 template <int W, TriangleTest T, OrstTuning Tn, bool Any, bool Stats>
-void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t* ids, uint32_t count, uint32_t octant, uint32_t stream_n,
-                TraversalStats& st) {
+void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t base, uint32_t count, uint32_t octant, uint32_t stream_n,
+                uint32_t stack0, TraversalStats& st) {
   sc.stack.clear();
   if constexpr (Stats)  // the root entry, as the other kernels count it
-    for (uint32_t i = 0; i < count; ++i) st.charge(sc.rays[ids[i]].id, pop_cost());
-  orst_visit<W, T, Tn, Any, Stats>(bvh, bvh.nodes[0], 0, octant, sc, ids, count, stream_n, st);
+    for (uint32_t i = 0; i < count; ++i) st.charge(sc.rays[sc.ids[base + i]].id, pop_cost());
+  orst_visit<W, T, Tn, Any, Stats>(bvh, bvh.nodes[0], 0, octant, sc, base, count, stream_n, st);
   const uint8_t* occluded = sc.occluded.data();
   while (!sc.stack.empty()) {
     const OrstEntry e = sc.stack.back();
     sc.stack.pop_back();
 
-    // partition the parent's active rays in place: rays that hit this child first
+    // the parent's rays that hit this child, into the stretch after the parent's list
+    const uint32_t out = std::max(e.base + e.count, stack0);
+    if (sc.ids.size() < size_t(out) + e.count + 16) sc.ids.resize(2 * (size_t(out) + e.count + 16), 0);
+    const uint32_t* in = sc.ids.data() + e.base;
+    uint32_t* ids = sc.ids.data() + out;
     const uint8_t* frame = sc.frames.data() + size_t(e.depth) * stream_n;
     if constexpr (Stats)  // the entry's rays, occluded ones too
       for (uint32_t i = 0; i < e.count; ++i)
-        if ((frame[ids[i]] >> e.slot) & 1u) st.charge(sc.rays[ids[i]].id, pop_cost());
+        if ((frame[in[i]] >> e.slot) & 1u) st.charge(sc.rays[in[i]].id, pop_cost());
     uint32_t k = 0;
 #if defined(RS_ISA_avx512)
     if constexpr (W == 16 && Tn.vector_partition)
-      k = orst_partition16<Any>(ids, e.count, frame, occluded, e.slot, sc.rest.data());
+      k = orst_filter16<Any>(in, e.count, frame, occluded, e.slot, ids);
     else
 #else
     if constexpr (Tn.vector_partition)
-      k = orst_partition8<Any>(ids, e.count, frame, occluded, e.slot, sc.rest.data());
+      k = orst_filter8<Any>(in, e.count, frame, occluded, e.slot, ids);
     else
 #endif
     for (uint32_t i = 0; i < e.count; ++i) {
-      const uint32_t r = ids[i];
+      const uint32_t r = in[i];
       bool active = (frame[r] >> e.slot) & 1u;
       if constexpr (Any) active = active && !occluded[r];
-      ids[i] = ids[k];
       ids[k] = r;
       k += active ? 1u : 0u;
     }
@@ -209,7 +209,7 @@ void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t* ids, uint32_t count,
         continue;
       }
     } else if (k >= Tn.min_rays) {
-      orst_visit<W, T, Tn, Any, Stats>(bvh, bvh.nodes[node_index(e.ref)], e.depth + 1, octant, sc, ids, k, stream_n, st);
+      orst_visit<W, T, Tn, Any, Stats>(bvh, bvh.nodes[node_index(e.ref)], e.depth + 1, octant, sc, out, k, stream_n, st);
       continue;
     }
     // small groups: single-ray traversal of the subtree
@@ -227,13 +227,12 @@ void orst_chunk(const Bvh8& bvh, OrstScratch& sc, uint32_t n, TraversalStats& st
   // 16 readable entries past the end: lane loads of a group's last W ids (masked lanes)
   if (sc.ids.size() < n + 16) sc.ids.resize(n + 16, 0);
   std::fill(sc.ids.begin() + n, sc.ids.begin() + n + 16, 0u);
-  if (sc.rest.size() < n + 16) sc.rest.resize(n + 16);
   uint32_t cursor[8];
   for (int o = 0; o < 8; ++o) cursor[o] = begin[o];
   for (uint32_t i = 0; i < n; ++i) sc.ids[cursor[oct[i]]++] = i;
   for (uint32_t o = 0; o < 8; ++o) {
     const uint32_t c = begin[o + 1] - begin[o];
-    if (c > 0) orst_group<W, T, Tn, Any, Stats>(bvh, sc, sc.ids.data() + begin[o], c, o, n, st);
+    if (c > 0) orst_group<W, T, Tn, Any, Stats>(bvh, sc, begin[o], c, o, n, n + 16, st);
   }
 }
 
@@ -280,7 +279,7 @@ void orst_occluded(const Bvh8& bvh, const RaySoA& rays, const uint32_t* ids, siz
 inline size_t orst_scratch_bytes() {
   const OrstScratch& sc = orst_scratch();
   return sc.bytes() + sc.ids.capacity() * sizeof(uint32_t) + sc.frames.capacity() +
-         sc.stack.capacity() * sizeof(OrstEntry) + sc.rest.capacity() * sizeof(uint32_t);
+         sc.stack.capacity() * sizeof(OrstEntry);
 }
 
 }  // namespace rs::RS_ISA

@@ -173,7 +173,7 @@ RS_INLINE uint32_t load_lanes(const Bvh8& bvh, LaneScratch& sc, const RaySoA& rs
     sc.rays.resize(count);
     sc.tris.resize(count);
     sc.octant.resize(count);
-    sc.occluded.resize(count + 4);  // + 4: read as 32-bit words by orst_partition16
+    sc.occluded.resize(count + 4);  // + 4: read as 32-bit words by orst_filter16
   }
   sc.exact.clear();
   uint32_t n = 0;
