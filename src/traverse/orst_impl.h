@@ -10,7 +10,8 @@
 // visit reads one byte instead of shifting). At each pop the parent's ray indices are filtered
 // into the next free stretch of one index stack (OrstScratch::ids): the rays whose frame has
 // the child's bit. Siblings reuse the stretch, as the stack holds them until the subtree
-// before them is done, so the parent's list is never changed and never copied back. Leaves reached by 8+ rays are
+// before them is done, so the parent's list is never changed and never copied back, and a
+// frame is stored at its ray's position in that list: the filter reads frames in order. Leaves reached by 8+ rays are
 // tested 16 (AVX-512) or 8 rays per op (stream_lanes.h); groups that shrink below a few rays,
 // and smaller leaves, are finished per ray by the single-ray kernel.
 // Templates over the lane width, the triangle test and the compile-time tuning (OrstTuning);
@@ -35,7 +36,8 @@ struct OrstScratch : LaneScratch {
   /// Every stretch has 16 readable entries after it (lane loads of a list's last W ids; those
   /// lanes are masked, and every value ever stored here is a valid local index).
   aligned_vector<uint32_t> ids;
-  aligned_vector<uint8_t> frames;  ///< frames[d * n + r]: children hit by ray r at its level-d node
+  /// frames[d * n + i]: children hit by ray i of the list of the level-d node in flight
+  aligned_vector<uint8_t> frames;
   std::vector<OrstEntry> stack;
 };
 
@@ -56,15 +58,15 @@ RS_INLINE uint32_t orst_test_rays(const Bvh8Node& n, uint32_t octant, const Lane
     for (; i + 1 < k; i += 2) {
       vfloat16 tn;
       const uint32_t bits = ray_box_hits2<Robust>(n, rays[ids[i]], rays[ids[i + 1]], octant, octant, tn);
-      frame[ids[i]] = uint8_t(bits);
-      frame[ids[i + 1]] = uint8_t(bits >> 8);
+      frame[i] = uint8_t(bits);
+      frame[i + 1] = uint8_t(bits >> 8);
       any_hit |= bits;
     }
 #endif
   for (; i < k; ++i) {
     vfloat8 tn;
     const uint32_t bits = ray_box_hits<Robust>(n, rays[ids[i]], octant, tn);
-    frame[ids[i]] = uint8_t(bits);
+    frame[i] = uint8_t(bits);
     any_hit |= bits;
   }
   return (any_hit | any_hit >> 8) & 0xFFu;
@@ -76,8 +78,8 @@ template <int W, TriangleTest T, OrstTuning Tn, bool Any, bool Stats>
 RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32_t octant, OrstScratch& sc, uint32_t base,
                           uint32_t k, uint32_t stream_n, TraversalStats& st) {
   const uint32_t* ids = sc.ids.data() + base;
-  // + 4 bytes: orst_filter16 gathers 32-bit words
-  if (sc.frames.size() < size_t(d + 1) * stream_n + 4) sc.frames.resize(size_t(d + 2) * stream_n + 4);
+  // + 16 bytes: the filters load 16 (8) frames at a time
+  if (sc.frames.size() < size_t(d + 1) * stream_n + 16) sc.frames.resize(size_t(d + 2) * stream_n + 16);
   uint8_t* frame = sc.frames.data() + size_t(d) * stream_n;
   const uint32_t any_hit = orst_test_rays<(W > 8), robust_boxes(T)>(n, octant, sc.rays.data(), ids, k, frame);
   if constexpr (Stats) {
@@ -86,7 +88,7 @@ RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32
     const LaneRay* rays = sc.rays.data();
     for (uint32_t i = 0; i < k; ++i) {
       st.charge(rays[ids[i]].id, node_cost(child_slots(n)));
-      st.charge(rays[ids[i]].id, push_cost(uint32_t(std::popcount(uint32_t(frame[ids[i]])))));
+      st.charge(rays[ids[i]].id, push_cost(uint32_t(std::popcount(uint32_t(frame[i])))));
     }
   }
   if constexpr (Any) {
@@ -107,20 +109,19 @@ RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32
 
 #if defined(RS_ISA_avx512)
 /// The pop's filter of the parent's ids in[0, count) into out, 16 ids per op (orst_filter8: 8,
-/// AVX2): the ids whose frame has `slot` (and, any hit, that are not occluded), in order.
-/// Returns their number. The frame and occluded bytes are gathered as 32-bit words (their
-/// buffers carry 4 bytes of padding); inactive lanes read nothing, and nothing is stored past
-/// the result.
+/// AVX2): the ids whose frame (frame[i] for in[i]) has `slot` (and, any hit, that are not
+/// occluded), in order. Returns their number. Any hit gathers the occluded bytes as 32-bit
+/// words (the buffer carries 4 bytes of padding); inactive lanes read nothing, and nothing is
+/// stored past the result.
 template <bool Any>
 RS_INLINE uint32_t orst_filter16(const uint32_t* in, uint32_t count, const uint8_t* frame, const uint8_t* occluded,
                                  uint32_t slot, uint32_t* out) {
   uint32_t k = 0;
-  const __m512i bit = _mm512_set1_epi32(int(1u << slot));
+  const __m128i bit = _mm_set1_epi8(char(1u << slot));
   for (uint32_t i = 0; i < count; i += 16) {
     const __mmask16 valid = count - i >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (count - i)) - 1);
     const __m512i v = _mm512_maskz_loadu_epi32(valid, in + i);
-    const __m512i f = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), valid, v, frame, 1);
-    __mmask16 act = _mm512_mask_test_epi32_mask(valid, f, bit);
+    __mmask16 act = _mm_mask_test_epi8_mask(valid, _mm_loadu_si128(reinterpret_cast<const __m128i*>(frame + i)), bit);
     if constexpr (Any) {
       const __m512i o = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), act, v, occluded, 1);
       act = _mm512_mask_testn_epi32_mask(act, o, _mm512_set1_epi32(0xFF));
@@ -146,7 +147,7 @@ RS_INLINE uint32_t orst_filter8(const uint32_t* in, uint32_t count, const uint8_
   for (uint32_t i = 0; i < count; i += 8) {
     const __m256i valid = prefix(count - i >= 8 ? 8u : count - i);
     const __m256i v = _mm256_maskload_epi32(reinterpret_cast<const int*>(in + i), valid);
-    const __m256i f = _mm256_mask_i32gather_epi32(zero, reinterpret_cast<const int*>(frame), v, valid, 1);
+    const __m256i f = _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(frame + i)));
     __m256i act = _mm256_and_si256(valid, _mm256_cmpeq_epi32(_mm256_and_si256(f, bit), bit));
     if constexpr (Any) {
       const __m256i o = _mm256_mask_i32gather_epi32(zero, reinterpret_cast<const int*>(occluded), v, act, 1);
@@ -183,7 +184,7 @@ void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t base, uint32_t count,
     const uint8_t* frame = sc.frames.data() + size_t(e.depth) * stream_n;
     if constexpr (Stats)  // the entry's rays, occluded ones too
       for (uint32_t i = 0; i < e.count; ++i)
-        if ((frame[in[i]] >> e.slot) & 1u) st.charge(sc.rays[in[i]].id, pop_cost());
+        if ((frame[i] >> e.slot) & 1u) st.charge(sc.rays[in[i]].id, pop_cost());
     uint32_t k = 0;
 #if defined(RS_ISA_avx512)
     if constexpr (W == 16 && Tn.vector_partition)
@@ -196,7 +197,7 @@ void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t base, uint32_t count,
 #endif
     for (uint32_t i = 0; i < e.count; ++i) {
       const uint32_t r = in[i];
-      bool active = (frame[r] >> e.slot) & 1u;
+      bool active = (frame[i] >> e.slot) & 1u;
       if constexpr (Any) active = active && !occluded[r];
       ids[k] = r;
       k += active ? 1u : 0u;
