@@ -39,6 +39,9 @@ struct OrstScratch : LaneScratch {
   /// frames[d * n + i]: children hit by ray i of the list of the level-d node in flight
   aligned_vector<uint8_t> frames;
   std::vector<OrstEntry> stack;
+  /// Any hit: LaneScratch::occlusions when the list of the level-d node in flight was made. No
+  /// ray of that list is occluded while the count is the same, so its pops need no check.
+  std::vector<uint32_t> list_occlusions;
 };
 
 /// One per thread, shared by every tuning of this ISA.
@@ -81,6 +84,10 @@ RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32
   // + 16 bytes: the filters load 16 (8) frames at a time
   if (sc.frames.size() < size_t(d + 1) * stream_n + 16) sc.frames.resize(size_t(d + 2) * stream_n + 16);
   uint8_t* frame = sc.frames.data() + size_t(d) * stream_n;
+  if constexpr (Any) {
+    if (sc.list_occlusions.size() <= d) sc.list_occlusions.resize(2 * (d + 1));
+    sc.list_occlusions[d] = sc.occlusions;
+  }
   const uint32_t any_hit = orst_test_rays<(W > 8), robust_boxes(T)>(n, octant, sc.rays.data(), ids, k, frame);
   if constexpr (Stats) {
     ++st.node_groups;
@@ -109,10 +116,10 @@ RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32
 
 #if defined(RS_ISA_avx512)
 /// The pop's filter of the parent's ids in[0, count) into out, 16 ids per op (orst_filter8: 8,
-/// AVX2): the ids whose frame (frame[i] for in[i]) has `slot` (and, any hit, that are not
-/// occluded), in order. Returns their number. Any hit gathers the occluded bytes as 32-bit
-/// words (the buffer carries 4 bytes of padding); inactive lanes read nothing, and nothing is
-/// stored past the result.
+/// AVX2): the ids whose frame (frame[i] for in[i]) has `slot` (and, any hit with `occluded`
+/// given, that are not occluded), in order. Returns their number. The occluded bytes are
+/// gathered as 32-bit words (the buffer carries 4 bytes of padding); inactive lanes read
+/// nothing, and nothing is stored past the result.
 template <bool Any>
 RS_INLINE uint32_t orst_filter16(const uint32_t* in, uint32_t count, const uint8_t* frame, const uint8_t* occluded,
                                  uint32_t slot, uint32_t* out) {
@@ -122,7 +129,7 @@ RS_INLINE uint32_t orst_filter16(const uint32_t* in, uint32_t count, const uint8
     const __mmask16 valid = count - i >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (count - i)) - 1);
     const __m512i v = _mm512_maskz_loadu_epi32(valid, in + i);
     __mmask16 act = _mm_mask_test_epi8_mask(valid, _mm_loadu_si128(reinterpret_cast<const __m128i*>(frame + i)), bit);
-    if constexpr (Any) {
+    if (Any && occluded) {
       const __m512i o = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), act, v, occluded, 1);
       act = _mm512_mask_testn_epi32_mask(act, o, _mm512_set1_epi32(0xFF));
     }
@@ -149,7 +156,7 @@ RS_INLINE uint32_t orst_filter8(const uint32_t* in, uint32_t count, const uint8_
     const __m256i v = _mm256_maskload_epi32(reinterpret_cast<const int*>(in + i), valid);
     const __m256i f = _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(frame + i)));
     __m256i act = _mm256_and_si256(valid, _mm256_cmpeq_epi32(_mm256_and_si256(f, bit), bit));
-    if constexpr (Any) {
+    if (Any && occluded) {
       const __m256i o = _mm256_mask_i32gather_epi32(zero, reinterpret_cast<const int*>(occluded), v, act, 1);
       act = _mm256_and_si256(act, _mm256_cmpeq_epi32(_mm256_and_si256(o, _mm256_set1_epi32(0xFF)), zero));
     }
@@ -171,10 +178,10 @@ void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t base, uint32_t count,
   if constexpr (Stats)  // the root entry, as the other kernels count it
     for (uint32_t i = 0; i < count; ++i) st.charge(sc.rays[sc.ids[base + i]].id, pop_cost());
   orst_visit<W, T, Tn, Any, Stats>(bvh, bvh.nodes[0], 0, octant, sc, base, count, stream_n, st);
-  const uint8_t* occluded = sc.occluded.data();
   while (!sc.stack.empty()) {
     const OrstEntry e = sc.stack.back();
     sc.stack.pop_back();
+    const uint8_t* occluded = Any && sc.occlusions != sc.list_occlusions[e.depth] ? sc.occluded.data() : nullptr;
 
     // the parent's rays that hit this child, into the stretch after the parent's list
     const uint32_t out = std::max(e.base + e.count, stack0);
@@ -198,7 +205,7 @@ void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t base, uint32_t count,
     for (uint32_t i = 0; i < e.count; ++i) {
       const uint32_t r = in[i];
       bool active = (frame[i] >> e.slot) & 1u;
-      if constexpr (Any) active = active && !occluded[r];
+      if (Any && occluded) active = active && !occluded[r];
       ids[k] = r;
       k += active ? 1u : 0u;
     }

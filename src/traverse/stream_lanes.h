@@ -54,6 +54,7 @@ struct LaneScratch {
   aligned_vector<uint8_t> octant;
   aligned_vector<uint8_t> occluded;
   aligned_vector<uint32_t> exact;  ///< rays of the chunk traced by the single-ray kernel
+  uint32_t occlusions = 0;         ///< any hit: times rays were found occluded (ORST skips a check while it stays)
   /// Bytes of every buffer's capacity (the stream's per-thread memory).
   size_t bytes() const {
     return rays.capacity() * sizeof(LaneRay) + tris.capacity() * sizeof(LaneTri) + octant.capacity() +
@@ -452,6 +453,7 @@ RS_INLINE void lane_leaf(const Bvh8& bvh, NodeRef ref, LaneScratch& sc, const ui
     if constexpr (Any) {
       scatter(hit, base + 8, rec, F(-inf));
       for (uint32_t bits = movemask(hit); bits; bits &= bits - 1) sc.occluded[ids[i + uint32_t(__builtin_ctz(bits))]] = 1;
+      ++sc.occlusions;
     } else {
       scatter(hit, base + 8, rec, tfar);
       scatter(hit, base + 9, rec, hu);
@@ -498,6 +500,7 @@ RS_INLINE void lane_finish_single(const Bvh8& bvh, LaneScratch& sc, uint32_t r, 
   if constexpr (Any) {
     if (traverse1<T, true, false, Stats>(bvh, tr, ref, s.tfar, acc, st)) {
       sc.occluded[r] = 1;
+      ++sc.occlusions;
       s.tfar = -inf;
     }
   } else {
