@@ -194,11 +194,11 @@ void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t base, uint32_t count,
         if ((frame[i] >> e.slot) & 1u) st.charge(sc.rays[in[i]].id, pop_cost());
     uint32_t k = 0;
 #if defined(RS_ISA_avx512)
-    if constexpr (W == 16 && Tn.vector_partition)
+    if constexpr (W == 16 && Tn.vector_filter)
       k = orst_filter16<Any>(in, e.count, frame, occluded, e.slot, ids);
     else
 #else
-    if constexpr (Tn.vector_partition)
+    if constexpr (Tn.vector_filter)
       k = orst_filter8<Any>(in, e.count, frame, occluded, e.slot, ids);
     else
 #endif

@@ -11,7 +11,7 @@ namespace rs::research {
 
 /// One kernel of one tuning on one ISA.
 struct StreamVariant {
-  std::string name;  ///< e.g. "orst[min_rays=1,leaf_min_rays=1,vpart=0,prefetch=0] avx2"
+  std::string name;  ///< e.g. "orst[min_rays=1,leaf_min_rays=1,vfilter=0,prefetch=0] avx2"
   Kernel kernel;     ///< drst or orst
   Isa isa;
   IntersectStreamFn intersect;

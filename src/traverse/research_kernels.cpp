@@ -1,6 +1,6 @@
 // Per-ISA TU of the research library: DRST and ORST at the non-default tunings. The extremes
 // take every path the production kernels have (no stream fallback at all, or nothing but the
-// fallback, no prefetch, scalar partition); the others are the sweeps of RESULTS-stream.md.
+// fallback, no prefetch, scalar filter); the others are the sweeps of RESULTS-stream.md.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include "traverse/drst_impl.h"
 #include "traverse/orst_impl.h"
@@ -24,12 +24,12 @@ constexpr DrstTuning drst_tunings[] = {
     {.min_rays = 8, .leaf_min_rays = 16, .prefetch = 2},
 };
 constexpr OrstTuning orst_tunings[] = {
-    {.min_rays = 1, .leaf_min_rays = 1, .vector_partition = false, .prefetch = false},
-    {.min_rays = 64, .leaf_min_rays = 100000, .vector_partition = true, .prefetch = true},
-    {.min_rays = 2, .leaf_min_rays = 8, .vector_partition = true, .prefetch = true},
-    {.min_rays = 8, .leaf_min_rays = 8, .vector_partition = true, .prefetch = true},
-    {.min_rays = 4, .leaf_min_rays = 16, .vector_partition = true, .prefetch = true},
-    {.min_rays = 4, .leaf_min_rays = 4, .vector_partition = true, .prefetch = true},
+    {.min_rays = 1, .leaf_min_rays = 1, .vector_filter = false, .prefetch = false},
+    {.min_rays = 64, .leaf_min_rays = 100000, .vector_filter = true, .prefetch = true},
+    {.min_rays = 2, .leaf_min_rays = 8, .vector_filter = true, .prefetch = true},
+    {.min_rays = 8, .leaf_min_rays = 8, .vector_filter = true, .prefetch = true},
+    {.min_rays = 4, .leaf_min_rays = 16, .vector_filter = true, .prefetch = true},
+    {.min_rays = 4, .leaf_min_rays = 4, .vector_filter = true, .prefetch = true},
 };
 
 template <size_t... I>

@@ -29,14 +29,15 @@ struct OrstTuning {
   uint32_t min_rays = 4;
   /// Leaves reached by fewer rays are finished per ray by the single-ray kernel.
   uint32_t leaf_min_rays = 8;
-  /// The pop's partition runs 16 (AVX-512) or 8 (AVX2) ids per instruction (else one id at a time).
-  bool vector_partition = true;
+  /// The pop's filter of the parent's ray list runs 16 (AVX-512) or 8 (AVX2) ids per instruction (else
+  /// one id at a time).
+  bool vector_filter = true;
   /// The children hit at a visit are prefetched.
   bool prefetch = true;
 
   std::string name() const {
     return "min_rays=" + std::to_string(min_rays) + ",leaf_min_rays=" + std::to_string(leaf_min_rays) +
-           ",vpart=" + std::to_string(int(vector_partition)) + ",prefetch=" + std::to_string(int(prefetch));
+           ",vfilter=" + std::to_string(int(vector_filter)) + ",prefetch=" + std::to_string(int(prefetch));
   }
 };
 
