@@ -5,15 +5,16 @@
 // Rays are first grouped by direction octant; each group traverses with one node stack whose
 // child order is, for closest hit, the precomputed traversal-order look-up
 // Bvh8Node::order[octant], the order each ray of the group prefers, and for any hit the
-// single-ray kernel's largest box first (slot order). Every ray keeps a stack of 8-bit frames, one per tree level,
-// holding the children it hit at that level (ORST's per-ray bit stack with fixed frames, so a
-// visit reads one byte instead of shifting). At each pop the parent's ray indices are filtered
-// into the next free stretch of one index stack (OrstScratch::ids): the rays whose frame has
-// the child's bit. Siblings reuse the stretch, as the stack holds them until the subtree
-// before them is done, so the parent's list is never changed and never copied back, and a
-// frame is stored at its ray's position in that list: the filter reads frames in order. Leaves reached by 8+ rays are
-// tested 16 (AVX-512) or 8 rays per op (stream_lanes.h); groups that shrink below a few rays,
-// and smaller leaves, are finished per ray by the single-ray kernel.
+// single-ray kernel's largest box first (slot order). Every ray keeps a stack of 8-bit frames,
+// one per tree level, holding the children it hit at that level (ORST's per-ray bit stack with
+// fixed frames, so a visit reads one byte instead of shifting). At each pop the parent's ray
+// indices are filtered into the next free stretch of one index stack (OrstScratch::ids): the
+// rays whose frame has the child's bit. Siblings reuse the stretch, as the stack holds them
+// until the subtree before them is done, so the parent's list is never changed or copied back,
+// and a frame is stored at its ray's position in that list: the filter reads frames in order
+// instead of gathering them. Leaves reached by 8+ rays are tested 16 (AVX-512) or 8 rays per op
+// (stream_lanes.h); groups that shrink below a few rays, and smaller leaves, are finished per
+// ray by the single-ray kernel.
 // Templates over the lane width, the triangle test and the compile-time tuning (OrstTuning);
 // orst.cpp instantiates the production setting, traverse/research.cpp the others. Per-ISA TUs.
 #pragma once

@@ -105,7 +105,8 @@ RS_INLINE void store_records(float* records, vfloat<W> (&f)[16]) {
 /// instruction, the same operations in the same order, so the records are bit-identical.
 /// Writes nothing and returns false when one of the W rays needs the exact slab form.
 /// (The scalar setup, with its lookups by axis through stack arrays and four divisions per ray,
-/// was 7 % of a stream render of modern-hall; this form renders it 1.03-1.14x faster, AVX-512.)
+/// was 7 % of a stream render of modern-hall; with this form stream renders run 1.03-1.14x faster
+/// with AVX-512, 0.99-1.06x with AVX2.)
 template <TriangleTest T, bool Any>
 RS_INLINE bool load_lane_group(const Bvh8& bvh, LaneScratch& sc, uint32_t n, const RaySoA& rs, const uint32_t* ids,
                                size_t j) {
