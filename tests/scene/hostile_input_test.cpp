@@ -310,6 +310,29 @@ TEST(HostileInput, ObjFaceWithAbsurdCornerCountFailsFast) {
   expect_input_error([&] { load_scene(dir.path("bigface.obj")); }, "bigface.obj", "corners");
 }
 
+// tinyobjloader converts the joint ids of its `vw` skin-weight lines with int(j) unchecked (the
+// fuzzer's find: undefined behaviour for 1E777777777); raystream refuses such lines, also where a
+// lone CR ends the line before them, and keeps reading well-formed ones (it ignores the weights).
+TEST(HostileInput, ObjSkinWeightJointOutOfRange) {
+  TempDir dir;
+  const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  const std::pair<const char*, std::string> bad[] = {
+      {"huge.obj", tri + "vw 0 1E777777777 1\n"},
+      {"big.obj", tri + "vw 0 0 0.5 3000000000 0.5\n"},
+      {"nan.obj", tri + "vw 0 nan 1\n"},
+      {"cr.obj", "v 0 0 0\rvw 1 1e300 1\rv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
+  };
+  for (const auto& [name, text] : bad) {
+    write_file(dir.path(name), text);
+    expect_input_error([&] { load_scene(dir.path(name)); }, name, "vw");
+  }
+  write_file(dir.path("ok.obj"), tri + "vw 0 0 0.25 1 0.75\n");
+  EXPECT_EQ(load_scene(dir.path("ok.obj")).mesh.triangle_count(), 1u);
+  // CRLF ends one line, not two: the error names line 4
+  write_file(dir.path("crlf.obj"), "v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nvw 0 -5 1\r\n");
+  expect_input_error([&] { load_scene(dir.path("crlf.obj")); }, "crlf.obj", "line 4");
+}
+
 TEST(HostileInput, ObjNonFiniteVerticesAreDropped) {
   TempDir dir;
   write_file(dir.path("inf.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1e999 0 0\nf 1 2 3\nf 1 4 3\n");

@@ -5,9 +5,11 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <string_view>
 #include <unordered_map>
 #include <tiny_obj_loader.h>
 #include "core/error.h"
@@ -45,7 +47,31 @@ void check_mtllib(const std::string& path, const std::string& names) {
   }
 }
 
-/// Opens the file and refuses faces with absurd corner counts (one linear scan).
+/// tinyobjloader reads its `vw` extension (skin weights, which raystream does not use) and
+/// converts each joint id with int(j) unchecked: undefined for a value outside int's range (the
+/// fuzzer found "vw 0 1E777777777 1"). Refuse a joint id that is not a number in [0, 2^31).
+void check_skin_weights(const std::string& path, size_t line_no, const std::string& rest) {
+  size_t s = 0, k = 0;  // tokens: the vertex id, then joint / weight pairs
+  while ((s = rest.find_first_not_of(" \t", s)) != std::string::npos) {
+    size_t e = rest.find_first_of(" \t", s);
+    if (e == std::string::npos) e = rest.size();
+    if (k % 2 == 1) {
+      const std::string tok = rest.substr(s, e - s);
+      char* end = nullptr;
+      const double j = std::strtod(tok.c_str(), &end);
+      if (end != tok.c_str() + tok.size() || !(j >= 0.0 && j < 2147483648.0)) {
+        std::string shown = tok.substr(0, 32);
+        for (char& c : shown) c = (c >= ' ' && c <= '~') ? c : '?';  // one printable line
+        fail(path, "line " + std::to_string(line_no) + ": vw (skin weight) joint id " + shown + " is not in [0, 2^31)");
+      }
+    }
+    s = e;
+    ++k;
+  }
+}
+
+/// Opens the file and refuses faces with absurd corner counts and malformed skin weights (one
+/// linear scan; lines end at LF or CR, as tinyobjloader splits them).
 void prescan(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) fail(path, "is a directory, not an OBJ file");
@@ -53,24 +79,35 @@ void prescan(const std::string& path) {
     fail(path, "not a regular file");  // a FIFO or device would block or never end
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open file");
-  std::string line;
   size_t line_no = 0;
-  while (std::getline(in, line)) {
+  const auto scan = [&](std::string_view line) {
     ++line_no;
-    size_t i = line.find_first_not_of(" \t");
-    if (i != std::string::npos && line.compare(i, 7, "mtllib ") == 0) check_mtllib(path, line.substr(i + 7));
-    if (i == std::string::npos || line[i] != 'f' || i + 1 >= line.size() || (line[i + 1] != ' ' && line[i + 1] != '\t'))
-      continue;
+    const size_t i = line.find_first_not_of(" \t");
+    if (i == std::string::npos) return;
+    const auto keyword = [&](const char* k, size_t n) {
+      return line.compare(i, n, k) == 0 && i + n < line.size() && (line[i + n] == ' ' || line[i + n] == '\t');
+    };
+    if (keyword("mtllib", 6)) check_mtllib(path, std::string(line.substr(i + 7)));
+    if (keyword("vw", 2)) check_skin_weights(path, line_no, std::string(line.substr(i + 3)));
+    if (!keyword("f", 1)) return;
     size_t corners = 0;
     bool in_token = false;
     for (size_t k = i + 1; k < line.size(); ++k) {
-      bool space = line[k] == ' ' || line[k] == '\t' || line[k] == '\r';
+      bool space = line[k] == ' ' || line[k] == '\t';
       corners += !space && !in_token;
       in_token = !space;
     }
     if (corners > max_face_corners)
       fail(path, "line " + std::to_string(line_no) + ": face with " + std::to_string(corners) + " corners (limit " +
                      std::to_string(max_face_corners) + ")");
+  };
+  std::string text;
+  while (std::getline(in, text)) {
+    if (!text.empty() && text.back() == '\r') text.pop_back();  // CRLF
+    for (size_t b = 0, e; b <= text.size(); b = e + 1) {        // a lone CR ends a line too
+      e = std::min(text.find('\r', b), text.size());
+      scan(std::string_view(text).substr(b, e - b));
+    }
   }
   if (in.bad()) fail(path, "cannot read file");
 }
