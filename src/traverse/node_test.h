@@ -34,18 +34,33 @@ constexpr float slab_scale_near = 1.0f - slab_pad, slab_scale_far = 1.0f + slab_
 
 /// Whether a ray needs the exact slab form: a direction component of zero, or so small that
 /// plane * (1 / dir) could overflow for the scene's coordinates (`reach`: max |coordinate| of
-/// the BVH bounds and the origin, slab_reach). Plain compares: std::fmin is a libm call.
+/// the BVH bounds and the origin, slab_reach). Per lane, F = vfloat<W> (the stream kernels'
+/// setup of W rays); the one-ray forms below do the same operations: vmin / vmax are
+/// a < b ? a : b (minss / maxss) in both, so they give the same answer, NaN included. Plain
+/// compares: std::fmin is a libm call, and the nested form ax < ay ? (ax < az ? ax : az) : ...
+/// compiled to branches that random directions mispredict.
+template <class F>
+RS_INLINE auto slab_exact_of(const F (&dir)[3], F reach) {
+  const F m = vmin(vmin(vabs(dir[0]), vabs(dir[1])), vabs(dir[2]));
+  return !(m * F(0x1p100f) > reach);  // also true for NaN
+}
+
+/// Largest |coordinate| the box test of a ray multiplies by 1 / dir: the origin's and the
+/// BVH's (Bvh8::reach). Per lane, as slab_exact_of.
+template <class F>
+RS_INLINE F slab_reach_of(const F (&org)[3], float bvh_reach) {
+  return vmax(vmax(vmax(vabs(org[0]), vabs(org[1])), vabs(org[2])), F(bvh_reach));
+}
+
+// The one-ray forms, written out: through the templates at F = float single mode rendered 1-2 %
+// slower (GCC 12; pinned A/B, three interiors).
 RS_INLINE bool slab_exact(Vec3 dir, float reach) {
   const float ax = std::fabs(dir.x), ay = std::fabs(dir.y), az = std::fabs(dir.z);
-  // two minss; the nested form ax < ay ? (ax < az ? ax : az) : (ay < az ? ay : az), the same
-  // value for every input, NaN included, compiled to branches that random directions mispredict
   float m = ax < ay ? ax : ay;
   m = m < az ? m : az;
   return !(m * 0x1p100f > reach);  // also true for NaN
 }
 
-/// Largest |coordinate| the box test of this ray multiplies by 1 / dir: the origin's and the
-/// BVH's (Bvh8::reach).
 RS_INLINE float slab_reach(const Bvh8& bvh, Vec3 org) {
   const float ax = std::fabs(org.x), ay = std::fabs(org.y), az = std::fabs(org.z);
   float m = ax > ay ? ax : ay;  // maxss, as in slab_exact
@@ -59,6 +74,20 @@ struct SlabRay {
   float rdir[3], c[3], e;
 };
 
+/// The fast form's slab constants per lane (F = vfloat<W>): slab_ray's operations.
+template <class F>
+RS_INLINE void slab_constants_fast(const F (&org)[3], const F (&dir)[3], F (&rdir)[3], F (&c)[3], F& e) {
+  F qmax(0.0f);
+  for (int a = 0; a < 3; ++a) {
+    rdir[a] = F(1.0f) / dir[a];
+    const F q = org[a] * rdir[a];
+    c[a] = -q;
+    qmax = vmax(vabs(q), qmax);  // fabs(q) > qmax ? fabs(q) : qmax
+  }
+  e = qmax * F(slab_pad);
+}
+
+/// Slab constants of one ray, fast or exact form (written out, as slab_exact).
 RS_INLINE SlabRay slab_ray(Vec3 org, Vec3 dir, bool exact) {
   SlabRay r;
   float qmax = 0.0f;

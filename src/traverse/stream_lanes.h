@@ -113,41 +113,16 @@ RS_INLINE bool load_lane_group(const Bvh8& bvh, LaneScratch& sc, uint32_t n, con
   constexpr int W = stream_width;
   using F = vfloat<W>;
   using I = vint<W>;
-  using M = vmask<W>;
   const I id = ids ? loadu<W>(reinterpret_cast<const int32_t*>(ids) + j) : I(int32_t(j)) + lane_index<W>();
   const auto field = [&](const float* p) { return ids ? gather(p, id) : loadu<W>(p + j); };
   const F o[3] = {field(rs.org_x), field(rs.org_y), field(rs.org_z)};
   const F d[3] = {field(rs.dir_x), field(rs.dir_y), field(rs.dir_z)};
-  const F ad[3] = {vabs(d[0]), vabs(d[1]), vabs(d[2])};
-  // slab_reach and slab_exact: maxps / minps take the scalar selects' operand order
-  const F reach = vmax(vmax(vmax(vabs(o[0]), vabs(o[1])), vabs(o[2])), F(bvh.reach));
-  if (!all(vmin(vmin(ad[0], ad[1]), ad[2]) * F(0x1p100f) > reach)) return false;
-  // slab_ray, fast form
-  F rdir[3], c[3], qmax(0.0f);
-  for (int a = 0; a < 3; ++a) {
-    rdir[a] = F(1.0f) / d[a];
-    const F q = o[a] * rdir[a];
-    c[a] = -q;
-    qmax = vmax(vabs(q), qmax);
-  }
-  const F e = qmax * F(slab_pad);
-  // watertight_setup: kz, then kx, ky cyclically after it, swapped when dir[kz] < 0
+  if (any(slab_exact_of(d, slab_reach_of(o, bvh.reach)))) return false;
+  F rdir[3], c[3], e;
+  slab_constants_fast(o, d, rdir, c, e);
   F sx(0.0f), sy(0.0f), dd(0.0f);
   I kcode(0);
-  if constexpr (T == TriangleTest::watertight) {
-    const M gxy = ad[0] >= ad[1], gxz = ad[0] >= ad[2], gyz = ad[1] >= ad[2];
-    const I kz = select(gxy, select(gxz, I(0), I(2)), select(gyz, I(1), I(2)));
-    const M z0 = kz == I(0), z1 = kz == I(1);
-    const auto pick = [](M k0, M k1, const F (&v)[3]) { return select(k0, v[0], select(k1, v[1], v[2])); };
-    const M neg = pick(z0, z1, d) < F(0.0f);
-    const I k1 = select(z0, I(1), select(z1, I(2), I(0))), k2 = select(z0, I(2), select(z1, I(0), I(1)));
-    const I kx = select(neg, k2, k1), ky = select(neg, k1, k2);
-    const F sz = pick(z0, z1, rdir);  // = 1 / dir[kz], the scalar setup's one division
-    sx = pick(kx == I(0), kx == I(1), d) * sz;
-    sy = pick(ky == I(0), ky == I(1), d) * sz;
-    dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    kcode = kx | ky << 2 | kz << 4;
-  }
+  if constexpr (T == TriangleTest::watertight) watertight_setup_lanes(d, rdir, sx, sy, dd, kcode);
   // lanes to records: fields in the order of LaneRay and LaneTri, transposed
   const F zero(0.0f);
   F ray[16] = {rdir[0], rdir[1], rdir[2], c[0], c[1], c[2], e, field(rs.tnear), field(rs.tfar), zero, zero,

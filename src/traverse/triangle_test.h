@@ -98,6 +98,28 @@ RS_INLINE WatertightSetup watertight_setup(Vec3 org, Vec3 dir) {
   return s;
 }
 
+/// watertight_setup of W rays per instruction (F = vfloat<W>, I = vint<W>; the stream kernels'
+/// local rays): the same values, with selects where the scalar form looks up by axis. rdir =
+/// 1 / dir per axis (the slab constants'), so sz = rdir[kz] is the scalar form's one division.
+/// Gives the shear, |dir|^2 and the axis code kx | ky << 2 | kz << 4.
+template <class F, class I>
+RS_INLINE void watertight_setup_lanes(const F (&dir)[3], const F (&rdir)[3], F& sx, F& sy, F& dd, I& kcode) {
+  using M = decltype(F() < F());
+  const F ad[3] = {vabs(dir[0]), vabs(dir[1]), vabs(dir[2])};
+  const M gxy = ad[0] >= ad[1], gxz = ad[0] >= ad[2], gyz = ad[1] >= ad[2];
+  const I kz = select(gxy, select(gxz, I(0), I(2)), select(gyz, I(1), I(2)));
+  const M z0 = kz == I(0), z1 = kz == I(1);
+  const auto pick = [](M k0, M k1, const F (&v)[3]) { return select(k0, v[0], select(k1, v[1], v[2])); };
+  const M neg = pick(z0, z1, dir) < F(0.0f);
+  const I k1 = select(z0, I(1), select(z1, I(2), I(0))), k2 = select(z0, I(2), select(z1, I(0), I(1)));
+  const I kx = select(neg, k2, k1), ky = select(neg, k1, k2);
+  const F sz = pick(z0, z1, rdir);
+  sx = pick(kx == I(0), kx == I(1), dir) * sz;
+  sy = pick(ky == I(0), ky == I(1), dir) * sz;
+  dd = dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2];  // dot(dir, dir), same order
+  kcode = kx | ky << 2 | kz << 4;
+}
+
 /// Edge functions U, V, W of one lane recomputed in double from the sheared vertices: the
 /// products of two floats are exact in double, so only the final subtraction rounds.
 RS_INLINE void watertight_edges_double(float ax, float ay, float bx, float by, float cx, float cy, float& u, float& v,
