@@ -31,43 +31,45 @@ std::string first_line(const std::string& s) {
   return line;
 }
 
-/// tinyobjloader reads an MTL to its end; refuse anything but regular files (or absent ones,
-/// which it reports as a warning).
-void check_mtllib(const std::string& path, const std::string& names) {
-  const std::string dir = std::filesystem::path(path).parent_path().string();
+/// Calls f(token) for each run of non-blank characters of an OBJ line (blanks: space, tab).
+template <class F>
+void for_each_token(std::string_view line, F&& f) {
   size_t s = 0;
-  while ((s = names.find_first_not_of(" \t\r", s)) != std::string::npos) {
-    size_t e = names.find_first_of(" \t\r", s);
-    if (e == std::string::npos) e = names.size();
-    const std::filesystem::path mtl = std::filesystem::path(dir) / names.substr(s, e - s);
-    std::error_code ec;
-    if (std::filesystem::exists(mtl, ec) && !std::filesystem::is_regular_file(mtl, ec))
-      fail(path, "mtllib " + names.substr(s, e - s) + " is not a regular file");
+  while ((s = line.find_first_not_of(" \t", s)) != std::string_view::npos) {
+    const size_t e = std::min(line.find_first_of(" \t", s), line.size());
+    f(line.substr(s, e - s));
     s = e;
   }
+}
+
+/// tinyobjloader reads an MTL to its end; refuse anything but regular files (or absent ones,
+/// which it reports as a warning).
+void check_mtllib(const std::string& path, std::string_view names) {
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  for_each_token(names, [&](std::string_view name) {
+    const std::filesystem::path mtl = std::filesystem::path(dir) / name;
+    std::error_code ec;
+    if (std::filesystem::exists(mtl, ec) && !std::filesystem::is_regular_file(mtl, ec))
+      fail(path, "mtllib " + std::string(name) + " is not a regular file");
+  });
 }
 
 /// tinyobjloader reads its `vw` extension (skin weights, which raystream does not use) and
 /// converts each joint id with int(j) unchecked: undefined for a value outside int's range (the
 /// fuzzer found "vw 0 1E777777777 1"). Refuse a joint id that is not a number in [0, 2^31).
-void check_skin_weights(const std::string& path, size_t line_no, const std::string& rest) {
-  size_t s = 0, k = 0;  // tokens: the vertex id, then joint / weight pairs
-  while ((s = rest.find_first_not_of(" \t", s)) != std::string::npos) {
-    size_t e = rest.find_first_of(" \t", s);
-    if (e == std::string::npos) e = rest.size();
-    if (k % 2 == 1) {
-      const std::string tok = rest.substr(s, e - s);
-      char* end = nullptr;
-      const double j = std::strtod(tok.c_str(), &end);
-      if (end != tok.c_str() + tok.size() || !(j >= 0.0 && j < 2147483648.0)) {
-        std::string shown = tok.substr(0, 32);
-        for (char& c : shown) c = (c >= ' ' && c <= '~') ? c : '?';  // one printable line
-        fail(path, "line " + std::to_string(line_no) + ": vw (skin weight) joint id " + shown + " is not in [0, 2^31)");
-      }
+void check_skin_weights(const std::string& path, size_t line_no, std::string_view rest) {
+  size_t k = 0;  // tokens: the vertex id, then joint / weight pairs
+  for_each_token(rest, [&](std::string_view t) {
+    if (k++ % 2 == 0) return;
+    const std::string tok(t);
+    char* end = nullptr;
+    const double j = std::strtod(tok.c_str(), &end);
+    if (end != tok.c_str() + tok.size() || !(j >= 0.0 && j < 2147483648.0)) {
+      std::string shown = tok.substr(0, 32);
+      for (char& c : shown) c = (c >= ' ' && c <= '~') ? c : '?';  // one printable line
+      fail(path, "line " + std::to_string(line_no) + ": vw (skin weight) joint id " + shown + " is not in [0, 2^31)");
     }
-    s = e;
-    ++k;
-  }
+  });
 }
 
 /// Opens the file and refuses faces with absurd corner counts and malformed skin weights (one
@@ -87,16 +89,11 @@ void prescan(const std::string& path) {
     const auto keyword = [&](const char* k, size_t n) {
       return line.compare(i, n, k) == 0 && i + n < line.size() && (line[i + n] == ' ' || line[i + n] == '\t');
     };
-    if (keyword("mtllib", 6)) check_mtllib(path, std::string(line.substr(i + 7)));
-    if (keyword("vw", 2)) check_skin_weights(path, line_no, std::string(line.substr(i + 3)));
+    if (keyword("mtllib", 6)) check_mtllib(path, line.substr(i + 7));
+    if (keyword("vw", 2)) check_skin_weights(path, line_no, line.substr(i + 3));
     if (!keyword("f", 1)) return;
     size_t corners = 0;
-    bool in_token = false;
-    for (size_t k = i + 1; k < line.size(); ++k) {
-      bool space = line[k] == ' ' || line[k] == '\t';
-      corners += !space && !in_token;
-      in_token = !space;
-    }
+    for_each_token(line.substr(i + 2), [&](std::string_view) { ++corners; });
     if (corners > max_face_corners)
       fail(path, "line " + std::to_string(line_no) + ": face with " + std::to_string(corners) + " corners (limit " +
                      std::to_string(max_face_corners) + ")");
