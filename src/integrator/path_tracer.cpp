@@ -86,7 +86,7 @@ Vec3 PathTracer::trace_path(int x, int y, uint32_t sample) {
   StageClock<Timed> clock(counters_.timers, Stage::ray_generation);
   // Every random decision of the path is keyed by (seed, pixel, sample, bounce, dimension).
   const uint32_t pixel = uint32_t(y) * frame_width_ + uint32_t(x);
-  const PathRng rng{cfg_.seed, pixel, sample};
+  const PathRng rng(cfg_.seed, pixel, sample);
 
   // The camera ray through a uniform point of the pixel (box filter).
   const float jx = rng.get(0, shade_dim::first_free), jy = rng.get(0, shade_dim::first_free + 1);

@@ -146,8 +146,8 @@ size_t TileTracer::generate_camera_rays(SampleCursor& cursor, size_t max_new) {
     free_slots_.pop_back();
     const uint32_t pixel = uint32_t(y) * uint32_t(cfg_.frame_width) + uint32_t(x);
     // Box filter: a uniform position inside the pixel, keyed like every other random decision.
-    const float jx = rng_uniform(cfg_.shade.seed, pixel, uint32_t(s), 0, shade_dim::first_free);
-    const float jy = rng_uniform(cfg_.shade.seed, pixel, uint32_t(s), 0, shade_dim::first_free + 1);
+    const PathRng rng(cfg_.shade.seed, pixel, uint32_t(s));
+    const float jx = rng.get(0, shade_dim::first_free), jy = rng.get(0, shade_dim::first_free + 1);
     const Ray r = camera_.generate(float(x) + jx, float(y) + jy);
     const size_t i = cur_count_++;
     cur_.org[0][i] = r.org.x; cur_.org[1][i] = r.org.y; cur_.org[2][i] = r.org.z;

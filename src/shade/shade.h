@@ -25,8 +25,8 @@
 //     Lanes that fail (absorbed, rejected sample, roulette) are appended to `finished`.
 // So max_depth is the number of scattering events: max_depth = 1 gives direct lighting only.
 //
-// Random numbers: rng_bits(seed, pixel, sample, b, dim) with the dims below; dims 8..15 of
-// every bounce are left to the integrator (pixel jitter, lens, ...).
+// Random numbers: rng_bits_at(rng_path_key(seed, pixel, sample), b, dim) (= rng_bits) with the dims
+// below; dims 8..15 of every bounce are left to the integrator (pixel jitter, lens, ...).
 //
 // Stream integrator loop (per thread, per local stream; two ShadeOutBuffers, double-buffered):
 //   camera rays -> paths {throughput 1, radiance 0, pixel, sample, bounce 0, prev_pdf 0}

@@ -103,7 +103,8 @@ RS_INLINE void shade_lanes(const ShadingContext& ctx, const ShadeConfig& cfg, co
   SurfacePoint<W> sp = surface_point<W>(ctx.geom, prim, gather(rays.u, rid), gather(rays.v, rid), dir, m.texture >= 0);
   V tp = gather_soa<W>(paths.throughput, path);
   U pixel = gather(paths.pixel, path), sample = gather(paths.sample, path), bounce = gather(paths.bounce, path);
-  auto rnd = [&](uint32_t dim) { return unit_float<W>(rng_bits<U>(cfg.seed, pixel, sample, bounce, dim)); };
+  const U key = rng_path_key<U>(cfg.seed, pixel, sample);
+  auto rnd = [&](uint32_t dim) { return unit_float<W>(rng_bits_at<U>(key, bounce, dim)); };
 
   // the shader builds the BSDF
   Bsdf<W> bsdf = make_bsdf<W>(ctx, m, p, sp);
