@@ -111,6 +111,11 @@ struct Case {
   /// Albedo at view cosine mu with quadrature resolution n.
   std::function<Rgb(double mu, int n)> albedo;
   bool below = false;  ///< camera under the plane: a dielectric seen from its inside
+  /// Samples per pixel of each seed's render. Near-smooth glass needs 4: its rare long paths
+  /// (internal reflection) make 1-spp block means so heavy-tailed that 1.0-1.5 % of the blocks
+  /// land beyond 3 sigma at most seed bases (RS_REFERENCE_SEED_BASE 0-500), against 0.2-0.5 %
+  /// at 4 spp.
+  int spp = 1;
 };
 
 Material make(MaterialType type, float roughness, Vec3 base) {
@@ -184,7 +189,7 @@ std::vector<Case> cases() {
                            mu, double(r) * r,
                            [eta](double c) { const double f = fresnel_dielectric(c, eta); return Rgb{f, f, f}; }, eta, n);
                      },
-                     inside});
+                     inside, r < 0.2f ? 4 : 1});
     }
   out.push_back({"lambert", make(MaterialType::diffuse, 1.0f, Vec3(0.5f, 0.25f, 0.75f)),
                  [](double, int) { return Rgb{0.5, 0.25, 0.75}; }});
@@ -260,7 +265,7 @@ TEST_P(AlbedoIntegral, PlaneUnderWhiteSkyShowsTheAlbedo) {
   const LoadedScene l(plane_scene(k.material, k.below));
   RenderSettings s;
   s.width = s.height = res;
-  s.spp = 1 * spp_scale();
+  s.spp = k.spp * spp_scale();
   s.max_depth = reference_max_depth();
   s.mode = mode;
   const std::vector<Film> t = render_seeds(l, s);
