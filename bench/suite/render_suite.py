@@ -43,7 +43,7 @@ class Renderer:
         self.errors = []
         self.count = 0
 
-    def render(self, scene, mode, res, spp, threads, traversal=None, stream_size=None, regenerate=False,
+    def render(self, scene, mode, res, spp, threads, traversal=None, stream_size=None, regenerate=None,
                simd=None, max_depth=None, extra=()):
         self.count += 1
         stats = os.path.join(self.tmp, f"r{self.count}.json")
@@ -56,8 +56,8 @@ class Renderer:
             cmd += ["--traversal", traversal]
         if stream_size:
             cmd += ["--stream-size", str(stream_size)]
-        if regenerate:
-            cmd.append("--regenerate")
+        if regenerate is not None:  # None: raystream's default (stream mode regenerates)
+            cmd.append("--regenerate" if regenerate else "--no-regenerate")
         if simd:
             cmd += ["--simd", str(simd)]
         if max_depth:
@@ -97,9 +97,9 @@ def run_sweep(rd, scene, sizes, traversals, repeats, res, spp, threads):
     """Stream-size sweep: {(size, regenerate, traversal): [stats]} plus the single-mode baseline
     under the key ('single', False, 'single'), all interleaved within each repeat."""
     cfgs = [("single", False, "single")]
-    # regeneration on/off with the default traversal; the other traversals without regeneration
+    # regeneration on/off with the default traversal; the other traversals with regeneration (the default)
     cfgs += [(n, g, traversals[0]) for n in sizes for g in (False, True)]
-    cfgs += [(n, False, t) for n in sizes for t in traversals[1:]]
+    cfgs += [(n, True, t) for n in sizes for t in traversals[1:]]
     out = {c: [] for c in cfgs}
     for r in range(repeats):
         log(f"stream sweep: repeat {r + 1}/{repeats} ({len(cfgs)} renders)")

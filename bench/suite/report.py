@@ -29,9 +29,10 @@ INTRO = {
         "median of the repeats. Stacked bars: one per scene and mode."),
     4: ("`builtin:materials-N`: the same geometry with N materials; the paper's last figure. Utilization falls with N "
         "for packet shading and should stay high for stream shading."),
-    5: ("Stream mode with `--stream-size` 256 … 16K, with and without `--regenerate` (refilling the stream with new "
-        "camera paths as paths end; with the default single-ray traversal), and with each extension-ray traversal "
-        "(`--traversal single|drst|orst`, without regeneration). The single-"
+    5: ("Stream mode with `--stream-size` 256 … 16K, with and without path regeneration (`--regenerate`, the "
+        "default: refilling the stream with new camera paths as paths end; `--no-regenerate`; with the default "
+        "ORST traversal), and with each other extension-ray traversal (`--traversal single|drst`, with "
+        "regeneration). The single-"
         "mode baseline ran inside every repeat. `stream KiB/thread` is `stream_bytes_per_thread`. A stream holds "
         "the paths of one 16x16 tile at the pass's spp, so the sweep renders at least size / 256 spp (64 for "
         "16K) and every stream starts full."),

@@ -60,7 +60,9 @@ CLI::App* add_render(CLI::App& app, RenderArgs& a) {
       ->check(CLI::IsMember({0, 8, 16}));
   c->add_option("--stream-size", a.stream_size, "Rays per local stream (256..16384)")
       ->check(CLI::Range(256, 16384))->capture_default_str();
-  c->add_flag("--regenerate", a.regenerate, "Stream mode: refill the stream with new camera paths as paths end");
+  c->add_flag("--regenerate,!--no-regenerate", a.regenerate,
+              "Stream mode: top the stream up with new camera paths after every bounce as paths end (the "
+              "default); --no-regenerate starts a new wave of camera paths only when the stream has drained");
   c->add_flag("--no-tail-merge", a.no_tail_merge,
               "Stream mode: shade each material's last partial SIMD batch on its own instead of merging the "
               "remainders of materials that share a shader kind (the paper's scheme; lowers SIMD utilization)");
@@ -181,6 +183,7 @@ static void write_stats(const std::string& path, const RenderArgs& a, const Rend
   j["spp"] = st.spp_done;
   j["threads"] = threads;
   j["stream_size"] = s.mode == RenderMode::stream ? nlohmann::json(s.stream_size) : nlohmann::json(nullptr);
+  j["regenerate"] = s.mode == RenderMode::stream ? nlohmann::json(s.regenerate) : nlohmann::json(nullptr);
   j["render_seconds"] = st.render_seconds;
   j["render_cpu_seconds"] = st.render_cpu_seconds;
   j["rays"] = {{"camera", st.camera_rays}, {"extension", st.extension_rays}, {"shadow", st.shadow_rays},

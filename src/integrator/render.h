@@ -40,7 +40,10 @@ struct RenderSettings {
   StreamTraversal traversal = StreamTraversal::automatic;
   int simd_width = 0;            ///< packet / stream shading width: 8 or 16; 0 = widest available
   int stream_size = 2048;
-  bool regenerate = false;
+  /// stream mode: top the stream up with new camera paths every bounce. The image is the same
+  /// bit for bit either way (each sample's radiance depends only on its pixel and sample, summed
+  /// in sample order); a full stream gives ORST more rays per node (bench/RESULTS.md section 9).
+  bool regenerate = true;
   bool merge_tails = true;       ///< stream mode: shade material remainders together per shader kind
   bool defer_tails = true;       ///< stream mode: partial shading batches wait for later stages' hits
   std::optional<Region> region;  ///< crop of the full width x height frame

@@ -39,6 +39,7 @@ TEST(CliStats, RenderStatsHoldEveryFieldAndAddUp) {
     EXPECT_EQ(j.at("spp"), 8);
     EXPECT_EQ(j.at("threads"), 2);
     EXPECT_EQ(j.at("stream_size"), 2048);
+    EXPECT_EQ(j.at("regenerate"), true);  // the default
     const double seconds = j.at("render_seconds");
     EXPECT_GT(seconds, 0.0);
     // CPU time of the render: at most its 2 threads for its wall time (plus clock granularity)

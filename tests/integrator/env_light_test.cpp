@@ -204,7 +204,7 @@ TEST_P(EnvironmentNeeModes, AgreeWithSingleModeUnderAnEnvironmentMap) {
   std::filesystem::remove(base.env_map);
 }
 
-INSTANTIATE_TEST_SUITE_P(Variants, EnvironmentNeeModes, ::testing::Values("packet", "stream_single", "stream_regenerate"));
+INSTANTIATE_TEST_SUITE_P(Variants, EnvironmentNeeModes, ::testing::Values("packet", "stream_single", "stream_no_regenerate"));
 
 class UniformSkyModes : public ::testing::TestWithParam<const char*> {};
 

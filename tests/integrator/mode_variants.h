@@ -31,14 +31,14 @@ inline std::string why_unavailable(const std::string& variant, const RenderSetti
 
 /// Settings `base` changed as the named variant says: "packet", "packet8", "stream" (the default
 /// traversal), "stream_single",
-/// "stream_drst", "stream_orst", "stream_regenerate", "stream_no_merge", "stream_no_merge_no_defer".
+/// "stream_drst", "stream_orst", "stream_no_regenerate", "stream_no_merge", "stream_no_merge_no_defer".
 inline RenderSettings mode_variant(RenderSettings s, const std::string& v) {
   s.mode = v.rfind("packet", 0) == 0 ? RenderMode::packet : RenderMode::stream;
   if (v == "packet8") s.simd_width = 8;
   if (v == "stream_single") s.traversal = StreamTraversal::single;
   if (v == "stream_drst") s.traversal = StreamTraversal::drst;
   if (v == "stream_orst") s.traversal = StreamTraversal::orst;
-  if (v == "stream_regenerate") s.regenerate = true;
+  if (v == "stream_no_regenerate") s.regenerate = false;
   if (v.rfind("stream_no_merge", 0) == 0) s.merge_tails = false;
   if (v == "stream_no_merge_no_defer") s.defer_tails = false;
   return s;

@@ -80,7 +80,7 @@ std::string variant_test_name(const ::testing::TestParamInfo<std::tuple<const ch
 INSTANTIATE_TEST_SUITE_P(Builtins, SameImageAcrossModes,
                          ::testing::Combine(::testing::Values("builtin:cornell", "builtin:materials-16"),
                                             ::testing::Values("packet", "packet8", "stream_single", "stream_drst",
-                                                              "stream_orst", "stream_regenerate", "stream_no_merge",
+                                                              "stream_orst", "stream_no_regenerate", "stream_no_merge",
                                                               "stream_no_merge_no_defer")),
                          variant_test_name);
 
@@ -223,14 +223,18 @@ TEST(Render, RegenerationKeepsStreamsFuller) {
   Loaded l("builtin:materials-16");
   RenderSettings s = small(RenderMode::stream, 32, 32, 16);
   s.stream_size = 2048;
-  const RenderStats plain = render(l.scene, l.bvh, s).stats;
+  s.regenerate = false;
+  const RenderOutput plain_out = render(l.scene, l.bvh, s);
   s.regenerate = true;
-  const RenderStats regen = render(l.scene, l.bvh, s).stats;
+  const RenderOutput regen_out = render(l.scene, l.bvh, s);
+  const RenderStats &plain = plain_out.stats, &regen = regen_out.stats;
   const auto fill = [](const RenderStats& st) {
     return double(st.camera_rays + st.extension_rays) / double(st.trace_batches);
   };
   EXPECT_GT(fill(regen), 1.2 * fill(plain));
   EXPECT_EQ(regen.samples_accumulated, plain.samples_accumulated);
+  // the same paths, only shaded in other company: the same image bit for bit (README)
+  EXPECT_EQ(regen_out.film.rgb, plain_out.film.rgb);
 }
 
 TEST(Render, StreamShadingUtilizationBeatsPacket) {
