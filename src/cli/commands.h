@@ -21,7 +21,7 @@ struct RenderArgs {
   std::string mode = "stream", traversal = "auto", tonemap = "aces";
   std::string triangle = "watertight";
   std::string region, sample_range;
-  int spp = 16, max_depth = 8, threads = 0, simd = 0, stream_size = 2048;
+  int spp = 16, max_depth = 8, threads = 0, simd = 0, stream_size = 8192;
   uint32_t seed = 0;
   bool regenerate = true, no_tail_merge = false, no_tail_defer = false, quiet = false, half = false;
   float exposure = 0.0f, env_scale = 1.0f;

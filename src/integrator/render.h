@@ -39,7 +39,7 @@ struct RenderSettings {
   RenderMode mode = RenderMode::stream;
   StreamTraversal traversal = StreamTraversal::automatic;
   int simd_width = 0;            ///< packet / stream shading width: 8 or 16; 0 = widest available
-  int stream_size = 2048;
+  int stream_size = 8192;
   /// stream mode: top the stream up with new camera paths every bounce. The image is the same
   /// bit for bit either way (each sample's radiance depends only on its pixel and sample, summed
   /// in sample order); a full stream gives ORST more rays per node (bench/RESULTS.md section 9).

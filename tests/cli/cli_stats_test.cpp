@@ -38,7 +38,7 @@ TEST(CliStats, RenderStatsHoldEveryFieldAndAddUp) {
     EXPECT_EQ(j.at("height"), 32);
     EXPECT_EQ(j.at("spp"), 8);
     EXPECT_EQ(j.at("threads"), 2);
-    EXPECT_EQ(j.at("stream_size"), 2048);
+    EXPECT_EQ(j.at("stream_size"), 8192);
     EXPECT_EQ(j.at("regenerate"), true);  // the default
     const double seconds = j.at("render_seconds");
     EXPECT_GT(seconds, 0.0);
@@ -66,8 +66,8 @@ TEST(CliStats, RenderStatsHoldEveryFieldAndAddUp) {
       stage_sum += t;
     }
     EXPECT_GT(stage_sum, 0.0);
-    // default ORST at 2K rays: 389 KB of stream buffers + ORST's scratch, within 1 MiB (Zen 5's L2)
-    EXPECT_LT(uint64_t(j.at("stream_bytes_per_thread")), 1u << 20);
+    // default ORST at 8K rays: stream buffers + ORST's scratch, 2.1-2.8 MB, within 3 MiB a thread
+    EXPECT_LT(uint64_t(j.at("stream_bytes_per_thread")), 3u << 20);
     // A tile row (2 tiles) is one job: 32 x 16 pixels x 8 samples x RGB floats.
     EXPECT_EQ(uint64_t(j.at("sample_buffer_bytes_per_thread")), 32u * 16 * 8 * 3 * 4);
     EXPECT_EQ(j.at("samples_accumulated"), 32 * 32 * 8);

@@ -16,6 +16,7 @@ RenderSettings cornell(int spp) {
   s.height = 64;  // 16 tiles
   s.spp = spp;
   s.seed = 3;
+  s.stream_size = 2048;  // the pass sizes below follow from it
   return s;
 }
 

@@ -343,17 +343,23 @@ TEST(Render, DeferringPartialBatchesRaisesUtilizationOnly) {
 }
 
 TEST(Render, StreamBytesPerThreadUnder400KBAt2K) {
-  // The stream itself (single-ray traversal, which has no scratch) stays under 400 KB; the
-  // default ORST adds its per-thread scratch and stays within 1 MiB (Zen 5's L2).
+  // At 2K rays the stream itself (single-ray traversal, which has no scratch) stays under 400 KB
+  // (the paper's figure); ORST adds its per-thread scratch and stays within 1 MiB (Zen 5's L2).
+  // The default 8K stream with ORST stays within 3 MiB a thread.
   Loaded l("builtin:cornell");
   RenderSettings s = small(RenderMode::stream, 16, 16, 8);
+  s.stream_size = 2048;
   s.traversal = StreamTraversal::single;
   const RenderStats st = render(l.scene, l.bvh, s).stats;
   EXPECT_GT(st.stream_bytes_per_thread, 2048u * 64);
   EXPECT_LT(st.stream_bytes_per_thread, 400u * 1024);
+  s.traversal = StreamTraversal::automatic;
+  const RenderStats orst = render(l.scene, l.bvh, s).stats;
+  EXPECT_GE(orst.stream_bytes_per_thread, st.stream_bytes_per_thread);
+  EXPECT_LT(orst.stream_bytes_per_thread, 1u << 20);
   const RenderStats def = render(l.scene, l.bvh, small(RenderMode::stream, 16, 16, 8)).stats;
-  EXPECT_GE(def.stream_bytes_per_thread, st.stream_bytes_per_thread);
-  EXPECT_LT(def.stream_bytes_per_thread, 1u << 20);
+  EXPECT_GT(def.stream_bytes_per_thread, 2 * orst.stream_bytes_per_thread);
+  EXPECT_LT(def.stream_bytes_per_thread, 3u << 20);
 }
 
 TEST(Render, StreamBytesPerThreadCountTheStreamKernelsScratch) {
