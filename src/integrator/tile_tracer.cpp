@@ -27,7 +27,8 @@ void morton_pixel(uint32_t k, int& x, int& y) {
 /// Walks the (pixel, sample) pairs of a job: tile by tile (tile_size^2 pixels, row-major
 /// over the job), and inside a tile samples in chunks of `chunk` per pixel, the tile's pixels
 /// in Z order inside a chunk, so that one stream holds a whole tile at a few spp
-/// (16 x 16 pixels x 8 spp = 2048 rays, the paper's default) and a packet of W camera rays
+/// (16 x 16 pixels x 8 spp = 2048 rays, the paper's default; the default 8K stream holds a tile
+/// at 32 spp, or with regeneration several tiles at fewer) and a packet of W camera rays
 /// a 4x4 (W = 16) or 4x2 (W = 8) block of pixels.
 struct TileTracer::SampleCursor {
   const TileJob& job;

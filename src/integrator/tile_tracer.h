@@ -32,7 +32,7 @@
 namespace rs {
 
 struct TracerConfig {
-  size_t capacity = 2048;       ///< paths in flight in the local stream
+  size_t capacity = 8192;       ///< paths in flight in the local stream (RenderSettings::stream_size)
   Kernel kernel = Kernel::single;
   Isa shade_isa = Isa::scalar;
   bool sort_by_material = false;
