@@ -56,15 +56,18 @@ TEST(Rng, PairsOfOnePathAreUniformInTheUnitSquare) {
   const struct { uint32_t b0, d0, b1, d1; } pairs[] = {{0, 0, 0, 1}, {3, 5, 3, 6}, {0, 15, 1, 0}, {7, 2, 8, 2}};
   for (const auto& q : pairs) {
     std::vector<int> hist(bins * bins, 0);
+    int differ = 0;  // PathRng must draw what rng_uniform draws for the same key
     for (int i = 0; i < n; ++i) {
       const PathRng rng(11, uint32_t(i), uint32_t(i / 251));
       const float x = rng.get(q.b0, q.d0), y = rng.get(q.b1, q.d1);
-      EXPECT_EQ(x, rng_uniform(11, uint32_t(i), uint32_t(i / 251), q.b0, q.d0));
+      differ += x != rng_uniform(11, uint32_t(i), uint32_t(i / 251), q.b0, q.d0);
       ++hist[int(x * bins) * bins + int(y * bins)];
     }
+    EXPECT_EQ(differ, 0);
     double chi2 = 0, expect = double(n) / (bins * bins);
     for (int h : hist) chi2 += (h - expect) * (h - expect) / expect;
-    EXPECT_LT(chi2, 360.0) << "bounce " << q.b0 << " dim " << q.d0 << " vs bounce " << q.b1 << " dim " << q.d1;  // 255 dof: p ~ 1e-5
+    // 255 degrees of freedom: p ~ 1e-5
+    EXPECT_LT(chi2, 360.0) << "bounce " << q.b0 << " dim " << q.d0 << " vs bounce " << q.b1 << " dim " << q.d1;
   }
 }
 
