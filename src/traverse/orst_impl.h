@@ -226,19 +226,58 @@ void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t base, uint32_t count,
   }
 }
 
+/// Counting sort of the local indices [0, n) by octant (oct[i], readable 16 past n) into ids,
+/// in index order inside each octant; begin[o] .. begin[o + 1] is octant o's range. The counts
+/// go to four histograms in turn and each octant is collected by one vector pass of compares
+/// and compress-stores: a scalar scatter through a cursor per octant waits on a store-to-load
+/// round trip per ray whenever consecutive rays share an octant (coherent rays: all of them).
+RS_INLINE void orst_group_by_octant(const uint8_t* oct, uint32_t n, uint32_t begin[9], uint32_t* ids) {
+  uint32_t h[4][8] = {};
+  uint32_t i = 0;
+  for (; i + 4 <= n; i += 4) ++h[0][oct[i]], ++h[1][oct[i + 1]], ++h[2][oct[i + 2]], ++h[3][oct[i + 3]];
+  for (; i < n; ++i) ++h[0][oct[i]];
+  begin[0] = 0;
+  for (int o = 0; o < 8; ++o) begin[o + 1] = begin[o] + h[0][o] + h[1][o] + h[2][o] + h[3][o];
+  for (uint32_t o = 0; o < 8; ++o) {
+    const uint32_t total = begin[o + 1] - begin[o];
+    if (total == 0) continue;
+    uint32_t* out = ids + begin[o];
+    uint32_t k = 0;
+#if defined(RS_ISA_avx512)
+    const __m128i key = _mm_set1_epi8(char(o));
+    __m512i idx = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    for (uint32_t j = 0; k < total; j += 16, idx = _mm512_add_epi32(idx, _mm512_set1_epi32(16))) {
+      const __mmask16 valid = n - j >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - j)) - 1);
+      const __mmask16 m =
+          _mm_mask_cmpeq_epi8_mask(valid, _mm_loadu_si128(reinterpret_cast<const __m128i*>(oct + j)), key);
+      const uint32_t c = uint32_t(__builtin_popcount(m));
+      _mm512_mask_storeu_epi32(out + k, __mmask16((1u << c) - 1), _mm512_maskz_compress_epi32(m, idx));
+      k += c;
+    }
+#else
+    const __m256i key = _mm256_set1_epi32(int(o)), lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    __m256i idx = lane;
+    for (uint32_t j = 0; k < total; j += 8, idx = _mm256_add_epi32(idx, _mm256_set1_epi32(8))) {
+      const __m256i valid = _mm256_cmpgt_epi32(_mm256_set1_epi32(int(n - j)), lane);
+      const __m256i f = _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(oct + j)));
+      const __m256i hit = _mm256_and_si256(valid, _mm256_cmpeq_epi32(f, key));
+      const uint32_t m = uint32_t(_mm256_movemask_ps(_mm256_castsi256_ps(hit)));
+      const uint32_t c = uint32_t(__builtin_popcount(m));
+      _mm256_maskstore_epi32(reinterpret_cast<int*>(out + k), _mm256_cmpgt_epi32(_mm256_set1_epi32(int(c)), lane),
+                             _mm256_permutevar8x32_epi32(idx, compress_permutation8(m)));
+      k += c;
+    }
+#endif
+  }
+}
+
 template <int W, TriangleTest T, OrstTuning Tn, bool Any, bool Stats>
 void orst_chunk(const Bvh8& bvh, OrstScratch& sc, uint32_t n, TraversalStats& st) {
-  // group by octant (counting sort of the local indices)
-  uint32_t begin[9] = {};
-  const uint8_t* oct = sc.octant.data();
-  for (uint32_t i = 0; i < n; ++i) ++begin[oct[i] + 1];
-  for (int o = 0; o < 8; ++o) begin[o + 1] += begin[o];
   // 16 readable entries past the end: lane loads of a group's last W ids (masked lanes)
   if (sc.ids.size() < n + 16) sc.ids.resize(n + 16, 0);
+  uint32_t begin[9];
+  orst_group_by_octant(sc.octant.data(), n, begin, sc.ids.data());
   std::fill(sc.ids.begin() + n, sc.ids.begin() + n + 16, 0u);
-  uint32_t cursor[8];
-  for (int o = 0; o < 8; ++o) cursor[o] = begin[o];
-  for (uint32_t i = 0; i < n; ++i) sc.ids[cursor[oct[i]]++] = i;
   for (uint32_t o = 0; o < 8; ++o) {
     const uint32_t c = begin[o + 1] - begin[o];
     if (c > 0) orst_group<W, T, Tn, Any, Stats>(bvh, sc, begin[o], c, o, n, n + 16, st);
