@@ -115,6 +115,30 @@ RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32
     for (uint32_t b = any_hit; b; b &= b - 1) prefetch_ref(bvh, n.child[std::countr_zero(b)]);
 }
 
+// Packs the lanes of v selected by m to out and returns their number; nothing is stored past
+// them. AVX-512: register-form compress and a masked store (the memory form is microcoded on
+// Zen 4); AVX2: the compress by a permutation table and a masked store.
+#if defined(RS_ISA_avx512)
+constexpr uint32_t id_lanes = 16;
+RS_INLINE uint32_t store_packed(__mmask16 m, __m512i v, uint32_t* out) {
+  const uint32_t n = uint32_t(__builtin_popcount(m));
+  _mm512_mask_storeu_epi32(out, __mmask16((1u << n) - 1), _mm512_maskz_compress_epi32(m, v));
+  return n;
+}
+#else
+constexpr uint32_t id_lanes = 8;
+/// Lanes [0, n) of 8.
+RS_INLINE __m256i first_lanes8(uint32_t n) {
+  return _mm256_cmpgt_epi32(_mm256_set1_epi32(int(n)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+}
+RS_INLINE uint32_t store_packed(uint32_t m, __m256i v, uint32_t* out) {
+  const uint32_t n = uint32_t(__builtin_popcount(m));
+  _mm256_maskstore_epi32(reinterpret_cast<int*>(out), first_lanes8(n),
+                         _mm256_permutevar8x32_epi32(v, compress_permutation8(m)));
+  return n;
+}
+#endif
+
 #if defined(RS_ISA_avx512)
 /// The pop's filter of the parent's ids in[0, count) into out, 16 ids per op (orst_filter8: 8,
 /// AVX2): the ids whose frame (frame[i] for in[i]) has `slot` (and, any hit with `occluded`
@@ -134,26 +158,21 @@ RS_INLINE uint32_t orst_filter16(const uint32_t* in, uint32_t count, const uint8
       const __m512i o = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), act, v, occluded, 1);
       act = _mm512_mask_testn_epi32_mask(act, o, _mm512_set1_epi32(0xFF));
     }
-    const uint32_t na = uint32_t(__builtin_popcount(act));
-    // register-form compress and a masked store: the memory form is microcoded on Zen 4
-    _mm512_mask_storeu_epi32(out + k, __mmask16((1u << na) - 1), _mm512_maskz_compress_epi32(act, v));
-    k += na;
+    k += store_packed(act, v, out + k);
   }
   return k;
 }
 #endif
 
 #if !defined(RS_ISA_avx512)
-/// orst_filter16 on AVX2: 8 ids per op, the compress by a permutation table, a masked store.
+/// orst_filter16 on AVX2: 8 ids per op.
 template <bool Any>
 RS_INLINE uint32_t orst_filter8(const uint32_t* in, uint32_t count, const uint8_t* frame, const uint8_t* occluded,
                                 uint32_t slot, uint32_t* out) {
   uint32_t k = 0;
   const __m256i bit = _mm256_set1_epi32(int(1u << slot)), zero = _mm256_setzero_si256();
-  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  const auto prefix = [&](uint32_t n) { return _mm256_cmpgt_epi32(_mm256_set1_epi32(int(n)), lane); };
   for (uint32_t i = 0; i < count; i += 8) {
-    const __m256i valid = prefix(count - i >= 8 ? 8u : count - i);
+    const __m256i valid = first_lanes8(count - i >= 8 ? 8u : count - i);
     const __m256i v = _mm256_maskload_epi32(reinterpret_cast<const int*>(in + i), valid);
     const __m256i f = _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(frame + i)));
     __m256i act = _mm256_and_si256(valid, _mm256_cmpeq_epi32(_mm256_and_si256(f, bit), bit));
@@ -161,11 +180,7 @@ RS_INLINE uint32_t orst_filter8(const uint32_t* in, uint32_t count, const uint8_
       const __m256i o = _mm256_mask_i32gather_epi32(zero, reinterpret_cast<const int*>(occluded), v, act, 1);
       act = _mm256_and_si256(act, _mm256_cmpeq_epi32(_mm256_and_si256(o, _mm256_set1_epi32(0xFF)), zero));
     }
-    const uint32_t am = uint32_t(_mm256_movemask_ps(_mm256_castsi256_ps(act)));
-    const uint32_t na = uint32_t(__builtin_popcount(am));
-    _mm256_maskstore_epi32(reinterpret_cast<int*>(out + k), prefix(na),
-                           _mm256_permutevar8x32_epi32(v, compress_permutation8(am)));
-    k += na;
+    k += store_packed(uint32_t(_mm256_movemask_ps(_mm256_castsi256_ps(act))), v, out + k);
   }
   return k;
 }
@@ -226,11 +241,29 @@ void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t base, uint32_t count,
   }
 }
 
-/// Counting sort of the local indices [0, n) by octant (oct[i], readable 16 past n) into ids,
-/// in index order inside each octant; begin[o] .. begin[o + 1] is octant o's range. The counts
-/// go to four histograms in turn and each octant is collected by one vector pass of compares
-/// and compress-stores: a scalar scatter through a cursor per octant waits on a store-to-load
-/// round trip per ray whenever consecutive rays share an octant (coherent rays: all of them).
+/// The local indices j + l of the lanes l < min(id_lanes, n - j) with oct[j + l] == o, packed
+/// to out (oct readable id_lanes past n); returns their number.
+RS_INLINE uint32_t pack_octant(const uint8_t* oct, uint32_t n, uint32_t j, uint32_t o, uint32_t* out) {
+#if defined(RS_ISA_avx512)
+  const __mmask16 valid = n - j >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - j)) - 1);
+  const __m128i f = _mm_loadu_si128(reinterpret_cast<const __m128i*>(oct + j));
+  const __m512i idx = _mm512_add_epi32(_mm512_set1_epi32(int(j)),
+                                       _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
+  return store_packed(_mm_mask_cmpeq_epi8_mask(valid, f, _mm_set1_epi8(char(o))), idx, out);
+#else
+  const __m256i f = _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(oct + j)));
+  const __m256i m = _mm256_and_si256(first_lanes8(n - j), _mm256_cmpeq_epi32(f, _mm256_set1_epi32(int(o))));
+  const __m256i idx = _mm256_add_epi32(_mm256_set1_epi32(int(j)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+  return store_packed(uint32_t(_mm256_movemask_ps(_mm256_castsi256_ps(m))), idx, out);
+#endif
+}
+
+/// Counting sort of the local indices [0, n) by octant (oct[i], readable id_lanes past n) into
+/// ids, in index order inside each octant; begin[o] .. begin[o + 1] is octant o's range. The
+/// counts go to four histograms in turn and each octant is collected by one vector pass of
+/// compares and packed stores: a scalar scatter through a cursor per octant waits on a
+/// store-to-load round trip per ray whenever consecutive rays share an octant (coherent rays:
+/// all of them).
 RS_INLINE void orst_group_by_octant(const uint8_t* oct, uint32_t n, uint32_t begin[9], uint32_t* ids) {
   uint32_t h[4][8] = {};
   uint32_t i = 0;
@@ -238,37 +271,9 @@ RS_INLINE void orst_group_by_octant(const uint8_t* oct, uint32_t n, uint32_t beg
   for (; i < n; ++i) ++h[0][oct[i]];
   begin[0] = 0;
   for (int o = 0; o < 8; ++o) begin[o + 1] = begin[o] + h[0][o] + h[1][o] + h[2][o] + h[3][o];
-  for (uint32_t o = 0; o < 8; ++o) {
-    const uint32_t total = begin[o + 1] - begin[o];
-    if (total == 0) continue;
-    uint32_t* out = ids + begin[o];
-    uint32_t k = 0;
-#if defined(RS_ISA_avx512)
-    const __m128i key = _mm_set1_epi8(char(o));
-    __m512i idx = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-    for (uint32_t j = 0; k < total; j += 16, idx = _mm512_add_epi32(idx, _mm512_set1_epi32(16))) {
-      const __mmask16 valid = n - j >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - j)) - 1);
-      const __mmask16 m =
-          _mm_mask_cmpeq_epi8_mask(valid, _mm_loadu_si128(reinterpret_cast<const __m128i*>(oct + j)), key);
-      const uint32_t c = uint32_t(__builtin_popcount(m));
-      _mm512_mask_storeu_epi32(out + k, __mmask16((1u << c) - 1), _mm512_maskz_compress_epi32(m, idx));
-      k += c;
-    }
-#else
-    const __m256i key = _mm256_set1_epi32(int(o)), lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    __m256i idx = lane;
-    for (uint32_t j = 0; k < total; j += 8, idx = _mm256_add_epi32(idx, _mm256_set1_epi32(8))) {
-      const __m256i valid = _mm256_cmpgt_epi32(_mm256_set1_epi32(int(n - j)), lane);
-      const __m256i f = _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(oct + j)));
-      const __m256i hit = _mm256_and_si256(valid, _mm256_cmpeq_epi32(f, key));
-      const uint32_t m = uint32_t(_mm256_movemask_ps(_mm256_castsi256_ps(hit)));
-      const uint32_t c = uint32_t(__builtin_popcount(m));
-      _mm256_maskstore_epi32(reinterpret_cast<int*>(out + k), _mm256_cmpgt_epi32(_mm256_set1_epi32(int(c)), lane),
-                             _mm256_permutevar8x32_epi32(idx, compress_permutation8(m)));
-      k += c;
-    }
-#endif
-  }
+  for (uint32_t o = 0; o < 8; ++o)
+    for (uint32_t j = 0, k = 0, total = begin[o + 1] - begin[o]; k < total; j += id_lanes)
+      k += pack_octant(oct, n, j, o, ids + begin[o] + k);
 }
 
 template <int W, TriangleTest T, OrstTuning Tn, bool Any, bool Stats>

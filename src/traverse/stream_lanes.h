@@ -149,7 +149,7 @@ RS_INLINE uint32_t load_lanes(const Bvh8& bvh, LaneScratch& sc, const RaySoA& rs
   if (sc.rays.size() < count) {
     sc.rays.resize(count);
     sc.tris.resize(count);
-    sc.octant.resize(count + 16);   // + 16: read 16 (8) at a time by orst_group_by_octant
+    sc.octant.resize(count + 16);   // + 16: read id_lanes at a time by pack_octant (orst_impl.h)
     sc.occluded.resize(count + 4);  // + 4: read as 32-bit words by orst_filter16
   }
   sc.exact.clear();
