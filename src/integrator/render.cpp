@@ -149,12 +149,12 @@ RenderOutput render(const Scene& scene, const Bvh8& bvh, const RenderSettings& s
         jobs.push_back({x, y, std::min(x + per_job * tile_size, region.x1), std::min(y + tile_size, region.y1), 0, 0});
     return jobs;
   };
-  // A stream's worth of samples per tile, capped at a 2K stream's 8 spp: jobs of several tiles
-  // give larger streams their samples, and the first image (--time-limit, Ctrl-C) should not
-  // wait for 64 spp of the whole frame behind the default 8K stream.
-  const int stream_spp = std::clamp(int(cfg.capacity) / (tile_size * tile_size), 1, 8);
-  const int max_pass_spp = std::max(4 * stream_spp, 16);
-  const auto pass_spp = [&](int k) { return std::min(max_pass_spp, (2 * stream_spp) << std::min(k, 16)); };
+  // Samples per tile of one wave of camera rays: a stream's worth, capped at a 2K stream's 8 spp
+  // (jobs of several tiles fill larger streams). The first pass is two waves: behind the default
+  // 8K stream it would otherwise be 64 spp of the whole frame before a first image exists.
+  const int wave_spp = std::clamp(int(cfg.capacity) / (tile_size * tile_size), 1, 8);
+  const int max_pass_spp = std::max(4 * wave_spp, 16);
+  const auto pass_spp = [&](int k) { return std::min(max_pass_spp, (2 * wave_spp) << std::min(k, 16)); };
   size_t passes = 0;
   for (int done = 0; done < s.spp; done += pass_spp(int(passes++))) {}
 
