@@ -20,42 +20,63 @@ constexpr size_t chunk = 8 * 1024;
 /// Per-axis bin boxes and counts. Only the first `bins` entries are initialised (small
 /// nodes use 4..5 bins, and clearing all 32 would dominate their cost).
 struct Bins {
-  __m128 lo[max_bins_cap][3], hi[max_bins_cap][3];
+  /// Bin box per axis as one 8-wide (lo, -hi): one min extends both bounds, half the loads
+  /// and stores of separate lo and hi.
+  __m256 box[max_bins_cap][3];
   uint32_t count[max_bins_cap][4];
 
+  static __m256 neg_hi() { return _mm256_setr_ps(0.0f, 0.0f, 0.0f, 0.0f, -0.0f, -0.0f, -0.0f, -0.0f); }
+  /// (lo, -hi) of a reference (PrimRef is lo then hi, 32-byte aligned).
+  static __m256 lo_neg_hi(const PrimRef& p) {
+    return _mm256_xor_ps(_mm256_load_ps(reinterpret_cast<const float*>(&p)), neg_hi());
+  }
+
   void clear(int bins) {
-    const __m128 pinf = _mm_set1_ps(std::numeric_limits<float>::infinity()), ninf = _mm_sub_ps(_mm_setzero_ps(), pinf);
+    const __m256 empty = _mm256_set1_ps(std::numeric_limits<float>::infinity());
     for (int i = 0; i < bins; ++i) {
-      for (int a = 0; a < 3; ++a) lo[i][a] = pinf, hi[i][a] = ninf;
+      for (int a = 0; a < 3; ++a) box[i][a] = empty;
       _mm_storeu_si128(reinterpret_cast<__m128i*>(count[i]), _mm_setzero_si128());
     }
   }
-  void add_one(const PrimRef& p, const BinMapping& m) {
-    __m128i b = m.bin(p.center2());
-    int bx = _mm_extract_epi32(b, 0), by = _mm_extract_epi32(b, 1), bz = _mm_extract_epi32(b, 2);
-    lo[bx][0] = _mm_min_ps(lo[bx][0], p.lo), hi[bx][0] = _mm_max_ps(hi[bx][0], p.hi);
-    lo[by][1] = _mm_min_ps(lo[by][1], p.lo), hi[by][1] = _mm_max_ps(hi[by][1], p.hi);
-    lo[bz][2] = _mm_min_ps(lo[bz][2], p.lo), hi[bz][2] = _mm_max_ps(hi[bz][2], p.hi);
-    ++count[bx][0];
-    ++count[by][1];
-    ++count[bz][2];
+  /// Adds one reference whose bins per axis are b[0..2].
+  void add_one(const PrimRef& p, const int32_t* b) {
+    const __m256 v = lo_neg_hi(p);
+    box[b[0]][0] = _mm256_min_ps(box[b[0]][0], v);
+    box[b[1]][1] = _mm256_min_ps(box[b[1]][1], v);
+    box[b[2]][2] = _mm256_min_ps(box[b[2]][2], v);
+    ++count[b[0]][0];
+    ++count[b[1]][1];
+    ++count[b[2]][2];
   }
   /// Bins [begin, end) into *this and into alt for every other reference: consecutive
   /// references usually land in the same bins, and two copies halve the store-to-load
-  /// dependency chains through them. The caller merges alt.
+  /// dependency chains through them. The caller merges alt. The bin indices of a batch are
+  /// computed first and read back from memory: taken straight from the vector register
+  /// (extract per axis) into the addresses of the bin updates, binning ran 3-4x slower
+  /// (a 12K-reference micro-benchmark, 10.4 vs 2.6 ns per reference on Zen 5).
   void add(const PrimRef* prims, size_t begin, size_t end, const BinMapping& m, Bins& alt) {
-    size_t i = begin;
-    for (; i + 1 < end; i += 2) {
-      add_one(prims[i], m);
-      alt.add_one(prims[i + 1], m);
+    constexpr size_t batch = 64;
+    alignas(16) int32_t ids[batch][4];
+    for (size_t s = begin; s < end; s += batch) {
+      const size_t e = std::min(end, s + batch);
+      for (size_t i = s; i < e; ++i) _mm_store_si128(reinterpret_cast<__m128i*>(ids[i - s]), m.bin(prims[i].center2()));
+      size_t i = s;
+      for (; i + 1 < e; i += 2) {
+        add_one(prims[i], ids[i - s]);
+        alt.add_one(prims[i + 1], ids[i + 1 - s]);
+      }
+      if (i < e) add_one(prims[i], ids[i - s]);
     }
-    if (i < end) add_one(prims[i], m);
   }
   void merge(const Bins& o, int bins) {
     for (int i = 0; i < bins; ++i) {
-      for (int a = 0; a < 3; ++a) lo[i][a] = _mm_min_ps(lo[i][a], o.lo[i][a]), hi[i][a] = _mm_max_ps(hi[i][a], o.hi[i][a]);
+      for (int a = 0; a < 3; ++a) box[i][a] = _mm256_min_ps(box[i][a], o.box[i][a]);
       for (int a = 0; a < 3; ++a) count[i][a] += o.count[i][a];
     }
+  }
+  Box4 box_of(int bin, int axis) const {
+    const __m256 v = box[bin][axis];
+    return Box4{_mm256_castps256_ps128(v), _mm_xor_ps(_mm256_extractf128_ps(v, 1), _mm_set1_ps(-0.0f))};
   }
 };
 
@@ -279,7 +300,11 @@ Split find_binned(const PrimRef* prims, const PrimInfo& info, int max_bins) {
     bins.add(prims, info.begin, info.end, m, alt);
     bins.merge(alt, nb);
   } else {
-    for (size_t i = info.begin; i < info.end; ++i) bins.add_one(prims[i], m);
+    for (size_t i = info.begin; i < info.end; ++i) {
+      alignas(16) int32_t b[4];
+      _mm_store_si128(reinterpret_cast<__m128i*>(b), m.bin(prims[i].center2()));
+      bins.add_one(prims[i], b);
+    }
   }
   // SAH sweep in float on the node scaled to unit size; reported back in absolute units.
   // All three axes at once, lane a = axis a (Embree's BinInfoT::best): branchless, since
@@ -301,7 +326,7 @@ Split find_binned(const PrimRef* prims, const PrimInfo& info, int max_bins) {
     Box4 r[3];
     __m128i rc = zero;
     for (int i = nb - 1; i > 0; --i) {
-      for (int a = 0; a < 3; ++a) r[a].extend(Box4{bins.lo[i][a], bins.hi[i][a]});
+      for (int a = 0; a < 3; ++a) r[a].extend(bins.box_of(i, a));
       rc = _mm_add_epi32(rc, count_at(i));
       r_cost[i] = _mm_mul_ps(areas(r), blocks(rc));
       r_count[i] = rc;
@@ -316,7 +341,7 @@ Split find_binned(const PrimRef* prims, const PrimInfo& info, int max_bins) {
     Box4 l[3];
     __m128i lc = zero;
     for (int i = 1; i < nb; ++i) {
-      for (int a = 0; a < 3; ++a) l[a].extend(Box4{bins.lo[i - 1][a], bins.hi[i - 1][a]});
+      for (int a = 0; a < 3; ++a) l[a].extend(bins.box_of(i - 1, a));
       lc = _mm_add_epi32(lc, count_at(i - 1));
       const __m128 cost = _mm_add_ps(_mm_mul_ps(areas(l), blocks(lc)), r_cost[i]);
       const __m128i one_side_empty = _mm_or_si128(_mm_cmpeq_epi32(lc, zero), _mm_cmpeq_epi32(r_count[i], zero));
@@ -337,7 +362,7 @@ Split find_binned(const PrimRef* prims, const PrimInfo& info, int max_bins) {
   best.kind = SplitKind::binned;
   best.axis = axis;
   best.pos = pos[axis];
-  for (int i = 0; i < nb; ++i) (i < best.pos ? best.left_box : best.right_box).extend(Box4{bins.lo[i][axis], bins.hi[i][axis]});
+  for (int i = 0; i < nb; ++i) (i < best.pos ? best.left_box : best.right_box).extend(bins.box_of(i, axis));
   best.sah = double(cost) / (double(inv) * double(inv));
   return best;
 }
