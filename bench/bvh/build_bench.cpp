@@ -1,7 +1,8 @@
 // Build-time benchmark: build_bvh8 versus Embree 3 rtcCommitScene at MEDIUM and HIGH on the
 // same valid triangles, for 1 and 2 threads; median of repeats. Prints a Markdown table.
-//   bench_bvh_build [--repeats N] [--threads 1,2] [--soup N] [--no-embree] [--no-spatial] [SCENE...]
+//   bench_bvh_build [--repeats N] [--threads 1,2] [--soup N] [--no-embree] [--no-spatial] [--embree-isa ISA] [SCENE...]
 // --no-spatial: only our object-split build and Embree MEDIUM (the SBVH and HIGH columns read 0).
+// --embree-isa avx2: Embree's device config isa=avx2 (our builder has one code path, x86-64-v3).
 // SCENE is anything rs::load_scene accepts; without SCENE, the shared scenes and
 // builtin:materials-100 are used (unloadable ones are reported and skipped).
 #include <embree3/rtcore.h>
@@ -91,12 +92,13 @@ void run_embree(RTCDevice dev, const TriangleMesh& m, const std::vector<uint32_t
 /// Medians for ours, Embree MEDIUM, Embree HIGH and ours with spatial splits. The three builders run interleaved,
 /// repeat by repeat, in one process and one Embree device ("threads=N" limits TBB globally
 /// while the device lives), so warm-up effects (allocator, page cache) hit all alike.
-void time_all(const TriangleMesh& m, int threads, int repeats, bool embree, bool spatial, Timing out[4],
-              Bvh8Stats stats[2]) {
+void time_all(const TriangleMesh& m, int threads, int repeats, bool embree, bool spatial, const std::string& isa,
+              Timing out[4], Bvh8Stats stats[2]) {
   std::vector<uint32_t> idx;
   for (size_t t = 0; t < m.indices.size() / 3; ++t)
     if (t >= m.valid.size() || m.valid[t]) idx.insert(idx.end(), &m.indices[3 * t], &m.indices[3 * t] + 3);
   std::string cfg = "threads=" + std::to_string(threads);
+  if (!isa.empty()) cfg += ",isa=" + isa;
   RTCDevice dev = embree ? rtcNewDevice(cfg.c_str()) : nullptr;
   tbb::task_arena arena(threads);
   std::vector<double> t[4], c[4];
@@ -131,6 +133,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> scenes;
   size_t soup = 0;
   bool embree = true, spatial = true;
+  std::string isa;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--repeats" && i + 1 < argc) {
@@ -144,6 +147,8 @@ int main(int argc, char** argv) {
       }
     } else if (a == "--no-embree") {
       embree = false;
+    } else if (a == "--embree-isa" && i + 1 < argc) {
+      isa = argv[++i];
     } else if (a == "--no-spatial") {
       spatial = false;
     } else if (a == "--soup" && i + 1 < argc) {
@@ -161,7 +166,7 @@ int main(int argc, char** argv) {
     for (int th : thread_counts) {
       Bvh8Stats st[2];
       Timing tm[4];
-      time_all(mesh, th, repeats, embree, spatial, tm, st);
+      time_all(mesh, th, repeats, embree, spatial, isa, tm, st);
       const Timing &ours = tm[0], &med = tm[1], &high = tm[2], &sbvh = tm[3];
       std::printf(
           "| %s | %zu | %d | %.2f | %.2f | %.2f | %.2f | %.1f / %.1f | %.2f | %.2f | %.2f | %.2f (%.2f) | %zu | %zu (%zu) | %.1f |\n",

@@ -76,7 +76,11 @@ def bvh_build(build, scenes, runs, repeats, thread_counts, errors):
     for r in range(runs):
         log(f"BVH build: run {r + 1}/{runs}")
         try:
-            out, err = run([exe, "--repeats", str(repeats), "--threads", ",".join(map(str, thread_counts))] + scenes, timeout=1800)
+            # RS_FORCE_ISA=avx2 / avx512 forces Embree's ISA too (our builder has one code path)
+            isa = os.environ.get("RS_FORCE_ISA", "")
+            isa_args = ["--embree-isa", isa] if isa in ("avx2", "avx512") else []
+            out, err = run([exe, "--repeats", str(repeats), "--threads", ",".join(map(str, thread_counts))] + isa_args + scenes,
+                           timeout=1800)
             for line in err.splitlines():
                 if line.startswith("skip") and r == 0:
                     errors.append(f"bench_bvh_build: {line}")

@@ -47,7 +47,9 @@ INTRO = {
     7: ("`bench_bvh_build` (bench/bvh): our binned-SAH BVH8 build, and with spatial splits (SBVH), against Embree "
         "`rtcCommitScene` at RTC_BUILD_QUALITY_MEDIUM / HIGH on the same triangles, per thread count; the executable reports the median "
         "of its repeats, shown as median (min–max) over the runs; ratios inside each run (> 1: ours is faster). SAH cost of our BVH (without / with spatial "
-        "splits) and its memory (nodes + triangle blocks). Embree's memory is not reported by the benchmark."),
+        "splits) and its memory (nodes + triangle blocks). Embree's memory is not reported by the benchmark. Embree runs its "
+        "widest ISA; with `RS_FORCE_ISA=avx2` in the environment the suite passes `--embree-isa avx2` (our builder has "
+        "one code path, x86-64-v3)."),
     9: ("The shared interiors as OBJ (the files Embree's tutorials read) with their meta.json camera, rendered by "
         "raystream's three modes and by Embree's tutorial path tracer (Debian embree-tools `pathtracer`: single rays, "
         "scalar shading) at the same image size, maximum depth and uniform white sky (`--sky 1,1,1` / "
