@@ -265,17 +265,17 @@ class Builder {
       if (!cfg_.spatial_splits || std::find(prims, prims + n, p) == prims + n) prims[n++] = p;
     }
     const size_t nb = (n + 3) / 4, first = seg.blocks.size();
-    seg.blocks.resize(first + nb);  // value-initialised: unused slots get zeros
-    for (size_t k = 0; k < nb * 4; ++k) {
-      TriBlock4& b = seg.blocks[first + k / 4];
-      const size_t j = k % 4;
-      if (k >= n) {
-        b.prim[j] = invalid_prim;
-        continue;
+    seg.blocks.resize(first + nb);
+    for (size_t k = 0; k < nb; ++k) {
+      TriBlock4& b = seg.blocks[first + k];
+      const int count = int(std::min<size_t>(4, n - 4 * k));
+      Vec3 v[4][3];
+      for (int j = 0; j < 4; ++j) {
+        b.prim[j] = j < count ? prims[4 * k + j] : invalid_prim;
+        if (j < count)
+          for (int c = 0; c < 3; ++c) v[j][c] = mesh_.vertex(b.prim[j], c);
       }
-      const uint32_t prim = prims[k];
-      b.prim[j] = prim;
-      write_triangle(b, j, mesh_.vertex(prim, 0), mesh_.vertex(prim, 1), mesh_.vertex(prim, 2), cfg_.triangle_test);
+      write_block(b, v, count, cfg_.triangle_test);
     }
     return make_leaf_ref(uint32_t(first), uint32_t(nb));
   }
