@@ -179,13 +179,16 @@ void partition_serial(PrimRef* prims, const PrimInfo& info, const Split& s, Prim
     if (nl == 0) lo += block_size;
     if (nr == 0) hi -= block_size;
   }
-  size_t k = lo;  // Lomuto over the rest, [lo, k) left
+  // Lomuto over the rest, [lo, k) left, with the sides computed first: the moves then wait
+  // on no side test (the store addresses are known early)
+  uint8_t side[2 * block_size];
+  for (size_t i = lo; i < hi; ++i) side[i - lo] = test.left(prims[i]);
+  size_t k = lo;
   for (size_t i = lo; i < hi; ++i) {
     const PrimRef p = prims[i];
-    const bool l = test.left(p);
     prims[i] = prims[k];
     prims[k] = p;
-    k += l;
+    k += side[i - lo];
   }
   Box4 lc, rc;
   for (size_t i = info.begin; i < k; ++i) lc.extend(prims[i].center2());
