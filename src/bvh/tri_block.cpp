@@ -16,6 +16,7 @@ void put(float (&dst)[4], __m256d x) { _mm_storeu_ps(dst, _mm256_cvtpd_ps(x)); }
 
 struct V3d {
   __m256d x, y, z;
+  __m256d operator[](int a) const { return a == 0 ? x : (a == 1 ? y : z); }
   V3d operator-(const V3d& o) const { return {x - o.x, y - o.y, z - o.z}; }
   __m256d dot(const V3d& o) const { return x * o.x + y * o.y + z * o.z; }
   V3d cross(const V3d& o) const {
@@ -36,9 +37,10 @@ void write_block(TriBlock4& b, const Vec3 (*v)[3], int n, TriangleTest test) {
   for (int k = 0; k < 3; ++k) p[k] = {coord(t, k, 0), coord(t, k, 1), coord(t, k, 2)};
   const V3d e1 = p[1] - p[0], e2 = p[2] - p[0];
   V3d nv = e1.cross(e2);
-  for (int a = 0; a < 3; ++a) put(b.p[0][a], a == 0 ? p[0].x : (a == 1 ? p[0].y : p[0].z));
+  for (int a = 0; a < 3; ++a) put(b.p[0][a], p[0][a]);
   if (test == TriangleTest::watertight) {
-    for (int k = 1; k < 3; ++k) put(b.p[k][0], p[k].x), put(b.p[k][1], p[k].y), put(b.p[k][2], p[k].z);
+    for (int k = 1; k < 3; ++k)
+      for (int a = 0; a < 3; ++a) put(b.p[k][a], p[k][a]);
     const __m256d nn = nv.dot(nv);
     // Nearly collinear ("cap") triangles: even at the corner opposite the longest edge, where
     // the two edges meet at 60 degrees or more in a well-shaped triangle, |p x q|^2 < 1e-3

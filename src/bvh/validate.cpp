@@ -1,6 +1,7 @@
 #include "bvh/validate.h"
 #include "bvh/tri_block.h"
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <vector>
 
@@ -90,7 +91,14 @@ std::string validate(const Bvh8& bvh, const TriangleMesh& mesh) {
         const TriBlock4& blk = bvh.blocks[k];
         for (int j = 0; j < 4; ++j) {
           const uint32_t p = blk.prim[j];
-          if (p == invalid_prim) continue;
+          if (p == invalid_prim) {
+            // bvh8.h: unused slots hold all-zero data
+            for (int c = 0; c < 3; ++c)
+              for (int a = 0; a < 3; ++a)
+                if (std::bit_cast<uint32_t>(blk.p[c][a][j]) != 0 || std::bit_cast<uint32_t>(blk.n[a][j]) != 0)
+                  return where + ": unused slot " + std::to_string(j) + " of block " + std::to_string(k) + " not zero";
+            continue;
+          }
           const std::string tri = where + ": triangle " + std::to_string(p);
           if (p >= ntri) return tri + " out of range";
           if (!usable(mesh, p)) return tri + " is not valid but referenced";

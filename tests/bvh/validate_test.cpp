@@ -44,7 +44,10 @@ TEST(Bvh8Validate, DetectsMissingAndDuplicatedTriangle) {
   f.bvh.blocks[1].prim[0] = f.bvh.blocks[0].prim[0];
   EXPECT_NE(validate(f.bvh, f.mesh), "");
   Fixture g;
-  g.bvh.blocks[0].prim[0] = invalid_prim;
+  g.bvh.blocks[0].prim[0] = invalid_prim;  // and its data zero, as an unused slot's
+  for (int k = 0; k < 3; ++k)
+    for (int a = 0; a < 3; ++a) g.bvh.blocks[0].p[k][a][0] = 0.0f;
+  for (int a = 0; a < 3; ++a) g.bvh.blocks[0].n[a][0] = 0.0f;
   EXPECT_NE(validate(g.bvh, g.mesh).find("not referenced"), std::string::npos);
 }
 
@@ -91,6 +94,19 @@ TEST(Bvh8Validate, DetectsWrongBlockData) {
     f.bvh.triangle_test = test == TriangleTest::watertight ? TriangleTest::moller : TriangleTest::watertight;
     EXPECT_NE(validate(f.bvh, f.mesh), "");
   }
+}
+
+TEST(Bvh8Validate, DetectsDataInUnusedSlot) {
+  Fixture f;
+  // a block with an unused slot (2000 triangles in blocks of up to 4 leave some)
+  size_t k = 0;
+  while (k < f.bvh.blocks.size() && f.bvh.blocks[k].prim[3] != invalid_prim) ++k;
+  ASSERT_LT(k, f.bvh.blocks.size());
+  EXPECT_EQ(validate(f.bvh, f.mesh), "");
+  f.bvh.blocks[k].n[0][3] = 1.0f;
+  EXPECT_NE(validate(f.bvh, f.mesh).find("unused slot"), std::string::npos);
+  f.bvh.blocks[k].n[0][3] = -0.0f;  // bitwise zero only
+  EXPECT_NE(validate(f.bvh, f.mesh).find("unused slot"), std::string::npos);
 }
 
 }  // namespace
