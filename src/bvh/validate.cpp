@@ -8,8 +8,9 @@
 namespace rs {
 namespace {
 
-bool inside(const Bbox3& b, Vec3 p, float tol = 0.0f) {
-  Vec3 e = b.extent() * tol;
+/// p in b, widened by tol times its extent and by slack.
+bool inside(const Bbox3& b, Vec3 p, float tol = 0.0f, Vec3 slack = {0.0f, 0.0f, 0.0f}) {
+  Vec3 e = b.extent() * tol + slack;
   return p.x >= b.lo.x - e.x && p.y >= b.lo.y - e.y && p.z >= b.lo.z - e.z && p.x <= b.hi.x + e.x &&
          p.y <= b.hi.y + e.y && p.z <= b.hi.z + e.z;
 }
@@ -133,14 +134,18 @@ std::string validate(const Bvh8& bvh, const TriangleMesh& mesh) {
         return tri + ": leaf box does not contain its vertices";
       continue;
     }
-    // Spatial splits: barycentric sample points must each lie in one of the clipped boxes
-    // (a small relative tolerance for the rounding of the sample points themselves).
+    // Spatial splits: barycentric sample points must each lie in one of the clipped boxes,
+    // with a small tolerance for the rounding of the sample points themselves: relative to the
+    // box, and a few ulps of the vertex coordinates (an axis-aligned triangle's boxes are flat
+    // in that axis, and the interpolated point can be an ulp off the plane).
+    const auto mag = [](Vec3 v) { return Vec3{std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}; };
+    const Vec3 slack = max(mag(v0), max(mag(v1), mag(v2))) * 0x1p-20f;
     for (int a = 0; a <= 8; ++a)
       for (int c = 0; a + c <= 8; ++c) {
         const float u = a / 8.0f, w = c / 8.0f;
         const Vec3 p = v0 * (1 - u - w) + v1 * u + v2 * w;
         bool covered = false;
-        for (size_t k = g; k < q && !covered; ++k) covered = inside(refs[k].box, p, 1e-5f);
+        for (size_t k = g; k < q && !covered; ++k) covered = inside(refs[k].box, p, 1e-5f, slack);
         if (!covered) return tri + ": part of it is outside all its leaf boxes";
       }
   }

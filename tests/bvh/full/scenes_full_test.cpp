@@ -14,6 +14,33 @@ TEST_P(Bvh8SharedScene, IsValidAndThreadCountIndependent) {
   test::check_scene_bvh(load_scene(path), true);
 }
 
+// Spatial splits on real scenes: validate() (every valid triangle referenced, every block's
+// data its triangle's, clipped boxes containing their pieces), the growth limit, and 1 and 2
+// threads byte-identical. (Their SAH cost counted in blocks is not always below the
+// object-split tree's: modern-hall 5.41 vs 5.28.)
+TEST_P(Bvh8SharedScene, SpatialSplitTreeIsValidAndThreadCountIndependent) {
+  std::string path = test::shared_scene(GetParam());
+  RS_NEED_SHARED_SCENE(path);
+  const Scene scene = load_scene(path);
+  const TriangleMesh& m = scene.mesh;
+  BuildConfig cfg;
+  cfg.spatial_splits = true;
+  Bvh8 one, two;
+  tbb::task_arena a1(1), a2(2);
+  a1.execute([&] { one = build_bvh8(m, cfg); });
+  a2.execute([&] { two = build_bvh8(m, cfg); });
+  ASSERT_EQ(validate(one, m), "");
+  size_t valid = 0;
+  for (uint8_t v : m.valid) valid += v;
+  const Bvh8Stats s = compute_stats(one);
+  EXPECT_GE(s.triangles_referenced, valid);
+  EXPECT_LE(double(s.triangles_referenced), double(cfg.spatial_max_growth) * double(valid));
+  ASSERT_EQ(two.nodes.size(), one.nodes.size());
+  ASSERT_EQ(two.blocks.size(), one.blocks.size());
+  EXPECT_EQ(std::memcmp(two.nodes.data(), one.nodes.data(), one.node_bytes()), 0);
+  EXPECT_EQ(std::memcmp(two.blocks.data(), one.blocks.data(), one.block_bytes()), 0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Shared, Bvh8SharedScene,
                          testing::Values("breakfast-room", "cornell-box", "cylinder-engine", "living-room-grey-white",
                                          "macross-city-diorama", "modern-hall", "sponza-dabrovic", "stanford-bunny",
