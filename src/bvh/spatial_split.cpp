@@ -48,16 +48,21 @@ void split_triangle(const Tri& tri, int axis, float pos, const Box4& box, Box4& 
   right.lo = _mm_max_ps(right.lo, box.lo), right.hi = _mm_min_ps(right.hi, box.hi);
 }
 
+/// Bins of one axis. bin() multiplies by the inverse step (a division per endpoint was half
+/// of find_spatial's time); an endpoint within rounding of a bin boundary may land in the
+/// neighbouring bin, which only moves that reference's estimate: the clipped boxes and the
+/// children's bounds are computed exactly (split_triangle, partition_spatial).
 struct Plane {
-  double lo, step;
+  double lo, step, inv_step;
   int bins;
   double at(int i) const { return lo + step * i; }
-  int bin(float x) const { return std::clamp(int((double(x) - lo) / step), 0, bins - 1); }
+  int bin(float x) const { return std::clamp(int((double(x) - lo) * inv_step), 0, bins - 1); }
 };
 
 Plane plane_of(const PrimInfo& info, int axis) {
   double lo = info.geom.lo_at(axis), hi = info.geom.hi_at(axis);
-  return {lo, (hi - lo) / spatial_bins, spatial_bins};
+  const double step = (hi - lo) / spatial_bins;
+  return {lo, step, 1.0 / step, spatial_bins};
 }
 
 float lane3(__m128 v, int a) {
@@ -78,22 +83,30 @@ Split find_spatial(const PrimRef* prims, const PrimInfo& info, const TriangleMes
     const Plane pl = plane_of(info, a);
     Box4 box[spatial_bins];
     uint32_t enter[spatial_bins] = {}, exit[spatial_bins] = {};
-    for (size_t i = info.begin; i < info.end; ++i) {
-      const PrimRef& r = prims[i];
-      const int b0 = pl.bin(lane3(r.lo, a)), b1 = pl.bin(lane3(r.hi, a));
-      ++enter[b0];
-      ++exit[b1];
-      if (b0 == b1) {
-        box[b0].extend(r.box());
-        continue;
+    // the bins of a batch first, read back by the updates: their addresses are then known
+    // early (as in find_binned's Bins::add)
+    constexpr size_t batch = 64;
+    int32_t bin0[batch], bin1[batch];
+    for (size_t s = info.begin; s < info.end; s += batch) {
+      const size_t e = std::min(info.end, s + batch);
+      for (size_t i = s; i < e; ++i) bin0[i - s] = pl.bin(lane3(prims[i].lo, a)), bin1[i - s] = pl.bin(lane3(prims[i].hi, a));
+      for (size_t i = s; i < e; ++i) {
+        const PrimRef& r = prims[i];
+        const int b0 = bin0[i - s], b1 = bin1[i - s];
+        ++enter[b0];
+        ++exit[b1];
+        if (b0 == b1) {
+          box[b0].extend(r.box());
+          continue;
+        }
+        const Tri tri(mesh, r.prim());
+        Box4 rest = r.box(), piece;
+        for (int b = b0; b < b1; ++b) {
+          split_triangle(tri, a, float(pl.at(b + 1)), rest, piece, rest);
+          if (!piece.empty()) box[b].extend(piece);
+        }
+        if (!rest.empty()) box[b1].extend(rest);
       }
-      const Tri tri(mesh, r.prim());
-      Box4 rest = r.box(), piece;
-      for (int b = b0; b < b1; ++b) {
-        split_triangle(tri, a, float(pl.at(b + 1)), rest, piece, rest);
-        if (!piece.empty()) box[b].extend(piece);
-      }
-      if (!rest.empty()) box[b1].extend(rest);
     }
     double r_area[spatial_bins];
     uint32_t r_count[spatial_bins];
