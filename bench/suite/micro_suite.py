@@ -79,11 +79,15 @@ def bvh_build(build, scenes, runs, repeats, thread_counts, errors):
             # RS_FORCE_ISA=avx2 / avx512 forces Embree's ISA too (our builder has one code path)
             isa = os.environ.get("RS_FORCE_ISA", "")
             isa_args = ["--embree-isa", isa] if isa in ("avx2", "avx512") else []
-            out, err = run([exe, "--repeats", str(repeats), "--threads", ",".join(map(str, thread_counts))] + isa_args + scenes,
-                           timeout=1800)
-            for line in err.splitlines():
-                if line.startswith("skip") and r == 0:
-                    errors.append(f"bench_bvh_build: {line}")
+            # one process per thread count, so that the 1-thread one is pinned (common.pinned)
+            out = ""
+            for k, th in enumerate(thread_counts):
+                o, err = run(pinned([exe, "--repeats", str(repeats), "--threads", str(th)] + isa_args + scenes, th),
+                             timeout=1800)
+                out += o + "\n"
+                for line in err.splitlines():
+                    if line.startswith("skip") and r == 0 and k == 0:
+                        errors.append(f"bench_bvh_build: {line}")
             for t in parse_md_tables(out):
                 for row in t:
                     cpu = row.get("CPU ms ours / MEDIUM", "").split("/")
