@@ -48,8 +48,9 @@ void write_block(TriBlock4& b, const Vec3 (*v)[3], int n, TriangleTest test) {
     // loses more than a few ulps for hits far from the anchor vertex (2e-6 relative seen on
     // test slivers). |p x q|^2 is twice the area squared at every corner, so nn serves; p and
     // q are the two shorter edges.
-    const V3d d0 = p[2] - p[1], d1 = p[0] - p[2], d2 = p[1] - p[0];  // edges opposite vertex 0, 1, 2
-    const __m256d l0 = d0.dot(d0), l1 = d1.dot(d1), l2 = d2.dot(d2);
+    // squared lengths of the edges opposite vertex 0, 1, 2 (e2 and e1 are the last two, up to sign)
+    const V3d d0 = p[2] - p[1];
+    const __m256d l0 = d0.dot(d0), l1 = e2.dot(e2), l2 = e1.dot(e1);
     const __m256d longest = _mm256_max_pd(l0, _mm256_max_pd(l1, l2));
     const __m256d shorter = _mm256_blendv_pd(_mm256_blendv_pd(l0 * l1, l0 * l2, _mm256_cmp_pd(l1, longest, _CMP_EQ_OQ)),
                                              l1 * l2, _mm256_cmp_pd(l0, longest, _CMP_EQ_OQ));

@@ -94,10 +94,12 @@ std::string validate(const Bvh8& bvh, const TriangleMesh& mesh) {
           const uint32_t p = blk.prim[j];
           if (p == invalid_prim) {
             // bvh8.h: unused slots hold all-zero data
-            for (int c = 0; c < 3; ++c)
-              for (int a = 0; a < 3; ++a)
-                if (std::bit_cast<uint32_t>(blk.p[c][a][j]) != 0 || std::bit_cast<uint32_t>(blk.n[a][j]) != 0)
-                  return where + ": unused slot " + std::to_string(j) + " of block " + std::to_string(k) + " not zero";
+            bool zero = true;
+            for (int a = 0; a < 3; ++a) {
+              zero = zero && std::bit_cast<uint32_t>(blk.n[a][j]) == 0;
+              for (int c = 0; c < 3; ++c) zero = zero && std::bit_cast<uint32_t>(blk.p[c][a][j]) == 0;
+            }
+            if (!zero) return where + ": unused slot " + std::to_string(j) + " of block " + std::to_string(k) + " not zero";
             continue;
           }
           const std::string tri = where + ": triangle " + std::to_string(p);

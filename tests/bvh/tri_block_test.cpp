@@ -3,9 +3,9 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <array>
 #include <random>
 #include <vector>
-#include <array>
 
 namespace rs {
 namespace {
