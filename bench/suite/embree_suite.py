@@ -94,6 +94,12 @@ def with_sample_figures(d, pixels_spp):
     return d
 
 
+def engine(spec):
+    """(mode, extra arguments) of a section-9 engine MODE[:TRIANGLE], e.g. single:moller."""
+    mode, _, tri = spec.partition(":")
+    return mode, (["--triangle", tri] if tri else [])
+
+
 def run_comparison(rd, pathtracer, objs, modes, thread_counts, repeats, res, spp, max_depth, frames, errors):
     """{(scene, threads, engine): [figures per repeat]}, engine 'embree' or a raystream mode; inside each
     repeat all engines of one scene and thread count run back to back, in alternating order."""
@@ -108,15 +114,17 @@ def run_comparison(rd, pathtracer, objs, modes, thread_counts, repeats, res, spp
                     if e == "embree":
                         d = run_embree(embree_command(pathtracer, obj, res, t, max_depth, frames), w * h, errors)
                     else:
-                        d = with_sample_figures(rd.render(obj, e, res, spp, t, max_depth=max_depth,
-                                                          extra=raystream_extra()), w * h * spp)
+                        mode, tri = engine(e)
+                        d = with_sample_figures(rd.render(obj, mode, res, spp, t, max_depth=max_depth,
+                                                          extra=list(raystream_extra()) + tri), w * h * spp)
                     out[(n, t, e)].append(d)
     return out
 
 
 def raystream_command(obj, mode, res, spp, threads, max_depth):
     """The raystream command line the suite runs (as Renderer.render builds it, output paths shortened)."""
-    cmd = ["raystream", "render", obj, "--mode", mode, "--res", res, "--spp", str(spp), "--threads", str(threads),
+    mode, tri = engine(mode)
+    cmd = ["raystream", "render", obj, "--mode", mode, *tri, "--res", res, "--spp", str(spp), "--threads", str(threads),
            "--camera", meta_camera(obj), "--max-depth", str(max_depth), *raystream_extra(), "--stats", "stats.json",
            "-o", "out.exr", "-q"]
     return " ".join(cmd)

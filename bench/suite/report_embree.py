@@ -5,7 +5,8 @@ from common import fmt, fmt_range, md_table, paired_ratio, summary, write_csv
 from embree_suite import raystream_command
 from render_suite import STAGES
 
-LABEL = {"embree": "Embree pathtracer", "single": "single", "packet": "packet", "stream": "stream"}
+LABEL = {"embree": "Embree pathtracer", "single": "single", "single:moller": "single (Moller)", "packet": "packet",
+         "stream": "stream"}
 
 
 def _figures(runs, key):
@@ -41,13 +42,13 @@ def comparison(data, objs, modes, thread_counts, res_dir, cfg, commands, checks)
                     v = summary([d["time_breakdown_seconds"][st] / d["render_seconds"] for d in runs
                                  if d["render_seconds"] > 0])[0]
                     shares.append(fmt(None if v is None else 100 * v, 1))
-                stage_rows.append([n, t, m] + shares)
+                stage_rows.append([n, t, LABEL[m]] + shares)
     write_csv(os.path.join(res_dir, "9_vs_embree_pathtracer.csv"),
               ["scene", "threads", "engine", "mrays_median", "mrays_min", "mrays_max", "x_embree_median",
                "x_embree_min", "x_embree_max", "ns_per_sample", "rays_per_sample"], csv_rows)
     out = md_table(["scene", "threads"] + [f"{LABEL[e]} Mray/s" for e in engines], rows, "lr" + "r" * len(engines))
     out += "\nraystream ÷ Embree Mray/s, ratio inside each repeat (median, min–max):\n\n"
-    out += md_table(["scene", "threads"] + [f"{m} × Embree" for m in modes], ratio_rows, "lr" + "r" * len(modes))
+    out += md_table(["scene", "threads"] + [f"{LABEL[m]} × Embree" for m in modes], ratio_rows, "lr" + "r" * len(modes))
     out += ("\nWall time per path sample (ns, all threads together) / rays per sample (every ray query: camera or "
             "extension + shadow):\n\n")
     out += md_table(["scene", "threads"] + [LABEL[e] for e in engines], sample_rows, "lr" + "r" * len(engines))

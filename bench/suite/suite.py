@@ -22,6 +22,9 @@ from common import log, save_json  # noqa: E402
 from render_suite import scene_name  # noqa: E402
 
 MODES = ["single", "packet", "stream"]
+# Section 9 adds single mode with the Moller test, the triangle test of Embree's pathtracer (its default,
+# non-robust kernels): the like-for-like row of the single-ray baseline (MODE:TRIANGLE, embree_suite.engine).
+MODES9 = ["single", "single:moller", "packet", "stream"]
 TRAVERSALS = ["orst", "single", "drst"]  # the first is the renderer's default (--traversal auto)
 # Stream mode at other SIMD widths / stream sizes for section 2: (label, --simd, --stream-size,
 # extra flags). The default merges the remainders of one shader kind and defers each partial
@@ -184,15 +187,15 @@ def main():
             notes.append("section 9: Embree's `pathtracer` (Debian embree-tools) not found: not run")
         elif objs:
             res9, spp9, d9, fr9 = P["embree_res"], P["embree_spp"], P["embree_depth"], P["embree_frames"]
-            emb_data = timed("9", lambda: embree_suite.run_comparison(rd, pt, objs, MODES, thread_counts, P["embree_repeats"],
+            emb_data = timed("9", lambda: embree_suite.run_comparison(rd, pt, objs, MODES9, thread_counts, P["embree_repeats"],
                                                            res9, spp9, d9, fr9, errors))
             raw["vs_embree"] = {f"{n}|{t}|{e}": v for (n, t, e), v in emb_data.items()}
             checks = {n: (embree_suite.triangles_of(raystream, o), embree_suite.embree_scene_check(pt, o))
                       for n, o in objs.items()}
             cmds = report_embree.commands_for(
-                objs, lambda o, t: embree_suite.embree_command("pathtracer", o, res9, t, d9, fr9), MODES, res9, spp9,
+                objs, lambda o, t: embree_suite.embree_command("pathtracer", o, res9, t, d9, fr9), MODES9, res9, spp9,
                 thread_counts, d9)
-            body[9] = report_embree.comparison(emb_data, objs, MODES, thread_counts, res_dir,
+            body[9] = report_embree.comparison(emb_data, objs, MODES9, thread_counts, res_dir,
                                                f"{res9}, raystream {spp9} spp, Embree {fr9[0]} + {fr9[1]} frames of "
                                                f"1 spp, max depth {d9}", cmds, checks)
     mach["load_end"] = machine.load_now()

@@ -2,6 +2,7 @@
 #pragma once
 #include <sys/mman.h>
 #include <cstddef>
+#include <cstdint>
 #include <new>
 #include <utility>
 #include <vector>
@@ -23,6 +24,8 @@ struct AlignedAllocator {
   /// pages otherwise dominate a BVH build (Embree's os_malloc does the same).
   static constexpr std::size_t huge_threshold = std::size_t(1) << 20, huge_page = std::size_t(2) << 20;
   T* allocate(std::size_t n) {
+    // no size the round-up below could wrap (allocating too little) or push past PTRDIFF_MAX
+    if (n > (std::size_t(PTRDIFF_MAX) - huge_page) / sizeof(T)) throw std::bad_array_new_length();
     std::size_t bytes = n * sizeof(T);
     if (bytes < huge_threshold) return static_cast<T*>(::operator new(bytes, std::align_val_t(Align)));
     bytes = (bytes + huge_page - 1) & ~(huge_page - 1);

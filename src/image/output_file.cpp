@@ -153,7 +153,7 @@ void write_output(const std::string& path, const std::function<void(std::ostream
   // A regular file: write a temporary beside it, then rename it over the target.
   static std::atomic<unsigned> serial{0};
   const fs::path dir = t.path.has_parent_path() ? t.path.parent_path() : fs::path(".");
-  const fs::path tmp = dir / ("." + t.path.filename().string() + ".tmp" + std::to_string(::getpid()) + "-" +
+  const fs::path tmp = dir / (std::string(".") + t.path.filename().string() + ".tmp" + std::to_string(::getpid()) + "-" +
                               std::to_string(serial++));
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
   if (fd < 0) fail(path, std::string("cannot write: ") + std::strerror(errno));

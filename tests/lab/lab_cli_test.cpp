@@ -55,7 +55,7 @@ TEST(LabCli, CaptureCountHeatmapCompare) {
 
   std::string png[2];
   for (int i = 0; i < 2; ++i) {
-    const std::string out = w / ("h" + std::to_string(i) + ".png");
+    const std::string out = w / (std::string("h") + std::to_string(i) + ".png");
     const std::vector<std::string> heat = {"heatmap", "builtin:default", "--capture", cap, "--kind", "bounce1", "-o", out,
                                            "--threads", std::to_string(i + 1)};
     ASSERT_EQ(run_cli(heat).code, 0);
