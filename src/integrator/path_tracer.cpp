@@ -96,11 +96,32 @@ Vec3 PathTracer::trace_path(int x, int y, uint32_t sample) {
   V throughput(1.0f), radiance(0.0f);
   float prev_pdf = 0.0f;  // solid-angle pdf of the BSDF sample that made `ray`; 0: camera ray or delta lobe
   float prev_env_pdf = 0.0f;  // next-event estimation's pdf of the same direction (constant sky only)
+
+  // A vertex's shadow ray is traced after the extension ray that leaves it (5-9 % faster in
+  // bench/RESULTS.md section 9's A/B; why is not established: prefetching the next hit's
+  // shading data during the shadow ray measured nothing). Its contribution is added before the
+  // next vertex's, so the sum, and the image, are the same as in the order of the estimator.
+  struct {
+    Ray ray;
+    V c;
+    uint32_t bounce = 0;
+    bool active = false;
+  } shadow;
+  const auto trace_shadow = [&] {
+    if (!shadow.active) return;
+    shadow.active = false;
+    clock.enter(Stage::shadow);
+    const bool occluded = kernels_.occluded(bvh_, shadow.ray);
+    if (capture_)
+      keep(captured_[1], shadow.bounce + 1, CapturedRay{0, shadow.ray, Hit{}, uint8_t(occluded), pixel, sample});
+    if (!occluded) radiance = radiance + shadow.c;
+  };
   for (uint32_t bounce = 0;; ++bounce) {
     clock.enter(Stage::intersection);
     ++counters_.trace_batches;
     const Hit hit = kernels_.intersect(bvh_, ray);
     if (capture_) keep(captured_[0], bounce, CapturedRay{0, ray, hit, 0, pixel, sample});
+    trace_shadow();  // the previous vertex's
 
     // An escaped ray sees the environment, weighted against its next-event estimation.
     if (!hit.hit()) {
@@ -149,13 +170,8 @@ Vec3 PathTracer::trace_path(int x, int y, uint32_t sample) {
         const float w = power_heuristic<1>(lp.pdf, pdf_bsdf) * rcp(vmax(lp.pdf, 1e-30f));
         const V c = throughput * f * lp.le * w;
         if (max_component(c) > 0.0f && is_finite_(c.x + c.y + c.z)) {
-          clock.enter(Stage::shadow);
           ++counters_.shadow_rays;
-          const Ray shadow = make_ray(lp.org, lp.wi, lp.tfar);
-          const bool occluded = kernels_.occluded(bvh_, shadow);
-          if (capture_) keep(captured_[1], bounce + 1, CapturedRay{0, shadow, Hit{}, uint8_t(occluded), pixel, sample});
-          if (!occluded) radiance = radiance + c;
-          clock.enter(Stage::shading);
+          shadow = {make_ray(lp.org, lp.wi, lp.tfar), c, bounce, true};
         }
       }
     }
@@ -177,6 +193,7 @@ Vec3 PathTracer::trace_path(int x, int y, uint32_t sample) {
     ray = make_ray(offset_origin(sp.p, sp.ng, s.wi), s.wi);
     ++counters_.extension_rays;
   }
+  trace_shadow();  // the last vertex's, if the path ended after its light sample
   clock.enter(Stage::accumulation);
   return radiance.lane3(0);
 }
