@@ -52,10 +52,9 @@ def main():
                 for b, _ in builds:
                     rd = renderers[b]
                     for m in modes:
-                        mode, trav, tri = (m.split(":") + ["", ""])[:3]
-                        extra = list(embree_suite.raystream_extra()) + (["--triangle", tri] if tri else [])
-                        d = rd.render(obj, mode, res, spp, a.threads, traversal=trav or None, max_depth=depth,
-                                      extra=extra)
+                        mode, args = embree_suite.engine(m)
+                        d = rd.render(obj, mode, res, spp, a.threads, max_depth=depth,
+                                      extra=list(embree_suite.raystream_extra()) + args)
                         if d and e:
                             out.setdefault((name, b, m), []).append(
                                 (d["mrays_per_second"], d["mrays_per_second"] / e["mrays_per_second"],

@@ -95,9 +95,10 @@ def with_sample_figures(d, pixels_spp):
 
 
 def engine(spec):
-    """(mode, extra arguments) of a section-9 engine MODE[:TRIANGLE], e.g. single:moller."""
-    mode, _, tri = spec.partition(":")
-    return mode, (["--triangle", tri] if tri else [])
+    """(mode, extra arguments) of a section-9 engine MODE[:TRAVERSAL[:TRIANGLE]], e.g. single::moller (the
+    syntax of ab_embree.py's --modes)."""
+    mode, trav, tri = (spec.split(":") + ["", ""])[:3]
+    return mode, (["--traversal", trav] if trav else []) + (["--triangle", tri] if tri else [])
 
 
 def run_comparison(rd, pathtracer, objs, modes, thread_counts, repeats, res, spp, max_depth, frames, errors):

@@ -1,11 +1,12 @@
-"""Section 9 of RESULTS.md: raystream's three modes against Embree's pathtracer (tables, CSV, commands)."""
+"""Section 9 of RESULTS.md: raystream's three modes (and single mode with the Moller test) against Embree's
+pathtracer (tables, CSV, commands)."""
 import os
 
 from common import fmt, fmt_range, md_table, paired_ratio, summary, write_csv
 from embree_suite import raystream_command
 from render_suite import STAGES
 
-LABEL = {"embree": "Embree pathtracer", "single": "single", "single:moller": "single (Moller)", "packet": "packet",
+LABEL = {"embree": "Embree pathtracer", "single": "single", "single::moller": "single (Moller)", "packet": "packet",
          "stream": "stream"}
 
 

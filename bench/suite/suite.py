@@ -23,8 +23,8 @@ from render_suite import scene_name  # noqa: E402
 
 MODES = ["single", "packet", "stream"]
 # Section 9 adds single mode with the Moller test, the triangle test of Embree's pathtracer (its default,
-# non-robust kernels): the like-for-like row of the single-ray baseline (MODE:TRIANGLE, embree_suite.engine).
-MODES9 = ["single", "single:moller", "packet", "stream"]
+# non-robust kernels): the like-for-like row of the single-ray baseline (MODE:TRAVERSAL:TRIANGLE, embree_suite.engine).
+MODES9 = ["single", "single::moller", "packet", "stream"]
 TRAVERSALS = ["orst", "single", "drst"]  # the first is the renderer's default (--traversal auto)
 # Stream mode at other SIMD widths / stream sizes for section 2: (label, --simd, --stream-size,
 # extra flags). The default merges the remainders of one shader kind and defers each partial

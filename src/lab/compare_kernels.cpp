@@ -87,8 +87,10 @@ void print_table(const std::vector<CompareRow>& rows, std::FILE* out) {
   uint64_t total = 0;
   for (const CompareRow& r : rows) {
     std::string dis = std::to_string(r.disagreements);
-    if (r.recorded_disagreements >= 0) dis += '/';
-    dis += std::to_string(r.recorded_disagreements);
+    if (r.recorded_disagreements >= 0) {
+      dis += '/';
+      dis += std::to_string(r.recorded_disagreements);
+    }
     std::fprintf(out, "%-10s %-8s %-9s %9llu %9.2f %7.3f %8.2f %8.2f %8.2f %8.2f %9s\n", r.file.c_str(),
                  r.occluded ? "any" : "closest", r.kernel.c_str(), (unsigned long long)r.rays, r.mrays, r.ratio, r.nodes,
                  r.boxes, r.leaves, r.tris, dis.c_str());
