@@ -6,6 +6,7 @@
 #include <tbb/task_arena.h>
 #include <unistd.h>
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -227,6 +228,30 @@ TEST(CompareKernels, CountsADisagreement) {
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].recorded_disagreements, 3);
   EXPECT_EQ(rows[0].disagreements, 0u);
+}
+
+// The printed table's "disagree" column: the count against the first kernel, then "/recorded"
+// only where recorded results were given.
+TEST(CompareKernels, TableShowsRecordedDisagreementsOnlyWhenGiven) {
+  const auto table = [](int64_t recorded) {
+    lab::CompareRow r;
+    r.file = "camera";
+    r.kernel = "single";
+    r.rays = 10;
+    r.disagreements = 2;
+    r.recorded_disagreements = recorded;
+    std::FILE* f = std::tmpfile();
+    lab::print_table({r}, f);
+    std::rewind(f);
+    std::string text;
+    for (int c; (c = std::fgetc(f)) != EOF;) text += char(c);
+    std::fclose(f);
+    return text;
+  };
+  const std::string none = table(-1), three = table(3);
+  EXPECT_NE(none.find(" 2\n"), std::string::npos) << none;
+  EXPECT_EQ(none.find("-1"), std::string::npos) << none;
+  EXPECT_NE(three.find(" 2/3\n"), std::string::npos) << three;
 }
 
 }  // namespace
