@@ -97,10 +97,9 @@ Vec3 PathTracer::trace_path(int x, int y, uint32_t sample) {
   float prev_pdf = 0.0f;  // solid-angle pdf of the BSDF sample that made `ray`; 0: camera ray or delta lobe
   float prev_env_pdf = 0.0f;  // next-event estimation's pdf of the same direction (constant sky only)
 
-  // A vertex's shadow ray is traced after the extension ray that leaves it (5-9 % faster in
-  // bench/RESULTS.md section 9's A/B; why is not established: prefetching the next hit's
-  // shading data during the shadow ray measured nothing). Its contribution is added before the
-  // next vertex's, so the sum, and the image, are the same as in the order of the estimator.
+  // A vertex's shadow ray is traced after the extension ray that leaves it: 4-13 % more Mray/s
+  // (bench/RESULTS.md section 9, with the two explanations tried and refuted; why is open). Its
+  // contribution is added before the next vertex's, so the sum and the image stay the same.
   struct {
     Ray ray;
     V c;
