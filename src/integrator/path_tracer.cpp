@@ -97,9 +97,11 @@ Vec3 PathTracer::trace_path(int x, int y, uint32_t sample) {
   float prev_pdf = 0.0f;  // solid-angle pdf of the BSDF sample that made `ray`; 0: camera ray or delta lobe
   float prev_env_pdf = 0.0f;  // next-event estimation's pdf of the same direction (constant sky only)
 
-  // A vertex's shadow ray is traced after the extension ray that leaves it: 4-13 % more Mray/s
-  // (bench/RESULTS.md section 9, with the two explanations tried and refuted; why is open). Its
-  // contribution is added before the next vertex's, so the sum and the image stay the same.
+  // A vertex's shadow ray is traced after the extension ray that leaves it, so that its light
+  // sample's evaluation and the BSDF sampling, independent chains of arithmetic, execute
+  // together instead of on either side of a traversal loop: 4-13 % more Mray/s (an lfence between
+  // them takes it back; bench/RESULTS.md section 9). The contribution is added before the next
+  // vertex's, so the sum and the image stay the same.
   struct {
     Ray ray;
     V c;
