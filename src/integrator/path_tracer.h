@@ -1,11 +1,11 @@
 // Single mode: the reference path tracer of the paper's "single-ray tracing with scalar shading".
 // One path at a time, in a loop over its bounces: the closest hit (intersect1), the light it
 // may hit, next-event estimation with one shadow ray (occluded1; traced after the next extension
-// ray, which lets the shading work on either side of it overlap and sums the same), then BSDF sampling and Russian roulette, all with the
-// scalar (W = 1) shaders. No stream, no sort: the estimator in its plainest form. It is the
-// estimator of the SIMD shading kernel (shade.h) with the same random numbers per (pixel,
-// sample, bounce, dimension), so every mode renders the same image up to float rounding
-// (tests/integrator/render_test.cpp, SameImageAcrossModes).
+// ray, which lets the shading work on either side of it overlap and sums the same), then BSDF
+// sampling and Russian roulette, all with the scalar (W = 1) shaders. No stream, no sort: the
+// estimator in its plainest form. It is the estimator of the SIMD shading kernel (shade.h) with
+// the same random numbers per (pixel, sample, bounce, dimension), so every mode renders the same
+// image up to float rounding (tests/integrator/render_test.cpp, SameImageAcrossModes).
 #pragma once
 #include <cstdint>
 #include "bvh/bvh8.h"
