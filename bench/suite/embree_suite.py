@@ -115,17 +115,17 @@ def run_comparison(rd, pathtracer, objs, modes, thread_counts, repeats, res, spp
                     if e == "embree":
                         d = run_embree(embree_command(pathtracer, obj, res, t, max_depth, frames), w * h, errors)
                     else:
-                        mode, tri = engine(e)
+                        mode, args = engine(e)
                         d = with_sample_figures(rd.render(obj, mode, res, spp, t, max_depth=max_depth,
-                                                          extra=list(raystream_extra()) + tri), w * h * spp)
+                                                          extra=list(raystream_extra()) + args), w * h * spp)
                     out[(n, t, e)].append(d)
     return out
 
 
 def raystream_command(obj, mode, res, spp, threads, max_depth):
     """The raystream command line the suite runs (as Renderer.render builds it, output paths shortened)."""
-    mode, tri = engine(mode)
-    cmd = ["raystream", "render", obj, "--mode", mode, *tri, "--res", res, "--spp", str(spp), "--threads", str(threads),
+    mode, args = engine(mode)
+    cmd = ["raystream", "render", obj, "--mode", mode, *args, "--res", res, "--spp", str(spp), "--threads", str(threads),
            "--camera", meta_camera(obj), "--max-depth", str(max_depth), *raystream_extra(), "--stats", "stats.json",
            "-o", "out.exr", "-q"]
     return " ".join(cmd)

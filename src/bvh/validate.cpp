@@ -94,12 +94,13 @@ std::string validate(const Bvh8& bvh, const TriangleMesh& mesh) {
           const uint32_t p = blk.prim[j];
           if (p == invalid_prim) {
             // bvh8.h: unused slots hold all-zero data
-            bool zero = true;
-            for (int a = 0; a < 3; ++a) {
-              zero = zero && std::bit_cast<uint32_t>(blk.n[a][j]) == 0;
-              for (int c = 0; c < 3; ++c) zero = zero && std::bit_cast<uint32_t>(blk.p[c][a][j]) == 0;
-            }
-            if (!zero) return where + ": unused slot " + std::to_string(j) + " of block " + std::to_string(k) + " not zero";
+            const auto zero = [](float f) { return std::bit_cast<uint32_t>(f) == 0; };
+            bool all_zero = true;
+            for (int a = 0; a < 3; ++a)
+              all_zero = all_zero && zero(blk.n[a][j]) && zero(blk.p[0][a][j]) && zero(blk.p[1][a][j]) &&
+                         zero(blk.p[2][a][j]);
+            if (!all_zero)
+              return where + ": unused slot " + std::to_string(j) + " of block " + std::to_string(k) + " not zero";
             continue;
           }
           const std::string tri = where + ": triangle " + std::to_string(p);

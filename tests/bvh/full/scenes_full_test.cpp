@@ -25,20 +25,13 @@ TEST_P(Bvh8SharedScene, SpatialSplitTreeIsValidAndThreadCountIndependent) {
   const TriangleMesh& m = scene.mesh;
   BuildConfig cfg;
   cfg.spatial_splits = true;
-  Bvh8 one, two;
-  tbb::task_arena a1(1), a2(2);
-  a1.execute([&] { one = build_bvh8(m, cfg); });
-  a2.execute([&] { two = build_bvh8(m, cfg); });
+  const Bvh8 one = test::build_on(1, m, cfg);
   ASSERT_EQ(validate(one, m), "");
-  size_t valid = 0;
-  for (uint8_t v : m.valid) valid += v;
+  const size_t valid = test::valid_triangles(m);
   const Bvh8Stats s = compute_stats(one);
   EXPECT_GE(s.triangles_referenced, valid);
   EXPECT_LE(double(s.triangles_referenced), double(cfg.spatial_max_growth) * double(valid));
-  ASSERT_EQ(two.nodes.size(), one.nodes.size());
-  ASSERT_EQ(two.blocks.size(), one.blocks.size());
-  EXPECT_EQ(std::memcmp(two.nodes.data(), one.nodes.data(), one.node_bytes()), 0);
-  EXPECT_EQ(std::memcmp(two.blocks.data(), one.blocks.data(), one.block_bytes()), 0);
+  test::expect_identical_trees(one, test::build_on(2, m, cfg), GetParam());
 }
 
 INSTANTIATE_TEST_SUITE_P(Shared, Bvh8SharedScene,
