@@ -170,7 +170,7 @@ struct PacketTracer {
       HitAcc acc;
       if constexpr (!Any) acc.prim = prim[i];  // the best so far, for the tie rule (closer_hit)
       [[maybe_unused]] const TraversalStats before = st;
-      const bool occ = traverse1<T, Any, Exact, Stats, true>(bvh, r, ref, tfar[i], acc, st);
+      const bool occ = traverse1<T, Any, Exact, Stats, Prefetch::pushed_children>(bvh, r, ref, tfar[i], acc, st);
       if constexpr (Stats) lane_cost[i] += st.cost_since(before);
       if constexpr (Any) {
         if (occ) done = done | M::from_bits(1u << i);

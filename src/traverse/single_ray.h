@@ -7,10 +7,10 @@
 // order, so the largest box (the builder sorts slots by area) is visited first. Per-ISA TUs
 // only.
 //
-// Prefetching the hit children (Prefetch) is off for whole rays: it cost the single-ray
+// Prefetching the pushed children (Prefetch) is off for whole rays: it cost the single-ray
 // kernel 1-12 % on every ray kind and scene measured (bench/traverse/RESULTS-traverse.md,
 // Traversal IX). The stream and packet kernels keep it where they finish a subtree for a few
-// rays (without it stream-mode renders measured 1-2 % slower on breakfast-room).
+// rays (without it stream-mode renders measured 1-3 % slower on breakfast-room).
 #pragma once
 #include "bvh/bvh8.h"
 #include "core/error.h"
@@ -181,10 +181,12 @@ struct HitAcc {
   uint32_t prim = invalid_prim;
 };
 
+/// Whether traverse1 prefetches each hit child's node (or first leaf blocks) when it pushes it.
+enum class Prefetch { none, pushed_children };
+
 /// Traverses the subtree at `root` for one ray. Closest hit (Any = false): shrinks tfar and
 /// fills acc; returns false. Any hit: returns true at the first hit in [tnear, tfar].
-/// Prefetch: fetch every hit child's node or first leaf blocks when it is pushed.
-template <TriangleTest T, bool Any, bool Exact, bool Stats, bool Prefetch = false>
+template <TriangleTest T, bool Any, bool Exact, bool Stats, Prefetch Pf = Prefetch::none>
 RS_INLINE bool traverse1(const Bvh8& bvh, const Ray1& r, NodeRef root, float& tfar, HitAcc& acc, TraversalStats& st) {
   alignas(32) NodeRef stack_ref[single_stack_size + 8];
   alignas(32) float stack_dist[single_stack_size + 8];
@@ -213,7 +215,7 @@ RS_INLINE bool traverse1(const Bvh8& bvh, const Ray1& r, NodeRef root, float& tf
         ref = n.child[__builtin_ctz(bits)];
         continue;
       }
-      if constexpr (Prefetch)
+      if constexpr (Pf == Prefetch::pushed_children)
         for (uint32_t m = bits; m; m &= m - 1) prefetch_child(nodes, blocks, n.child[__builtin_ctz(m)]);
       RS_CHECK(sp + 8 <= single_stack_size, "BVH8 deeper than the traversal stack");
       if constexpr (Any) {

@@ -179,8 +179,8 @@ template <TriangleTest T, bool Any, bool Stats>
 RS_INLINE bool trace_single(const Bvh8& bvh, const Ray& ray, NodeRef root, float& tfar, HitAcc& acc, TraversalStats& st) {
   const bool exact = slab_exact(ray.dir, slab_reach(bvh, ray.org));
   const Ray1 r = make_ray1<T>(ray, exact);
-  return exact ? traverse1<T, Any, true, Stats, true>(bvh, r, root, tfar, acc, st)
-               : traverse1<T, Any, false, Stats, true>(bvh, r, root, tfar, acc, st);
+  return exact ? traverse1<T, Any, true, Stats, Prefetch::pushed_children>(bvh, r, root, tfar, acc, st)
+               : traverse1<T, Any, false, Stats, Prefetch::pushed_children>(bvh, r, root, tfar, acc, st);
 }
 
 /// Traces ids[0..count) chunk by chunk of at most stream_max_chunk rays: trace(n) runs the
@@ -474,14 +474,14 @@ RS_INLINE void lane_finish_single(const Bvh8& bvh, LaneScratch& sc, uint32_t r, 
   HitAcc acc;
   [[maybe_unused]] const TraversalStats before = st;
   if constexpr (Any) {
-    if (traverse1<T, true, false, Stats, true>(bvh, tr, ref, s.tfar, acc, st)) {
+    if (traverse1<T, true, false, Stats, Prefetch::pushed_children>(bvh, tr, ref, s.tfar, acc, st)) {
       sc.occluded[r] = 1;
       ++sc.occlusions;
       s.tfar = -inf;
     }
   } else {
     acc.prim = s.prim;  // the best so far, for the tie rule (closer_hit)
-    traverse1<T, false, false, Stats, true>(bvh, tr, ref, s.tfar, acc, st);
+    traverse1<T, false, false, Stats, Prefetch::pushed_children>(bvh, tr, ref, s.tfar, acc, st);
     if (acc.prim != s.prim) {
       s.u = acc.bu / acc.bd;
       s.v = acc.bv / acc.bd;
