@@ -4,8 +4,9 @@
 // ordered by entry distance, more are pushed far-to-near in the node's order[octant]
 // permutation (tinybvh's BVH8_CPU idea) with one compress, the nearest on top; stack entries
 // farther than the closest hit so far are dropped when popped. Any hit: children pushed in slot
-// order, so the largest box (the builder sorts slots by area) is visited first. Per-ISA TUs
-// only.
+// order, so the largest box (the builder sorts slots by area) is visited first. The child
+// entered next is read from the node, never from the stack just written: the loop is latency
+// bound, so the next node's address should wait on as little as possible. Per-ISA TUs only.
 //
 // Prefetching the pushed children (Prefetch) is off for whole rays: it cost the single-ray
 // kernel 1-12 % on every ray kind and scene measured (bench/traverse/RESULTS-traverse.md,
@@ -82,16 +83,19 @@ RS_INLINE vint8 far_to_near(uint32_t order) {
                           _mm256_set1_epi32(7));
 }
 
-/// Packs the slots of `perm` whose child bit is set in `bits`, keeping perm's order.
-RS_INLINE vint8 compress_slots(vint8 perm, uint32_t bits) {
-  // the hit bits in permuted order: bit i = bits bit perm[i]
+/// The hit bits in permuted order: bit i = bit perm[i] of bits.
+RS_INLINE uint32_t permuted_hits(vint8 perm, uint32_t bits) {
   const vint8 lane_bit = _mm256_sllv_epi32(_mm256_set1_epi32(1), perm);
-  const vmask8 hit_p(_mm256_cmpeq_epi32(_mm256_and_si256(lane_bit, _mm256_set1_epi32(int(bits))), lane_bit));
+  return movemask(vmask8(_mm256_cmpeq_epi32(_mm256_and_si256(lane_bit, _mm256_set1_epi32(int(bits))), lane_bit)));
+}
+
+/// Packs the lanes of v set in m, keeping their order.
+RS_INLINE vint8 compress_lanes(vint8 v, uint32_t m) {
 #if defined(RS_ISA_avx512)
   // register-form compress: the memory form is microcoded and slow on Zen 4
-  return _mm256_maskz_compress_epi32(__mmask8(movemask(hit_p)), perm);
+  return _mm256_maskz_compress_epi32(__mmask8(m), v);
 #else
-  return _mm256_permutevar8x32_epi32(perm, compress_permutation8(movemask(hit_p)));
+  return _mm256_permutevar8x32_epi32(v, compress_permutation8(m));
 #endif
 }
 
@@ -222,16 +226,13 @@ RS_INLINE bool traverse1(const Bvh8& bvh, const Ray1& r, NodeRef root, float& tf
         // the last slot (largest box, the likeliest occluder) on top. Near-to-far order was
         // 1.6-3x slower on rays from surfaces inside rooms: the near boxes hold the clutter
         // around the origin, the far ones the walls.
-        const vint8 child = vint8::load(reinterpret_cast<const int32_t*>(n.child));
-#if defined(RS_ISA_avx512)
-        const vint8 packed = _mm256_maskz_compress_epi32(__mmask8(bits), child);
-#else
-        const vint8 packed = _mm256_permutevar8x32_epi32(child, compress_permutation8(bits));
-#endif
+        const vint8 packed = compress_lanes(vint8::load(reinterpret_cast<const int32_t*>(n.child)), bits);
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(stack_ref + sp), packed);
         sp += __builtin_popcount(bits) - 1;
         if constexpr (Stats) st.stack_pushes += uint32_t(__builtin_popcount(bits) - 1);
-        ref = stack_ref[sp];
+        // the top, the last hit slot, from the node: reloading it from the store just made
+        // waited on the compress (+4-9 % any hit, Traversal X)
+        ref = n.child[31 - __builtin_clz(bits)];
         continue;
       } else {
         if (__builtin_popcount(bits) == 2) {
@@ -248,13 +249,23 @@ RS_INLINE bool traverse1(const Bvh8& bvh, const Ray1& r, NodeRef root, float& tf
           ref = n.child[near];
           continue;
         }
-        const vint8 slots = compress_slots(far_to_near(n.order[r.octant]), bits);
+        const uint32_t order = n.order[r.octant];
+        const vint8 perm = far_to_near(order);
+        const uint32_t hp = permuted_hits(perm, bits);
+        const vint8 slots = compress_lanes(perm, hp);
         const vint8 kids = _mm256_permutevar8x32_epi32(vint8::load(reinterpret_cast<const int32_t*>(n.child)), slots);
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(stack_ref + sp), kids);
         _mm256_storeu_ps(stack_dist + sp, _mm256_permutevar8x32_ps(tn, slots));
         sp += __builtin_popcount(bits) - 1;
         if constexpr (Stats) st.stack_pushes += uint32_t(__builtin_popcount(bits) - 1);
-        ref = stack_ref[sp];
+        // The nearest (the packed list's top) from the node, not reloaded from the stack; and by
+        // a branch on whether the order's first child is hit (mostly so with 3+ hits): predicted,
+        // it lets the next node's loads start before the box test and the compress resolve
+        // (+2-5 % closest hit, bench/traverse/RESULTS-traverse.md Traversal X). Lane l of perm
+        // is nibble 7 - l.
+        const uint32_t s0 = order & 7u;
+        if (__builtin_expect((bits >> s0) & 1u, 1)) ref = n.child[s0];
+        else ref = n.child[(order >> (4 * (__builtin_clz(hp) - 24))) & 7u];
       }
     }
     if (ref == bvh8_empty) continue;
