@@ -39,6 +39,8 @@ struct OrstScratch : LaneScratch {
   aligned_vector<uint32_t> ids;
   /// frames[d * n + i]: children hit by ray i of the list of the level-d node in flight
   aligned_vector<uint8_t> frames;
+  /// The group's node stack: entries [0, top) are in use (orst_group's top); a visit writes
+  /// all 8 candidates past top and advances top by the hit ones, so it is kept 8 longer.
   std::vector<OrstEntry> stack;
   /// Any hit: LaneScratch::occlusions when the list of the level-d node in flight was made. No
   /// ray of that list is occluded while the count is the same, so its pops need no check.
@@ -80,7 +82,7 @@ RS_INLINE uint32_t orst_test_rays(const Bvh8Node& n, uint32_t octant, const Lane
 /// hit frames and pushes the children hit by any of them, farthest in `order` first.
 template <int W, TriangleTest T, OrstTuning Tn, bool Any, bool Stats>
 RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32_t octant, OrstScratch& sc, uint32_t base,
-                          uint32_t k, uint32_t stream_n, TraversalStats& st) {
+                          uint32_t k, uint32_t stream_n, uint32_t& top, TraversalStats& st) {
   const uint32_t* ids = sc.ids.data() + base;
   // + 16 bytes: the filters load 16 (8) frames at a time
   if (sc.frames.size() < size_t(d + 1) * stream_n + 16) sc.frames.resize(size_t(d + 2) * stream_n + 16);
@@ -99,18 +101,26 @@ RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32
       st.charge(rays[ids[i]].id, push_cost(uint32_t(std::popcount(uint32_t(frame[i])))));
     }
   }
+  // every candidate written, the hit ones kept: a branch per child mispredicts
+  if (sc.stack.size() < size_t(top) + 8) sc.stack.resize(2 * (size_t(top) + 8));
+  OrstEntry* out = sc.stack.data() + top;
+  uint32_t m = 0;
   if constexpr (Any) {
     // any hit: the largest hit box first, as the single-ray kernel (the builder sorts slots by
     // increasing box area; a large box is the likeliest occluder): the last slot on top
-    for (uint32_t s = 0; s < 8; ++s)
-      if ((any_hit >> s) & 1u) sc.stack.push_back({n.child[s], s, d, base, k});
+    for (uint32_t s = 0; s < 8; ++s) {
+      out[m] = {n.child[s], s, d, base, k};
+      m += (any_hit >> s) & 1u;
+    }
   } else {
     const uint32_t order = n.order[octant];
     for (int j = 7; j >= 0; --j) {
       const uint32_t s = (order >> (4 * j)) & 15u;
-      if ((any_hit >> s) & 1u) sc.stack.push_back({n.child[s], s, d, base, k});
+      out[m] = {n.child[s], s, d, base, k};
+      m += (any_hit >> s) & 1u;
     }
   }
+  top += m;
   if constexpr (Tn.prefetch)
     for (uint32_t b = any_hit; b; b &= b - 1) prefetch_ref(bvh, n.child[std::countr_zero(b)]);
 }
@@ -190,13 +200,12 @@ RS_INLINE uint32_t orst_filter8(const uint32_t* in, uint32_t count, const uint8_
 template <int W, TriangleTest T, OrstTuning Tn, bool Any, bool Stats>
 void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t base, uint32_t count, uint32_t octant, uint32_t stream_n,
                 uint32_t stack0, TraversalStats& st) {
-  sc.stack.clear();
+  uint32_t top = 0;
   if constexpr (Stats)  // the root entry, as the other kernels count it
     for (uint32_t i = 0; i < count; ++i) st.charge(sc.rays[sc.ids[base + i]].id, pop_cost());
-  orst_visit<W, T, Tn, Any, Stats>(bvh, bvh.nodes[0], 0, octant, sc, base, count, stream_n, st);
-  while (!sc.stack.empty()) {
-    const OrstEntry e = sc.stack.back();
-    sc.stack.pop_back();
+  orst_visit<W, T, Tn, Any, Stats>(bvh, bvh.nodes[0], 0, octant, sc, base, count, stream_n, top, st);
+  while (top > 0) {
+    const OrstEntry e = sc.stack[--top];
     const uint8_t* occluded = Any && sc.occlusions != sc.list_occlusions[e.depth] ? sc.occluded.data() : nullptr;
 
     // the parent's rays that hit this child, into the stretch after the parent's list
@@ -233,7 +242,7 @@ void orst_group(const Bvh8& bvh, OrstScratch& sc, uint32_t base, uint32_t count,
         continue;
       }
     } else if (k >= Tn.min_rays) {
-      orst_visit<W, T, Tn, Any, Stats>(bvh, bvh.nodes[node_index(e.ref)], e.depth + 1, octant, sc, out, k, stream_n, st);
+      orst_visit<W, T, Tn, Any, Stats>(bvh, bvh.nodes[node_index(e.ref)], e.depth + 1, octant, sc, out, k, stream_n, top, st);
       continue;
     }
     // small groups: single-ray traversal of the subtree
