@@ -101,24 +101,18 @@ RS_INLINE void orst_visit(const Bvh8& bvh, const Bvh8Node& n, uint32_t d, uint32
       st.charge(rays[ids[i]].id, push_cost(uint32_t(std::popcount(uint32_t(frame[i])))));
     }
   }
-  // every candidate written, the hit ones kept: a branch per child mispredicts
+  // Pushed far to near in `order` (nibble 0 on top). Any hit: slot order, the last slot on
+  // top, as the single-ray kernel (the builder sorts slots by increasing box area; a large box
+  // is the likeliest occluder): 0x01234567 has nibble j = 7 - j. Every candidate is written
+  // and the hit ones kept: a branch per child mispredicts.
+  const uint32_t order = Any ? 0x01234567u : n.order[octant];
   if (sc.stack.size() < size_t(top) + 8) sc.stack.resize(2 * (size_t(top) + 8));
   OrstEntry* out = sc.stack.data() + top;
   uint32_t m = 0;
-  if constexpr (Any) {
-    // any hit: the largest hit box first, as the single-ray kernel (the builder sorts slots by
-    // increasing box area; a large box is the likeliest occluder): the last slot on top
-    for (uint32_t s = 0; s < 8; ++s) {
-      out[m] = {n.child[s], s, d, base, k};
-      m += (any_hit >> s) & 1u;
-    }
-  } else {
-    const uint32_t order = n.order[octant];
-    for (int j = 7; j >= 0; --j) {
-      const uint32_t s = (order >> (4 * j)) & 15u;
-      out[m] = {n.child[s], s, d, base, k};
-      m += (any_hit >> s) & 1u;
-    }
+  for (int j = 7; j >= 0; --j) {
+    const uint32_t s = (order >> (4 * j)) & 15u;
+    out[m] = {n.child[s], s, d, base, k};
+    m += (any_hit >> s) & 1u;
   }
   top += m;
   if constexpr (Tn.prefetch)
