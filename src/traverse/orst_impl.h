@@ -54,24 +54,29 @@ inline OrstScratch& orst_scratch() {
 }
 
 /// Frames of the k rays ids[0, k) at n, one ray (or two, AVX-512) per instruction over the
-/// children. Returns the children hit by any of them.
+/// children. Returns the children hit by any of them. The node's planes are loaded (AVX-512:
+/// and permuted) once for all the rays: the frame stores are bytes, which may alias the node,
+/// so the compiler would otherwise reload them after every ray.
 template <bool Wide, bool Robust>
 RS_INLINE uint32_t orst_test_rays(const Bvh8Node& n, uint32_t octant, const LaneRay* rays, const uint32_t* ids, uint32_t k,
                                   uint8_t* frame) {
   uint32_t any_hit = 0, i = 0;
 #if defined(RS_ISA_avx512)
-  if constexpr (Wide)
+  if constexpr (Wide) {
+    const NodePlanes16 planes = node_planes2(n, octant, octant);
     for (; i + 1 < k; i += 2) {
       vfloat16 tn;
-      const uint32_t bits = ray_box_hits2<Robust>(n, rays[ids[i]], rays[ids[i + 1]], octant, octant, tn);
+      const uint32_t bits = ray_box_hits2<Robust>(planes, rays[ids[i]], rays[ids[i + 1]], tn);
       frame[i] = uint8_t(bits);
       frame[i + 1] = uint8_t(bits >> 8);
       any_hit |= bits;
     }
+  }
 #endif
+  const NodePlanes8 planes = node_planes(n, octant);
   for (; i < k; ++i) {
     vfloat8 tn;
-    const uint32_t bits = ray_box_hits<Robust>(n, rays[ids[i]], octant, tn);
+    const uint32_t bits = ray_box_hits<Robust>(planes, rays[ids[i]], tn);
     frame[i] = uint8_t(bits);
     any_hit |= bits;
   }

@@ -238,19 +238,33 @@ RS_INLINE vint<W> lane_records(const uint32_t* ids) {
   return loadu<W>(reinterpret_cast<const int32_t*>(ids)) << 4;
 }
 
-/// Child hit bits of local ray s (octant `octant`) at node n, entry distances in tn: the
-/// single-ray kernel's "1 ray x 8 children" test on the ray's record.
-template <bool Robust>
-RS_INLINE uint32_t ray_box_hits(const Bvh8Node& n, const LaneRay& s, uint32_t octant, vfloat8& tn) {
+/// A node's entry and exit planes for the rays of one octant, loaded once for all the rays a
+/// visit tests.
+struct NodePlanes8 {
   vfloat8 pn[3], pf[3];
+};
+RS_INLINE NodePlanes8 node_planes(const Bvh8Node& n, uint32_t octant) {
+  NodePlanes8 p;
   for (int a = 0; a < 3; ++a) {
     const uint32_t near = uint32_t(64 * a) + ((octant >> a) & 1u) * 32u;
-    pn[a] = node_plane(n, near);
-    pf[a] = node_plane(n, near ^ 32u);
+    p.pn[a] = node_plane(n, near);
+    p.pf[a] = node_plane(n, near ^ 32u);
   }
+  return p;
+}
+
+/// Child hit bits of local ray s at a node's planes p (of the ray's octant), entry distances
+/// in tn: the single-ray kernel's "1 ray x 8 children" test on the ray's record.
+template <bool Robust>
+RS_INLINE uint32_t ray_box_hits(const NodePlanes8& p, const LaneRay& s, vfloat8& tn) {
   const vfloat8 rdir[3] = {vfloat8(s.rdir[0]), vfloat8(s.rdir[1]), vfloat8(s.rdir[2])};
   const vfloat8 c[3] = {vfloat8(s.c[0]), vfloat8(s.c[1]), vfloat8(s.c[2])};
-  return movemask(slab_test<false, Robust>(pn, pf, rdir, c, vfloat8(s.e), vfloat8(s.tnear), vfloat8(s.tfar), tn));
+  return movemask(slab_test<false, Robust>(p.pn, p.pf, rdir, c, vfloat8(s.e), vfloat8(s.tnear), vfloat8(s.tfar), tn));
+}
+
+template <bool Robust>
+RS_INLINE uint32_t ray_box_hits(const Bvh8Node& n, const LaneRay& s, uint32_t octant, vfloat8& tn) {
+  return ray_box_hits<Robust>(node_planes(n, octant), s, tn);
 }
 
 #if defined(RS_ISA_avx512)
@@ -264,25 +278,42 @@ RS_INLINE __m512i near_index(bool neg_a, bool neg_b) {
   return _mm512_mask_add_epi32(base, k, base, _mm512_set1_epi32(8));
 }
 
-/// ray_box_hits of two rays (octants oa, ob) in one 16-wide op (bits 0..7: a, 8..15: b),
-/// bit-identical to two ray_box_hits calls. A node's lo and hi planes of an axis are one
-/// 64-byte line, so each axis is one load and two permutes.
-template <bool Robust>
-RS_INLINE uint32_t ray_box_hits2(const Bvh8Node& n, const LaneRay& a, const LaneRay& b, uint32_t oa, uint32_t ob,
-                                 vfloat16& tn) {
+/// A node's entry and exit planes for two rays of octants oa (lanes 0..7) and ob (8..15). A
+/// node's lo and hi planes of an axis are one 64-byte line, so each axis is one load and two
+/// permutes.
+struct NodePlanes16 {
+  vfloat16 pn[3], pf[3];
+};
+RS_INLINE NodePlanes16 node_planes2(const Bvh8Node& n, uint32_t oa, uint32_t ob) {
   const __m512i eight = _mm512_set1_epi32(8);
   const float* planes[3] = {n.lo_x, n.lo_y, n.lo_z};
-  vfloat16 pn[3], pf[3], rdir[3], c[3];
+  NodePlanes16 p;
   for (int k = 0; k < 3; ++k) {
     const __m512i ni = near_index((oa >> k) & 1u, (ob >> k) & 1u);
-    const __m512 p = _mm512_load_ps(planes[k]);
-    pn[k] = _mm512_permutexvar_ps(ni, p);
-    pf[k] = _mm512_permutexvar_ps(_mm512_xor_si512(ni, eight), p);
+    const __m512 v = _mm512_load_ps(planes[k]);
+    p.pn[k] = _mm512_permutexvar_ps(ni, v);
+    p.pf[k] = _mm512_permutexvar_ps(_mm512_xor_si512(ni, eight), v);
+  }
+  return p;
+}
+
+/// ray_box_hits of two rays in one 16-wide op (bits 0..7: a, 8..15: b) at the planes of their
+/// octants, bit-identical to two ray_box_hits calls.
+template <bool Robust>
+RS_INLINE uint32_t ray_box_hits2(const NodePlanes16& p, const LaneRay& a, const LaneRay& b, vfloat16& tn) {
+  vfloat16 rdir[3], c[3];
+  for (int k = 0; k < 3; ++k) {
     rdir[k] = pair_lanes(a.rdir[k], b.rdir[k]);
     c[k] = pair_lanes(a.c[k], b.c[k]);
   }
-  return movemask(slab_test<false, Robust>(pn, pf, rdir, c, pair_lanes(a.e, b.e), pair_lanes(a.tnear, b.tnear),
-                                   pair_lanes(a.tfar, b.tfar), tn));
+  return movemask(slab_test<false, Robust>(p.pn, p.pf, rdir, c, pair_lanes(a.e, b.e), pair_lanes(a.tnear, b.tnear),
+                                           pair_lanes(a.tfar, b.tfar), tn));
+}
+
+template <bool Robust>
+RS_INLINE uint32_t ray_box_hits2(const Bvh8Node& n, const LaneRay& a, const LaneRay& b, uint32_t oa, uint32_t ob,
+                                 vfloat16& tn) {
+  return ray_box_hits2<Robust>(node_planes2(n, oa, ob), a, b, tn);
 }
 #endif
 
