@@ -65,16 +65,24 @@ RS_INLINE vfloat8 node_plane(const Bvh8Node& n, uint32_t byte_offset) {
   return vfloat8::load(reinterpret_cast<const float*>(reinterpret_cast<const char*>(&n) + byte_offset));
 }
 
+/// A node's entry (pn) and exit (pf) planes per axis, for rays with these near-plane offsets.
+struct NodePlanes8 {
+  vfloat8 pn[3], pf[3];
+};
+RS_INLINE NodePlanes8 node_planes(const Bvh8Node& n, const uint32_t (&near)[3]) {
+  return {{node_plane(n, near[0]), node_plane(n, near[1]), node_plane(n, near[2])},
+          {node_plane(n, near[0] ^ 32u), node_plane(n, near[1] ^ 32u), node_plane(n, near[2] ^ 32u)}};
+}
+
 /// Bits of the children of n whose padded slab interval meets [tnear, tfar]; tn gets their
 /// entry distances.
 template <bool Exact, bool Robust>
 RS_INLINE uint32_t node_hits(const Bvh8Node& n, const Ray1& r, float tfar, vfloat8& tn) {
-  const vfloat8 pn[3] = {node_plane(n, r.near[0]), node_plane(n, r.near[1]), node_plane(n, r.near[2])};
-  const vfloat8 pf[3] = {node_plane(n, r.near[0] ^ 32u), node_plane(n, r.near[1] ^ 32u), node_plane(n, r.near[2] ^ 32u)};
+  const NodePlanes8 p = node_planes(n, r.near);
   const SlabRay& s = r.slab;
   const vfloat8 rdir[3] = {vfloat8(s.rdir[0]), vfloat8(s.rdir[1]), vfloat8(s.rdir[2])};
   const vfloat8 c[3] = {vfloat8(s.c[0]), vfloat8(s.c[1]), vfloat8(s.c[2])};
-  return movemask(slab_test<Exact, Robust>(pn, pf, rdir, c, vfloat8(s.e), vfloat8(r.tnear), vfloat8(tfar), tn));
+  return movemask(slab_test<Exact, Robust>(p.pn, p.pf, rdir, c, vfloat8(s.e), vfloat8(r.tnear), vfloat8(tfar), tn));
 }
 
 /// Lane i of the result = child slot of nibble 7 - i of `order`: far-to-near.

@@ -238,12 +238,11 @@ RS_INLINE vint<W> lane_records(const uint32_t* ids) {
   return loadu<W>(reinterpret_cast<const int32_t*>(ids)) << 4;
 }
 
-/// A node's entry and exit planes for the rays of one octant, loaded once for all the rays a
-/// visit tests.
-struct NodePlanes8 {
-  vfloat8 pn[3], pf[3];
-};
+/// A node's planes for the rays of one octant (single_ray.h's node_planes), loaded once for
+/// all the rays a visit tests.
 RS_INLINE NodePlanes8 node_planes(const Bvh8Node& n, uint32_t octant) {
+  // near_plane_offsets written out: through its array GCC compiles the ORST loop differently,
+  // and that code was not the one measured
   NodePlanes8 p;
   for (int a = 0; a < 3; ++a) {
     const uint32_t near = uint32_t(64 * a) + ((octant >> a) & 1u) * 32u;
