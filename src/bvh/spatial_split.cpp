@@ -12,7 +12,9 @@ constexpr int spatial_bins = 16;  // Embree uses 16 spatial bins too
 /// Splits the part of triangle t inside box at x[axis] = pos into the bounds of its left and
 /// right pieces (Embree's TriangleSplitter): vertices go to their side, edge crossings to
 /// both, each widened by a relative 2^-20 against rounding, then clipped to box. A piece
-/// that does not exist comes back empty.
+/// that does not exist comes back empty. box by value: find_spatial passes its rest as box
+/// and as right; by reference, resetting right emptied box before the clip (the left pieces
+/// shrank to slivers at the plane and spatial splits were mis-costed).
 struct Tri {
   alignas(16) float v[3][4];
   Tri(const TriangleMesh& mesh, uint32_t t) {
@@ -23,7 +25,7 @@ struct Tri {
   }
 };
 
-void split_triangle(const Tri& tri, int axis, float pos, const Box4& box, Box4& left, Box4& right) {
+void split_triangle(const Tri& tri, int axis, float pos, const Box4 box, Box4& left, Box4& right) {
   const float (&v)[3][4] = tri.v;
   left = Box4{};
   right = Box4{};
