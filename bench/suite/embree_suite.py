@@ -48,19 +48,34 @@ def embree_isa():
     return isa if isa in ("avx2", "avx512") else None
 
 
+def spatial_splits():
+    """RS_BENCH_BVH=spatial: both sides build with spatial splits (raystream `--bvh spatial`, Embree
+    `tri_builder=sah_fast_spatial`, the builder of its high build quality); else each its default (object splits)."""
+    v = os.environ.get("RS_BENCH_BVH", "object")
+    if v not in ("object", "spatial"):
+        raise SystemExit(f"RS_BENCH_BVH={v}: expected object or spatial")
+    return v == "spatial"
+
+
+def embree_rtcore():
+    """Embree's device configuration: the ISA (embree_isa) and the builder (spatial_splits), or None."""
+    parts = ([f"isa={embree_isa()}"] if embree_isa() else []) + (["tri_builder=sah_fast_spatial"] if spatial_splits() else [])
+    return ",".join(parts) or None
+
+
 def embree_command(pathtracer, obj, res, threads, max_depth, frames):
     """The pathtracer command line for obj at the meta.json camera (`--fov` is vertical, as raystream's vfov)."""
     cam = [float(x) for x in meta_camera(obj).split(",")]
     w, h = res.split("x")
     f = lambda v: [repr(x) for x in v]  # noqa: E731
-    isa = ["--rtcore", f"isa={embree_isa()}"] if embree_isa() else []
+    isa = ["--rtcore", embree_rtcore()] if embree_rtcore() else []
     return pinned([pathtracer, "-i", obj, "--size", w, h, "--vp", *f(cam[0:3]), "--vi", *f(cam[3:6]), "--vu", *f(cam[6:9]),
              "--fov", repr(cam[9]), "--ambientlight", *f(SKY), "--max-path-length", str(max_depth),
              "--threads", str(threads), *isa, "--benchmark", str(frames[0]), str(frames[1])], threads)
 
 
 def raystream_extra():
-    return ("--sky", ",".join(repr(x) for x in SKY))
+    return ("--sky", ",".join(repr(x) for x in SKY)) + (("--bvh", "spatial") if spatial_splits() else ())
 
 
 def parse_embree(out, pixels):

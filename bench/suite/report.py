@@ -67,7 +67,9 @@ INTRO = {
         "BENCHMARK_RENDER_MRAYPS_AVG: the mean of per-frame Mray/s over the frames left after dropping the slowest "
         "quarter (1 of 5), which favours it a little; raystream's is all rays ÷ `render_seconds` of one render. "
         "Each side runs its widest ISA; with `RS_FORCE_ISA=avx2` in the environment the suite also passes "
-        "`--rtcore isa=avx2` to Embree."),
+        "`--rtcore isa=avx2` to Embree. Both build their BVH with object splits (binned SAH, Embree's default); "
+        "with `RS_BENCH_BVH=spatial` both use spatial splits (raystream `--bvh spatial`, Embree "
+        "`--rtcore tri_builder=sah_fast_spatial`, the builder of its high quality)."),
     8: ("Stream mode on the given thread counts (`--threads`); speed-up over the first count inside each repeat "
         "(thread counts alternate between repeats). Efficiency = speed-up ÷ thread ratio."),
 }

@@ -4,7 +4,9 @@
 // All threads (TBB), median of repeats, variants interleaved within each repeat.
 //
 //   bench_traverse [--rays N] [--repeats R] [--threads T] [--filter KERNEL] [--set camera|diffuse|shadow]
-//                  [--max-leaf N] [--spatial] [--cpu-time] [SCENE ...]
+//                  [--max-leaf N] [--spatial] [--embree-quality medium|high] [--cpu-time] [SCENE ...]
+// --spatial builds our BVH with spatial splits; compare it with --embree-quality high (Embree's
+// spatial-split build), the like-for-like reference.
 // --cpu-time (with --threads 1): the calling thread's CPU time instead of wall time.
 // SCENE: a path or builtin:NAME; default: every shared scene (RS_SCENES_DIR) + builtin:materials-100.
 #include <embree3/rtcore.h>
@@ -98,6 +100,10 @@ static int bench_main(int argc, char** argv) {
   app.add_option("--filter", filter, "only kernels whose name contains this");
   app.add_option("--max-leaf", build.max_leaf_size, "BVH leaf size limit")->check(CLI::Range(1, 32));
   app.add_flag("--spatial", build.spatial_splits, "build with spatial splits");
+  RTCBuildQuality embree_quality = RTC_BUILD_QUALITY_MEDIUM;
+  app.add_option("--embree-quality", embree_quality, "Embree's build: medium (its default, binned SAH) or high (spatial splits)")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, RTCBuildQuality>{{"medium", RTC_BUILD_QUALITY_MEDIUM},
+                                                                                 {"high", RTC_BUILD_QUALITY_HIGH}}));
   app.add_option("--triangle", build.triangle_test, "our triangle test: watertight or moller")
       ->transform(CLI::CheckedTransformer(std::map<std::string, TriangleTest>{{"watertight", TriangleTest::watertight},
                                                                               {"moller", TriangleTest::moller}}));
@@ -130,7 +136,7 @@ static int bench_main(int argc, char** argv) {
     std::unique_ptr<EmbreeScene> emb[3][2];
     for (Isa isa : isas)
       for (int robust = 0; robust < 2; ++robust)
-        emb[int(isa)][robust] = std::make_unique<EmbreeScene>(scene.mesh, robust != 0, RTC_BUILD_QUALITY_MEDIUM,
+        emb[int(isa)][robust] = std::make_unique<EmbreeScene>(scene.mesh, robust != 0, embree_quality,
                                                               isa == Isa::avx2 ? "isa=avx2" : nullptr);
     const EmbreeScene& native = *emb[int(isas.back())][0];
     std::vector<std::pair<std::string, RayBatch>> sets = ray_sets(scene, native, n);

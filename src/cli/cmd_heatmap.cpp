@@ -69,10 +69,7 @@ int run_heatmap(const HeatmapArgs& a) {
   std::vector<lab::HeatmapPanel> panels;
   for (const std::string& b : builds)
     for (const std::string& t : tests) {
-      BuildConfig build;
-      build.triangle_test = parse_triangle_test(t);
-      build.spatial_splits = b == "spatial";
-      const Bvh8 bvh = build_bvh8(scene.mesh, build);
+      const Bvh8 bvh = build_bvh8(scene.mesh, build_config(t, b));
       for (Kernel k : kernels) {
         std::vector<RayCost> cost(rays.size());
         lab::TraceResults res(rays.size());

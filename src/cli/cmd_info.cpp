@@ -18,10 +18,12 @@ CLI::App* add_info(CLI::App& app, InfoArgs& a) {
   c->footer(
       "Examples:\n"
       "  raystream info builtin:cornell\n"
-      "  raystream info ../shared/scenes/sponza-dabrovic/sponza-dabrovic.glb --json");
+      "  raystream info ../shared/scenes/sponza-dabrovic/sponza-dabrovic.glb --json\n"
+      "  raystream info scene.obj --bvh spatial   (the tree with spatial splits)");
   c->add_option("scene", a.scene, "Scene file (.gltf, .glb, .obj) or builtin:NAME")->required();
   c->add_flag("--json", a.json, "Print one JSON object instead of text");
   c->add_option("--threads", a.threads, "Threads for the BVH build (0 = all)")->check(CLI::Range(0, 1024));
+  add_bvh_option(c, a.bvh);
   return c;
 }
 
@@ -34,7 +36,7 @@ int run_info(const InfoArgs& a) {
   for (uint8_t v : scene.mesh.valid) valid += v;
 
   Stopwatch sw;
-  Bvh8 bvh = build_bvh8(scene.mesh);
+  Bvh8 bvh = build_bvh8(scene.mesh, build_config("watertight", a.bvh));
   const double build_seconds = sw.seconds();
   const Bvh8Stats st = compute_stats(bvh);
 
@@ -60,7 +62,8 @@ int run_info(const InfoArgs& a) {
                    {"from_file", scene.has_camera}};
     j["isa"] = isa_name(active_isa());
     j["warnings"] = scene.warnings;
-    j["bvh"] = {{"build_seconds", build_seconds}, {"nodes", st.nodes},         {"leaves", st.leaves},
+    j["bvh"] = {{"build", a.bvh},                 {"triangles_referenced", st.triangles_referenced},
+                {"build_seconds", build_seconds}, {"nodes", st.nodes},         {"leaves", st.leaves},
                 {"max_depth", st.max_depth},      {"sah_cost", st.sah_cost},   {"bytes", st.bytes},
                 {"node_bytes", st.node_bytes},    {"block_bytes", st.block_bytes},
                 {"avg_leaf_fill", st.avg_leaf_fill}};
@@ -76,7 +79,8 @@ int run_info(const InfoArgs& a) {
   std::printf("camera      eye (%g, %g, %g) target (%g, %g, %g) vfov %g%s\n", cam.eye.x, cam.eye.y, cam.eye.z,
               cam.target.x, cam.target.y, cam.target.z, cam.vfov_deg, scene.has_camera ? "" : " (from bounds)");
   std::printf("isa         %s\n", isa_name(active_isa()));
-  std::printf("bvh build   %.3f s, %.2f Mtris/s\n", build_seconds, double(valid) / build_seconds * 1e-6);
+  std::printf("bvh build   %s splits, %.3f s, %.2f Mtris/s, %zu triangle references\n", a.bvh.c_str(), build_seconds,
+              double(valid) / build_seconds * 1e-6, st.triangles_referenced);
   std::printf("bvh nodes   %zu inner, %zu leaves (avg fill %.2f triangles), max depth %d\n", st.nodes, st.leaves,
               st.avg_leaf_fill, st.max_depth);
   std::printf("bvh SAH     %.3f\n", st.sah_cost);

@@ -56,6 +56,7 @@ CLI::App* add_render(CLI::App& app, RenderArgs& a) {
                  "else single) | single | drst | orst")
       ->check(CLI::IsMember({"auto", "single", "drst", "orst"}))->capture_default_str();
   add_triangle_option(c, a.triangle);
+  add_bvh_option(c, a.bvh);
   c->add_option("--simd", a.simd, "Packet / stream SIMD width: 8 or 16 (default: widest available)")
       ->check(CLI::IsMember({0, 8, 16}));
   c->add_option("--stream-size", a.stream_size, "Rays per local stream (256..16384)")
@@ -177,6 +178,7 @@ static void write_stats(const std::string& path, const RenderArgs& a, const Rend
   j["mode"] = mode_name(s.mode);
   j["traversal"] = kernel_name(render_traversal_kernel(s));  // what ran (auto resolved)
   j["triangle"] = a.triangle;
+  j["bvh"] = a.bvh;
   j["simd_width"] = st.simd_width;
   j["width"] = s.width;
   j["height"] = s.height;
@@ -241,8 +243,7 @@ int run_render(const RenderArgs& a) {
   require_memory(scene.mesh.triangle_count() * bvh_bytes_per_triangle,
                  "render: the BVH of " + std::to_string(scene.mesh.triangle_count()) + " triangles");
   if (interrupt.interrupted()) return interrupted_exit_code;  // nothing rendered yet: nothing to write
-  BuildConfig build;
-  build.triangle_test = parse_triangle_test(a.triangle);
+  const BuildConfig build = build_config(a.triangle, a.bvh);
   Bvh8 bvh = build_bvh8(scene.mesh, build);
   if (interrupt.interrupted()) return interrupted_exit_code;
 
@@ -285,7 +286,7 @@ int run_render(const RenderArgs& a) {
     nlohmann::json info = {{"scene", a.scene}, {"camera", a.camera}, {"width", s.width}, {"height", s.height},
                            {"spp", st.spp_done}, {"sample_begin", s.sample_begin}, {"max_depth", s.max_depth},
                            {"seed", s.seed}, {"mode", mode_name(s.mode)}, {"traversal", a.traversal},
-                           {"kernel", kernel_name(render_traversal_kernel(s))}, {"triangle", a.triangle},
+                           {"kernel", kernel_name(render_traversal_kernel(s))}, {"triangle", a.triangle}, {"bvh", a.bvh},
                            {"isa", isa_name(active_isa())}, {"capture_limit", a.capture_limit}};
     if (s.region) info["region"] = {s.region->x0, s.region->y0, s.region->x1, s.region->y1};
     const uint64_t bytes = lab::write_capture(a.capture_dir, capture->finish(), info);

@@ -30,6 +30,7 @@ CLI::App* add_trace(CLI::App& app, TraceArgs& a) {
   c->add_option("--kernel", a.kernel, "single | packet8 | packet16 | drst | orst")
       ->check(CLI::IsMember({"single", "packet8", "packet16", "drst", "orst"}))->capture_default_str();
   add_triangle_option(c, a.triangle);
+  add_bvh_option(c, a.bvh);
   c->add_flag("--occluded", a.occluded, "Any-hit (occlusion) query; writes a .occl file");
   c->add_option("-o,--output", a.out, "Output .hits (or .occl) file")->required();
   c->add_option("--threads", a.threads, "Threads (0 = all)")->check(CLI::Range(0, 1024));
@@ -48,8 +49,7 @@ int run_trace(const TraceArgs& a) {
   tbb::global_control gc(tbb::global_control::max_allowed_parallelism, size_t(threads));
   std::vector<Ray> rays = read_rays(a.rays);
   Scene scene = load_scene(a.scene);
-  BuildConfig build;
-  build.triangle_test = parse_triangle_test(a.triangle);
+  const BuildConfig build = build_config(a.triangle, a.bvh);
   Bvh8 bvh = build_bvh8(scene.mesh, build);
   const lab::RayArrays soa(rays);
   const size_t n = rays.size();
@@ -70,13 +70,14 @@ int run_trace(const TraceArgs& a) {
     nlohmann::json j = lab::cost_summary(cost);
     j["kernel"] = a.kernel;
     j["triangle"] = a.triangle;
+    j["bvh"] = a.bvh;
     j["query"] = a.occluded ? "any" : "closest";
     j["rays_file"] = a.rays;
     write_output(a.counters, [&](std::ostream& os, bool) { os << j.dump(2) << "\n"; });
   }
   std::printf("kernel %s, rays %zu, seconds %.6f, Mrays/s %.3f\n", a.kernel.c_str(), n, seconds, mrays);
   if (!a.stats.empty()) {
-    nlohmann::json j = {{"kernel", a.kernel}, {"triangle", a.triangle}, {"rays", n}, {"seconds", seconds}, {"mrays_per_second", mrays},
+    nlohmann::json j = {{"kernel", a.kernel}, {"triangle", a.triangle}, {"bvh", a.bvh}, {"rays", n}, {"seconds", seconds}, {"mrays_per_second", mrays},
                         {"occluded", a.occluded}, {"threads", threads}, {"repeat", a.repeat}};
     std::ofstream f(a.stats);
     if (!f) throw InputError(a.stats + ": cannot open for writing");

@@ -5,6 +5,7 @@
 #include <string>
 #include <type_traits>
 #include <vector>
+#include "bvh/builder.h"
 #include "bvh/bvh8.h"
 #include "integrator/render.h"
 #include "traverse/traverse.h"
@@ -19,7 +20,7 @@ struct RenderArgs {
   std::string res = "640x360";
   std::string camera;
   std::string mode = "stream", traversal = "auto", tonemap = "aces";
-  std::string triangle = "watertight";
+  std::string triangle = "watertight", bvh = "object";
   std::string region, sample_range;
   int spp = 16, max_depth = 8, threads = 0, simd = 0, stream_size = 8192;
   uint32_t seed = 0;
@@ -41,6 +42,7 @@ struct MergeArgs {
 
 struct InfoArgs {
   std::string scene;
+  std::string bvh = "object";
   bool json = false;
   int threads = 0;
 };
@@ -49,6 +51,7 @@ struct TraceArgs {
   std::string scene, rays, out, stats, counters;
   std::string kernel = "single";
   std::string triangle = "watertight";
+  std::string bvh = "object";
   bool occluded = false;
   int threads = 0, repeat = 1;
 };
@@ -57,6 +60,12 @@ struct TraceArgs {
 /// BVH's leaves are laid out for (bvh/bvh8.h).
 void add_triangle_option(CLI::App* c, std::string& value);
 TriangleTest parse_triangle_test(const std::string& name);
+
+/// The `--bvh object|spatial` option of render, trace and info (heatmap's --builds): binned SAH object
+/// splits, or SAH with spatial splits (SBVH). The tree changes the speed, not the hits.
+void add_bvh_option(CLI::App* c, std::string& value);
+/// A BuildConfig for the --triangle and --bvh option values.
+BuildConfig build_config(const std::string& triangle, const std::string& bvh);
 
 CLI::App* add_render(CLI::App& app, RenderArgs& a);
 CLI::App* add_info(CLI::App& app, InfoArgs& a);

@@ -76,4 +76,21 @@ TriangleTest parse_triangle_test(const std::string& name) {
   throw InputError("--triangle " + name + ": expected watertight or moller");
 }
 
+void add_bvh_option(CLI::App* c, std::string& value) {
+  c->add_option("--bvh", value,
+                "BVH build: object (binned SAH object splits, as Embree's default quality) | spatial (SAH with spatial splits, "
+                "SBVH, as Embree's high quality: up to 1.5x the references and a slower build, fewer node visits "
+                "where large or long triangles overlap other boxes)")
+      ->check(CLI::IsMember({"object", "spatial"}))
+      ->capture_default_str();
+}
+
+BuildConfig build_config(const std::string& triangle, const std::string& bvh) {
+  BuildConfig b;
+  b.triangle_test = parse_triangle_test(triangle);
+  if (bvh != "object" && bvh != "spatial") throw InputError("--bvh " + bvh + ": expected object or spatial");
+  b.spatial_splits = bvh == "spatial";
+  return b;
+}
+
 }  // namespace rs::cli
