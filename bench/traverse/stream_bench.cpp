@@ -7,7 +7,7 @@
 // kernel and to Embree. Traversal statistics come from a separate single-threaded pass.
 //
 //   bench_stream [--rays N] [--repeats R] [--threads T | --cpu] [--isa avx2|avx512] [--set NAME]
-//                [--sizes 2048,4096] [--no-embree-1m] [--research] [--any-hit] [SCENE ...]
+//                [--sizes 2048,4096] [--no-embree-1m] [--research] [--any-hit] [--spatial] [SCENE ...]
 // --cpu: one thread, each variant timed by the thread's CPU time instead of wall-clock.
 // --sizes: stream sizes of the stream variants; --no-embree-1m: skip rtcIntersect1M (quick runs;
 // its ratio columns are then empty); --research: also every non-default DRST/ORST tuning of the
@@ -93,6 +93,8 @@ static int bench_main(int argc, char** argv) {
   app.add_flag("--no-embree-1m{false}", embree_1m_on, "skip Embree's rtcIntersect1M rows");
   app.add_flag("--research", research_on, "also the research library's DRST/ORST tunings");
   app.add_flag("--any-hit", any_hit, "occlusion queries on every ray set");
+  BuildConfig build;
+  app.add_flag("--spatial", build.spatial_splits, "our BVH with spatial splits (Embree's stays MEDIUM)");
   app.add_option("--sizes", stream_sizes, "stream sizes")->delimiter(',')->check(CLI::Range(1, 1 << 20));
   add_common_options(app, n, repeats, threads, set_filter, scenes);
   CLI11_PARSE(app, argc, argv);
@@ -107,7 +109,7 @@ static int bench_main(int argc, char** argv) {
   for (const std::string& spec : scenes) {
     Scene scene = load_shared_scene(spec);  // the meta.json camera: interiors seen from inside
     const std::string name = spec.rfind("builtin:", 0) == 0 ? spec : std::filesystem::path(spec).stem().string();
-    const Bvh8 bvh = build_bvh8(scene.mesh);
+    const Bvh8 bvh = build_bvh8(scene.mesh, build);
     const EmbreeScene emb(scene.mesh, /*robust=*/false, RTC_BUILD_QUALITY_MEDIUM);
     std::vector<std::pair<std::string, RayBatch>> sets = ray_sets(scene, emb, n);
 
