@@ -44,6 +44,17 @@ INSTANTIATE_TEST_SUITE_P(Scenes, SharedSceneVsEmbree, ::testing::ValuesIn(scene_
                            return n;
                          });
 
+// Spatial-split trees (`--bvh spatial`) on the scenes where they split the most references.
+TEST(SpatialSplitTreesVsEmbree, AgreeOnAllRaySets) {
+  for (const char* n : {"sponza-dabrovic", "cylinder-engine", "macross-city-diorama"}) {
+    const std::string spec = std::string(RS_SCENES_DIR) + "/" + n + "/" + n + ".glb";
+    if (!std::filesystem::exists(spec)) GTEST_SKIP() << spec << " not found";
+    Scene s = load_scene(spec);
+    test::run_oracle_suite(std::string(n) + "-sbvh", s.mesh, &s, s.camera, full_rays, 104, 1e-3, true,
+                           test::kernel_variants(), /*closed=*/false, /*spatial=*/true);
+  }
+}
+
 TEST(ClosedMeshVsEmbree, GeneratedMeshesAgreeOnAllRaySets) {
   const TriangleMesh sphere = test::closed_sphere(256, 128);
   test::run_oracle_suite("sphere", sphere, nullptr, test::bounds_camera(test::mesh_bounds(sphere)), full_rays, 102, 0.0, true,

@@ -51,11 +51,14 @@ struct KernelVariant {
 /// A mesh's BVH for each triangle test: a variant runs on the one laid out for its test.
 struct TestBvhs {
   Bvh8 watertight, moller;
-  explicit TestBvhs(const TriangleMesh& m) : watertight(build(m, TriangleTest::watertight)), moller(build(m, TriangleTest::moller)) {}
+  /// spatial: both trees with spatial splits (SBVH), whose clipped boxes must not lose a hit
+  explicit TestBvhs(const TriangleMesh& m, bool spatial = false)
+      : watertight(build(m, TriangleTest::watertight, spatial)), moller(build(m, TriangleTest::moller, spatial)) {}
   const Bvh8& operator[](const KernelVariant& kv) const { return kv.watertight() ? watertight : moller; }
-  static Bvh8 build(const TriangleMesh& m, TriangleTest t) {
+  static Bvh8 build(const TriangleMesh& m, TriangleTest t, bool spatial = false) {
     BuildConfig c;
     c.triangle_test = t;
+    c.spatial_splits = spatial;
     return build_bvh8(m, c);
   }
 };
@@ -271,7 +274,11 @@ inline SetReport compare_hits(const std::vector<Ray>& rays, const HitBatch& ours
         const TriCheck co = check_triangle(m, o.prim, r), ce = check_triangle(m, e.prim, r);
         const bool t_ok = std::fabs(double(o.t) - double(e.t)) <= t_tolerance(e.t, r, ce);
         if (o.prim != e.prim) {
-          tie = t_ok && !co.parallel && !ce.parallel &&
+          // two triangles: each float t is uncertain by its own triangle's tolerance (a grazing
+          // one's by much more: seen with cos 3e-4 on macross-city-diorama, where the Moller t
+          // of the grazing triangle came out 4e-4 in front of the other's, behind it exactly)
+          const bool t_ok2 = std::fabs(double(o.t) - double(e.t)) <= t_tolerance(e.t, r, ce) + t_tolerance(o.t, r, co);
+          tie = t_ok2 && !co.parallel && !ce.parallel &&
                 std::fabs(co.t - ce.t) <= t_tolerance(ce.t, r, ce) + t_tolerance(co.t, r, co) &&
                 co.edge_dist >= -edge_tolerance(r, co) && ce.edge_dist >= -edge_tolerance(r, ce);
           // a triangle behind the other one, reached only through a boundary tie of the nearer

@@ -98,13 +98,14 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
 /// bounds the boundary ties of the camera, diffuse and shadow sets for the watertight test;
 /// closed: the mesh is closed, so no watertight variant may tie there at all. The Moller test
 /// is not watertight (a ray may slip through an edge, which is why the other test exists): its
-/// ties are bounded by 1e-3 of the rays on any mesh.
+/// ties are bounded by 1e-3 of the rays on any mesh. spatial: the BVHs have spatial splits.
 inline void run_oracle_suite(const std::string& label, const TriangleMesh& mesh, const Scene* scene, const Camera& cam,
                              size_t n, uint64_t seed, double max_tie_fraction = 1e-3, bool adversarial = true,
-                             const std::vector<KernelVariant>& variants = kernel_variants(), bool closed = false) {
+                             const std::vector<KernelVariant>& variants = kernel_variants(), bool closed = false,
+                             bool spatial = false) {
   using clock = std::chrono::steady_clock;
   const auto t_start = clock::now();
-  const TestBvhs bvhs(mesh);
+  const TestBvhs bvhs(mesh, spatial);
   const double t_bvh = seconds_since(t_start);
   auto t0 = clock::now();
   const EmbreeScene emb(mesh, /*robust=*/true);

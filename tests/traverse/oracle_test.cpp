@@ -48,6 +48,21 @@ TEST(TraverseVsEmbree, SharedCornellBox) {
   test::run_oracle_suite("cornell-box.glb", s.mesh, &s, s.camera, unit_rays, 14, 1e-3, true, no_stream());
 }
 
+// Spatial splits clip triangles into several leaves' boxes: every kernel must still find each
+// hit (closed: no watertight variant may tie) and agree with Embree on a scene where they split
+// many references (sponza-dabrovic: +25 % references).
+TEST(TraverseVsEmbree, SpatialSplitTrees) {
+  for (const auto& [name, m] : {std::pair{"sphere-sbvh", test::closed_sphere(48, 24)},
+                                 std::pair{"box-sbvh", test::closed_box(4, {-1, -2, -0.5f}, {2, 1, 0.5f})}})
+    test::run_oracle_suite(name, m, nullptr, test::bounds_camera(test::mesh_bounds(m)), unit_rays, 15, 0.0, true,
+                           test::kernel_variants(), /*closed=*/true, /*spatial=*/true);
+  const std::string path = std::string(RS_SCENES_DIR) + "/sponza-dabrovic/sponza-dabrovic.glb";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no shared scene " << path;
+  Scene s = load_scene(path);
+  test::run_oracle_suite("sponza-sbvh", s.mesh, &s, s.camera, unit_rays, 16, 1e-3, true, test::kernel_variants(),
+                         /*closed=*/false, /*spatial=*/true);
+}
+
 TEST(TraverseVsEmbree, LeavesNoRayThroughClosedMeshes) {
   EXPECT_EQ(test::count_leaks("sphere", test::closed_sphere(96, 48), Bbox3{{-0.5f, -0.5f, -0.5f}, {0.5f, 0.5f, 0.5f}},
                               20000, 21), 0u);
