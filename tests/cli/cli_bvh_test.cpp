@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include "cli/cli_run.h"
 #include "image/exr_io.h"
+#include "simd/isa.h"
 
 namespace rs::test {
 namespace {
@@ -28,7 +29,9 @@ TEST(CliBvh, SpatialSplitsRenderTheSameImage) {
   const nlohmann::json j = nlohmann::json::parse(info.out);
   EXPECT_EQ(j.at("bvh").at("build"), "spatial");
   EXPECT_GT(j.at("bvh").at("triangles_referenced").get<size_t>(), j.at("triangles").get<size_t>());
-  for (const std::string mode : {"single", "packet", "stream"})
+  std::vector<std::string> modes = {"single", "stream"};
+  if (rs::active_isa() != rs::Isa::scalar) modes.push_back("packet");  // packets need SIMD (RS_FORCE_ISA=scalar)
+  for (const std::string& mode : modes)
     for (const std::string triangle : {"watertight", "moller"}) {
       SCOPED_TRACE(mode + " " + triangle);
       const Film a = render_with(dir, mode, triangle, "object"), b = render_with(dir, mode, triangle, "spatial");
