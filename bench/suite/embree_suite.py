@@ -68,7 +68,8 @@ def embree_command(pathtracer, obj, res, threads, max_depth, frames):
     cam = [float(x) for x in meta_camera(obj).split(",")]
     w, h = res.split("x")
     f = lambda v: [repr(x) for x in v]  # noqa: E731
-    isa = ["--rtcore", embree_rtcore()] if embree_rtcore() else []
+    rtcore = embree_rtcore()
+    isa = ["--rtcore", rtcore] if rtcore else []
     return pinned([pathtracer, "-i", obj, "--size", w, h, "--vp", *f(cam[0:3]), "--vi", *f(cam[3:6]), "--vu", *f(cam[6:9]),
              "--fov", repr(cam[9]), "--ambientlight", *f(SKY), "--max-path-length", str(max_depth),
              "--threads", str(threads), *isa, "--benchmark", str(frames[0]), str(frames[1])], threads)

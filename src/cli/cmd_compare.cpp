@@ -84,9 +84,7 @@ int run_compare(const CompareArgs& a) {
     }
   }
   const Scene scene = load_scene(a.scene);
-  BuildConfig build;
-  build.triangle_test = parse_triangle_test(a.triangle);
-  const Bvh8 bvh = build_bvh8(scene.mesh, build);
+  const Bvh8 bvh = build_bvh8(scene.mesh, build_config(a.triangle, "object"));
   const std::vector<lab::CompareRow> rows = lab::compare_kernels(bvh, files, kernels, a.repeat);
   lab::print_table(rows, stdout);
   std::printf("scene %s, triangle %s, ISA %s, %d threads, median of %d runs\n", a.scene.c_str(), a.triangle.c_str(),

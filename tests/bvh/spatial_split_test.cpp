@@ -49,14 +49,22 @@ float box_distance(const Box4& a, const Box4& b) {
   return worst;
 }
 
-TEST(SpatialSplit, EstimateMatchesThePartition) {
-  const TriangleMesh m = long_triangles();
-  PrimInfo info;
+/// The best spatial split of all of long_triangles()' references, applied.
+struct SplitLongTriangles {
+  TriangleMesh m = long_triangles();
+  PrimInfo info, left, right;
   std::vector<PrimRef> refs = refs_of(m, info);
-  const Split s = find_spatial(refs.data(), info, m);
+  Split s = find_spatial(refs.data(), info, m);
+  SplitLongTriangles() {
+    if (s.kind == SplitKind::spatial) partition_spatial(refs.data(), info, s, m, left, right);
+  }
+};
+
+TEST(SpatialSplit, EstimateMatchesThePartition) {
+  const SplitLongTriangles x;
+  const Split& s = x.s;
+  const PrimInfo &info = x.info, &left = x.left, &right = x.right;
   ASSERT_EQ(s.kind, SplitKind::spatial);
-  PrimInfo left, right;
-  partition_spatial(refs.data(), info, s, m, left, right);
   EXPECT_EQ(left.size(), s.left_count);
   EXPECT_EQ(right.size(), s.right_count);
   EXPECT_GT(left.size() + right.size(), info.size());  // the long triangles were split
@@ -68,13 +76,12 @@ TEST(SpatialSplit, EstimateMatchesThePartition) {
 }
 
 TEST(SpatialSplit, PiecesCoverTheLongTrianglesOnBothSides) {
-  const TriangleMesh m = long_triangles();
-  PrimInfo info;
-  std::vector<PrimRef> refs = refs_of(m, info);
-  const Split s = find_spatial(refs.data(), info, m);
+  const SplitLongTriangles x;
+  const TriangleMesh& m = x.m;
+  const std::vector<PrimRef>& refs = x.refs;
+  const Split& s = x.s;
+  const PrimInfo &left = x.left, &right = x.right;
   ASSERT_EQ(s.kind, SplitKind::spatial);
-  PrimInfo left, right;
-  partition_spatial(refs.data(), info, s, m, left, right);
   // a triangle referenced on both sides: its two pieces meet at the plane and together span
   // the triangle's extent on the split axis
   size_t both = 0;

@@ -272,13 +272,12 @@ inline SetReport compare_hits(const std::vector<Ray>& rays, const HitBatch& ours
         detail = describe_check(c);
       } else if (o.hit()) {
         const TriCheck co = check_triangle(m, o.prim, r), ce = check_triangle(m, e.prim, r);
-        const bool t_ok = std::fabs(double(o.t) - double(e.t)) <= t_tolerance(e.t, r, ce);
+        const double dt = std::fabs(double(o.t) - double(e.t));
         if (o.prim != e.prim) {
           // two triangles: each float t is uncertain by its own triangle's tolerance (a grazing
           // one's by much more: seen with cos 3e-4 on macross-city-diorama, where the Moller t
           // of the grazing triangle came out 4e-4 in front of the other's, behind it exactly)
-          const bool t_ok2 = std::fabs(double(o.t) - double(e.t)) <= t_tolerance(e.t, r, ce) + t_tolerance(o.t, r, co);
-          tie = t_ok2 && !co.parallel && !ce.parallel &&
+          tie = dt <= t_tolerance(e.t, r, ce) + t_tolerance(o.t, r, co) && !co.parallel && !ce.parallel &&
                 std::fabs(co.t - ce.t) <= t_tolerance(ce.t, r, ce) + t_tolerance(co.t, r, co) &&
                 co.edge_dist >= -edge_tolerance(r, co) && ce.edge_dist >= -edge_tolerance(r, ce);
           // a triangle behind the other one, reached only through a boundary tie of the nearer
@@ -297,7 +296,7 @@ inline SetReport compare_hits(const std::vector<Ray>& rays, const HitBatch& ours
             embree_off(" kernel " + describe_check(co) + " embree " + describe_check(ce));
           }
         } else {
-          ok = t_ok;
+          ok = dt <= t_tolerance(e.t, r, ce);
           // Same triangle, but Embree's own t is outside the tolerance of the exact (double)
           // plane intersection while ours is inside it: Embree is the one off (grazing rays,
           // cos ~1e-5, where its t moves by tenths), so agreeing with it is no criterion.
