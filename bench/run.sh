@@ -30,7 +30,7 @@ done
 [[ "$build" = /* ]] || build="$PWD/$build"
 [[ "$out" = /* ]] || out="$PWD/$out"
 
-targets=(raystream bench_traverse bench_stream bench_bvh_build bench_shade)
+targets=(raystream bench_traverse bench_stream bench_bvh_build bench_shade bench_to_ppm)
 if [[ ! -f "$build/build.ninja" ]]; then
   echo "== configuring $build (Release)"
   cmake -S "$repo" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null

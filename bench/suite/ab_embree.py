@@ -8,6 +8,9 @@ per path sample.
     python3 bench/suite/ab_embree.py --binary base=/tmp/raystream.base --binary new=build/raystream \\
         --scenes breakfast-room,modern-hall --modes single,stream:orst --threads 1 --repeats 3
 
+Embree renders a copy of each scene with its map_Kd textures as PPM (embree_suite.textured_copy, made with
+bench_to_ppm: --to-ppm), so that it shades textured as raystream does; --untextured gives it the original files.
+
 A mode is MODE[:TRAVERSAL[:TRIANGLE]] (stream:single, stream:orst, single::moller, ...). With RS_FORCE_ISA=avx2 in the
 environment both sides run AVX2 (raystream by the variable, Embree by --rtcore isa=avx2).
 """
@@ -31,6 +34,9 @@ def main():
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--scenes-dir", default=os.path.join(here, "..", "..", "..", "shared", "scenes"))
+    ap.add_argument("--to-ppm", default=os.path.join(here, "..", "..", "build", "bench", "tools", "bench_to_ppm"),
+                    help="bench_to_ppm executable (textured copies of the scenes for Embree)")
+    ap.add_argument("--untextured", action="store_true", help="Embree renders the original files (no textures)")
     a = ap.parse_args()
     res, spp, depth, frames = "640x360", 4, 8, (2, 5)
     w, h = (int(x) for x in res.split("x"))
@@ -45,9 +51,15 @@ def main():
     errors, out = [], {}
     with tempfile.TemporaryDirectory() as tmp:
         renderers = {b: Renderer(path, tmp) for b, path in builds}
+        if a.untextured:
+            scene_of = dict(objs)
+        elif os.access(a.to_ppm, os.X_OK):
+            scene_of = {n: embree_suite.textured_copy(o, a.to_ppm, tmp)[0] for n, o in objs.items()}
+        else:
+            sys.exit(f"ab_embree: no {a.to_ppm} (build the target bench_to_ppm, or pass --untextured)")
         for r in range(a.repeats):
             for name, obj in objs.items():
-                e = embree_suite.run_embree(embree_suite.embree_command(pt, obj, res, a.threads, depth, frames),
+                e = embree_suite.run_embree(embree_suite.embree_command(pt, scene_of[name], res, a.threads, depth, frames),
                                             w * h, errors)
                 for b, _ in builds:
                     rd = renderers[b]

@@ -11,7 +11,15 @@ tutorials/common/tutorial/benchmark_render.h, statistics.h):
 - `--benchmark N M` renders N frames unmeasured, then M frames; per frame Mray/s = rays / frame time; it prints
   BENCHMARK_RENDER_AVG (frames/s) and BENCHMARK_RENDER_MRAYPS_AVG, both the mean over the frames left after
   dropping the slowest quarter (FilteredStatistics(0.5, 0)).
-Scene loading and BVH build are outside the timings on both sides (raystream: render_seconds)."""
+Scene loading and BVH build are outside the timings on both sides (raystream: render_seconds).
+
+Textures: the Debian build of Embree's tutorial image loader reads PPM, PFM and TGA but not PNG or JPEG, so on the
+shared scenes' own files its pathtracer shades untextured (it prints "image format jpg not supported" and goes on)
+while raystream samples every map_Kd. The reference engine "embree" therefore renders a copy of each scene whose MTL
+names PPM copies of the map_Kd textures (textured_copy; the OBJ itself is a link to the original), so both sides
+shade the same textured materials; "embree-untextured" renders the original files, as before. Embree samples the
+nearest texel of an RGBA8 copy and uses its bytes as linear values (tutorials/common/texture: getTextureTexel3f);
+raystream filters bilinearly after an sRGB decode."""
 import json
 import os
 import re
@@ -40,6 +48,65 @@ def find_objs(scenes_dir, names):
         else:
             found[n] = p
     return found, notes
+
+
+MAP_KD = re.compile(r"^(\s*map_Kd\s+(?:.*\s)?)(\S+)\s*$")
+
+
+def mtl_files(obj):
+    """The MTL files an OBJ names in its mtllib lines, relative to its folder."""
+    names = []
+    with open(obj, errors="replace") as f:
+        for line in f:
+            if line.startswith("mtllib"):
+                names += line.split()[1:]
+    return names
+
+
+def textured_copy(obj, to_ppm, work):
+    """A copy of obj's scene under work/embree-ppm/ for Embree's pathtracer: links to the OBJ and its meta.json, its
+    MTL files with every map_Kd texture converted to PPM (bench_to_ppm) and renamed to it. Returns (copy's OBJ path,
+    number of textures converted); raises RuntimeError if a texture does not convert."""
+    src = os.path.dirname(os.path.abspath(obj))
+    dst = os.path.join(work, "embree-ppm", os.path.basename(src))
+    os.makedirs(dst, exist_ok=True)
+    for f in (os.path.basename(obj), "meta.json"):
+        if not os.path.lexists(os.path.join(dst, f)) and os.path.exists(os.path.join(src, f)):
+            os.symlink(os.path.join(src, f), os.path.join(dst, f))
+    converted = set()
+    for mtl in mtl_files(obj):
+        lines = []
+        with open(os.path.join(src, mtl), errors="replace") as f:
+            for line in f:
+                m = MAP_KD.match(line)
+                if m:
+                    ppm = os.path.splitext(m.group(2))[0] + ".ppm"
+                    if ppm not in converted:
+                        os.makedirs(os.path.dirname(os.path.join(dst, ppm)), exist_ok=True)
+                        run([to_ppm, os.path.join(src, m.group(2)), os.path.join(dst, ppm)], timeout=600)
+                        converted.add(ppm)
+                    line = m.group(1) + ppm + "\n"
+                lines.append(line)
+        os.makedirs(os.path.dirname(os.path.join(dst, mtl)), exist_ok=True)
+        with open(os.path.join(dst, mtl), "w") as f:
+            f.writelines(lines)
+    return os.path.join(dst, os.path.basename(obj)), len(converted)
+
+
+def textured_copies(objs, to_ppm, work, notes, errors):
+    """{scene: copy's OBJ or None} (textured_copy) for every scene; None where it failed (its Embree row shows –)."""
+    out = {}
+    for n, obj in objs.items():
+        try:
+            out[n], count = textured_copy(obj, to_ppm, work) if to_ppm else (None, 0)
+            if to_ppm:
+                notes.append(f"section 9: {n}: {count} map_Kd texture(s) converted to PPM for Embree's pathtracer")
+        except (OSError, RuntimeError) as e:
+            out[n] = None
+            errors.append(f"section 9: {n}: PPM copy of the textures failed: {str(e)[-300:]}")
+    if not to_ppm:
+        errors.append("section 9: bench_to_ppm not built: no textured Embree row")
+    return out
 
 
 def embree_isa():
@@ -95,7 +162,7 @@ def run_embree(cmd, pixels, errors):
         d["command"] = " ".join(cmd)
         return d
     except Exception as e:  # the report shows – for it
-        errors.append(f"embree pathtracer {os.path.basename(cmd[2])}: {str(e)[-300:]}")
+        errors.append(f"embree pathtracer {cmd[cmd.index('-i') + 1]}: {str(e)[-300:]}")
         log(f"embree pathtracer failed: {e}")
         return None
 
@@ -117,19 +184,25 @@ def engine(spec):
     return mode, (["--traversal", trav] if trav else []) + (["--triangle", tri] if tri else [])
 
 
-def run_comparison(rd, pathtracer, objs, modes, thread_counts, repeats, res, spp, max_depth, frames, errors):
-    """{(scene, threads, engine): [figures per repeat]}, engine 'embree' or a raystream mode; inside each
-    repeat all engines of one scene and thread count run back to back, in alternating order."""
+EMBREE = ["embree", "embree-untextured"]  # textured copy (the reference of every ratio), original files
+
+
+def run_comparison(rd, pathtracer, objs, copies, modes, thread_counts, repeats, res, spp, max_depth, frames, errors):
+    """{(scene, threads, engine): [figures per repeat]}, engine one of EMBREE or a raystream mode; inside each
+    repeat all engines of one scene and thread count run back to back, in alternating order. copies: the textured
+    copy of each scene for "embree" (textured_copies; None: no figures)."""
     w, h = (int(x) for x in res.split("x"))
-    engines = ["embree"] + list(modes)
+    engines = EMBREE + list(modes)
     out = {(n, t, e): [] for n in objs for t in thread_counts for e in engines}
     for r in range(repeats):
         for n, obj in objs.items():
             for t in thread_counts:
                 log(f"vs embree: repeat {r + 1}/{repeats}, {n}, {t} thread(s)")
                 for e in (engines if r % 2 == 0 else list(reversed(engines))):
-                    if e == "embree":
-                        d = run_embree(embree_command(pathtracer, obj, res, t, max_depth, frames), w * h, errors)
+                    if e in EMBREE:
+                        scene = copies.get(n) if e == "embree" else obj
+                        d = run_embree(embree_command(pathtracer, scene, res, t, max_depth, frames), w * h,
+                                       errors) if scene else None
                     else:
                         mode, args = engine(e)
                         d = with_sample_figures(rd.render(obj, mode, res, spp, t, max_depth=max_depth,

@@ -3,11 +3,11 @@ pathtracer (tables, CSV, commands)."""
 import os
 
 from common import fmt, fmt_range, md_table, paired_ratio, summary, write_csv
-from embree_suite import raystream_command
+from embree_suite import EMBREE, raystream_command
 from render_suite import STAGES
 
-LABEL = {"embree": "Embree pathtracer", "single": "single", "single::moller": "single (Moller)", "packet": "packet",
-         "stream": "stream"}
+LABEL = {"embree": "Embree pathtracer", "embree-untextured": "Embree untextured", "single": "single",
+         "single::moller": "single (Moller)", "packet": "packet", "stream": "stream"}
 
 
 def _figures(runs, key):
@@ -16,7 +16,7 @@ def _figures(runs, key):
 
 def comparison(data, objs, modes, thread_counts, res_dir, cfg, commands, checks):
     """Mray/s, ratios to Embree inside each repeat, time and rays per sample; then where raystream's time goes."""
-    engines = ["embree"] + list(modes)
+    engines = EMBREE + list(modes)
     rows, ratio_rows, sample_rows, csv_rows, stage_rows = [], [], [], [], []
     for n in objs:
         for t in thread_counts:
@@ -48,8 +48,10 @@ def comparison(data, objs, modes, thread_counts, res_dir, cfg, commands, checks)
               ["scene", "threads", "engine", "mrays_median", "mrays_min", "mrays_max", "x_embree_median",
                "x_embree_min", "x_embree_max", "ns_per_sample", "rays_per_sample"], csv_rows)
     out = md_table(["scene", "threads"] + [f"{LABEL[e]} Mray/s" for e in engines], rows, "lr" + "r" * len(engines))
-    out += "\nraystream ÷ Embree Mray/s, ratio inside each repeat (median, min–max):\n\n"
-    out += md_table(["scene", "threads"] + [f"{LABEL[m]} × Embree" for m in modes], ratio_rows, "lr" + "r" * len(modes))
+    out += ("\nraystream ÷ Embree Mray/s, ratio inside each repeat (median, min–max); Embree is its textured run, the "
+            "first column its untextured run against it:\n\n")
+    out += md_table(["scene", "threads"] + [f"{LABEL[e]} × Embree" for e in engines[1:]], ratio_rows,
+                    "lr" + "r" * (len(engines) - 1))
     out += ("\nWall time per path sample (ns, all threads together) / rays per sample (every ray query: camera or "
             "extension + shadow):\n\n")
     out += md_table(["scene", "threads"] + [LABEL[e] for e in engines], sample_rows, "lr" + "r" * len(engines))
@@ -66,8 +68,9 @@ def comparison(data, objs, modes, thread_counts, res_dir, cfg, commands, checks)
     return out
 
 
-def commands_for(objs, pathtracer_cmd, modes, res, spp, thread_counts, max_depth):
-    """{scene: [commands]} at the first thread count (the others differ in --threads only)."""
+def commands_for(objs, copies, pathtracer_cmd, modes, res, spp, thread_counts, max_depth):
+    """{scene: [commands]} at the first thread count (the others differ in --threads only): Embree on the textured
+    copy (where there is one; its folder is deleted after the run) and on the original, then raystream's modes."""
     t = thread_counts[0]
-    return {n: [" ".join(pathtracer_cmd(obj, t))] + [raystream_command(obj, m, res, spp, t, max_depth) for m in modes]
-            for n, obj in objs.items()}
+    return {n: [" ".join(pathtracer_cmd(o, t)) for o in (copies.get(n), obj) if o] +
+            [raystream_command(obj, m, res, spp, t, max_depth) for m in modes] for n, obj in objs.items()}

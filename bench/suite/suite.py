@@ -187,14 +187,15 @@ def main():
             notes.append("section 9: Embree's `pathtracer` (Debian embree-tools) not found: not run")
         elif objs:
             res9, spp9, d9, fr9 = P["embree_res"], P["embree_spp"], P["embree_depth"], P["embree_frames"]
-            emb_data = timed("9", lambda: embree_suite.run_comparison(rd, pt, objs, MODES9, thread_counts, P["embree_repeats"],
-                                                           res9, spp9, d9, fr9, errors))
+            copies = embree_suite.textured_copies(objs, micro_suite._exe(a.build, "bench_to_ppm"), tmp, notes, errors)
+            emb_data = timed("9", lambda: embree_suite.run_comparison(rd, pt, objs, copies, MODES9, thread_counts,
+                                                                      P["embree_repeats"], res9, spp9, d9, fr9, errors))
             raw["vs_embree"] = {f"{n}|{t}|{e}": v for (n, t, e), v in emb_data.items()}
             checks = {n: (embree_suite.triangles_of(raystream, o), embree_suite.embree_scene_check(pt, o))
                       for n, o in objs.items()}
             cmds = report_embree.commands_for(
-                objs, lambda o, t: embree_suite.embree_command("pathtracer", o, res9, t, d9, fr9), MODES9, res9, spp9,
-                thread_counts, d9)
+                objs, copies, lambda o, t: embree_suite.embree_command("pathtracer", o, res9, t, d9, fr9), MODES9,
+                res9, spp9, thread_counts, d9)
             body[9] = report_embree.comparison(emb_data, objs, MODES9, thread_counts, res_dir,
                                                f"{res9}, raystream {spp9} spp, Embree {fr9[0]} + {fr9[1]} frames of "
                                                f"1 spp, max depth {d9}", cmds, checks)
