@@ -6,11 +6,13 @@
 //
 //  - watertight (Woop, Benthin and Wald, "Watertight Ray/Triangle Intersection", JCGT 2013):
 //    vertices relative to the origin, sheared so the ray runs along +z, and the 2D edge
-//    functions U, V, W; a hit iff they share a sign. Edge functions that come out exactly 0 are
-//    redone in double (their sign decides the tie). Needs -ffp-contract=off: U of a shared
-//    edge must be exactly the negated U of the neighbour. t comes from the triangle's plane and
-//    its precomputed unit normal; grazing rays, and nearly collinear triangles (no normal),
-//    redo it in double from the vertices.
+//    functions U, V, W; a hit iff they share a sign, zeros included. The edge functions are
+//    Kahan's differences of products, whose sign is exact: a shared edge gets opposite signs in
+//    its two triangles, and 0 only for a true 0 (a ray exactly through the edge: both
+//    triangles report it, the tie rule picks one), so unlike the paper's float products they
+//    need no redo in double. t comes from the triangle's plane and its precomputed unit
+//    normal; grazing rays, and nearly collinear triangles (no normal), redo it in double from
+//    the vertices.
 //  - moller (Moller-Trumbore in Embree's form, on precomputed edges and normal): divisions
 //    deferred, signs folded by the determinant's sign. Not watertight.
 // Per-ISA TUs and the baseline scalar kernel (RS_INLINE templates, static out-of-line helpers).
@@ -120,15 +122,6 @@ RS_INLINE void watertight_setup_lanes(const F (&dir)[3], const F (&rdir)[3], F& 
   kcode = kx | ky << 2 | kz << 4;
 }
 
-/// Edge functions U, V, W of one lane recomputed in double from the sheared vertices: the
-/// products of two floats are exact in double, so only the final subtraction rounds.
-RS_INLINE void watertight_edges_double(float ax, float ay, float bx, float by, float cx, float cy, float& u, float& v,
-                                       float& w) {
-  u = float(double(cx) * double(by) - double(cy) * double(bx));
-  v = float(double(ax) * double(cy) - double(ay) * double(cx));
-  w = float(double(bx) * double(ay) - double(by) * double(ax));
-}
-
 /// t = dot(n, a - o) / dot(n, d) of one lane in double, with n = (b - a) x (c - a) from the
 /// exact float inputs: for grazing rays, where the float form loses up to eps / cos(n, d).
 /// Out of line (rare) and static (internal linkage), so every TU, of whatever ISA, has its own.
@@ -140,19 +133,21 @@ RS_NOINLINE static inline float watertight_t_exact(const float (&a)[3], const fl
   return float((n[0] * r[0] + n[1] * r[1] + n[2] * r[2]) / (n[0] * double(d[0]) + n[1] * double(d[1]) + n[2] * double(d[2])));
 }
 
-/// One ray against one triangle per lane, after the edge stage: the sheared 2D vertices and
-/// the edge functions. Kept for the hit stage of the lanes that pass.
+/// One ray against one triangle per lane, after the edge stage: the edge functions, for the
+/// hit stage (det) and the barycentrics of the lanes that pass.
 template <class F>
 struct WatertightEdges {
-  F ax, ay, bx, by, cx, cy;
   F u, v, w;
 };
 
 /// a * b - c * d within 2 ulps (Kahan's difference of products: c * d's rounding error is
 /// recovered by an fma and subtracted). The edge functions of long thin triangles cancel: with
 /// plain float products their barycentrics were off by up to 1e-4 (oracle: a 6 m x 0.7 mm
-/// sliver). The sign is exact (0 only for a true 0), so shared edges still get opposite signs
-/// in their two triangles and the test stays watertight.
+/// sliver). The sign is exact (0 only for a true 0; a relative error of 2 ulps, short of
+/// products that underflow to subnormals), so shared edges still get opposite signs in their
+/// two triangles and the test stays watertight. (The sign-exact form also makes the paper's
+/// redo of zero edge functions in double unnecessary: removing it took 1-8 % off the kernel,
+/// bench/traverse/RESULTS-traverse.md Traversal XIII.)
 template <class F>
 RS_INLINE F diff_of_products(F a, F b, F c, F d) {
   const F cd = c * d;
@@ -161,46 +156,34 @@ RS_INLINE F diff_of_products(F a, F b, F c, F d) {
 
 /// Edge stage. tri(k, i) loads component i (in the ray's axis order kx, ky, kz) of vertex k
 /// into lanes; o is the origin in that order. Returns the lanes inside all three edges, ties
-/// (exact zeros) included: only those can hit, and only their zeros need the double redo.
+/// (exact zeros) included: only those can hit.
 template <class F, class Tri>
 RS_INLINE MaskOf<F> watertight_edges(const Tri& tri, const F (&o)[3], F sx, F sy, WatertightEdges<F>& e) {
   // The shear may use fma: it maps each vertex the same way in every triangle, so shared
   // vertices stay bit-identical.
   const F az = tri(0, 2) - o[2];
-  e.ax = fnmadd(sx, az, tri(0, 0) - o[0]), e.ay = fnmadd(sy, az, tri(0, 1) - o[1]);
+  const F ax = fnmadd(sx, az, tri(0, 0) - o[0]), ay = fnmadd(sy, az, tri(0, 1) - o[1]);
   const F bz = tri(1, 2) - o[2];
-  e.bx = fnmadd(sx, bz, tri(1, 0) - o[0]), e.by = fnmadd(sy, bz, tri(1, 1) - o[1]);
+  const F bx = fnmadd(sx, bz, tri(1, 0) - o[0]), by = fnmadd(sy, bz, tri(1, 1) - o[1]);
   const F cz = tri(2, 2) - o[2];
-  e.cx = fnmadd(sx, cz, tri(2, 0) - o[0]), e.cy = fnmadd(sy, cz, tri(2, 1) - o[1]);
-  e.u = diff_of_products(e.cx, e.by, e.cy, e.bx);
-  e.v = diff_of_products(e.ax, e.cy, e.ay, e.cx);
-  e.w = diff_of_products(e.bx, e.ay, e.by, e.ax);
+  const F cx = fnmadd(sx, cz, tri(2, 0) - o[0]), cy = fnmadd(sy, cz, tri(2, 1) - o[1]);
+  e.u = diff_of_products(cx, by, cy, bx);
+  e.v = diff_of_products(ax, cy, ay, cx);
+  e.w = diff_of_products(bx, ay, by, ax);
   const F zero(0.0f);
   return (vmin(vmin(e.u, e.v), e.w) >= zero) | (vmax(vmax(e.u, e.v), e.w) <= zero);
 }
 
-/// Hit stage of the lanes `cand` (from watertight_edges): exact-zero edges redone in double,
-/// the determinant, t from the unit normal (nrm(i): component i in the ray's axis order), and
-/// [tnear, tfar]. o, d are the ray in that axis order, dd = |d|^2. Returns the hit lanes with
-/// t and det (barycentrics of v1, v2: e.v / det, e.w / det).
+/// Hit stage of the lanes `cand` (from watertight_edges): the determinant, t from the unit
+/// normal (nrm(i): component i in the ray's axis order), and [tnear, tfar]. o, d are the ray
+/// in that axis order, dd = |d|^2. Returns the hit lanes with t and det (barycentrics of v1,
+/// v2: e.v / det, e.w / det).
 template <class F, class Tri, class Nrm>
 RS_INLINE MaskOf<F> watertight_hit(MaskOf<F> cand, WatertightEdges<F>& e, const Tri& tri, const Nrm& nrm,
                                    const F (&o)[3], const F (&d)[3], F dd, F tnear, F tfar, F& t, F& det) {
   using M = MaskOf<F>;
   constexpr int W = lanes_of<F>;
   const F zero(0.0f);
-  if (const uint32_t z = movemask(cand & ((e.u == zero) | (e.v == zero) | (e.w == zero))); RS_UNLIKELY(z)) {
-    alignas(64) float f[9][W];
-    store_lanes(e.ax, f[0]), store_lanes(e.ay, f[1]), store_lanes(e.bx, f[2]), store_lanes(e.by, f[3]);
-    store_lanes(e.cx, f[4]), store_lanes(e.cy, f[5]), store_lanes(e.u, f[6]), store_lanes(e.v, f[7]);
-    store_lanes(e.w, f[8]);
-    for (uint32_t m = z; m; m &= m - 1) {
-      const int i = __builtin_ctz(m);
-      watertight_edges_double(f[0][i], f[1][i], f[2][i], f[3][i], f[4][i], f[5][i], f[6][i], f[7][i], f[8][i]);
-    }
-    e.u = load_lanes<F>(f[6]), e.v = load_lanes<F>(f[7]), e.w = load_lanes<F>(f[8]);
-    cand = cand & ((vmin(vmin(e.u, e.v), e.w) >= zero) | (vmax(vmax(e.u, e.v), e.w) <= zero));
-  }
   det = e.u + e.v + e.w;
   const F n0 = nrm(0), n1 = nrm(1), n2 = nrm(2);
   const F den = fmadd(n2, d[2], fmadd(n1, d[1], n0 * d[0]));
