@@ -146,7 +146,7 @@ struct WatertightEdges {
 /// sliver). The sign is exact (0 only for a true 0; a relative error of 2 ulps, short of
 /// products that underflow to subnormals), so shared edges still get opposite signs in their
 /// two triangles and the test stays watertight. (The sign-exact form also makes the paper's
-/// redo of zero edge functions in double unnecessary: removing it took 1-8 % off the kernel,
+/// redo of zero edge functions in double unnecessary: without it the kernels run 1-7 % faster,
 /// bench/traverse/RESULTS-traverse.md Traversal XIII.)
 template <class F>
 RS_INLINE F diff_of_products(F a, F b, F c, F d) {
