@@ -10,9 +10,10 @@
 //    Kahan's differences of products, whose sign is exact: a shared edge gets opposite signs in
 //    its two triangles, and 0 only for a true 0 (a ray exactly through the edge: both
 //    triangles report it, the tie rule picks one), so unlike the paper's float products they
-//    need no redo in double. t comes from the triangle's plane and its precomputed unit
-//    normal; grazing rays, and nearly collinear triangles (no normal), redo it in double from
-//    the vertices.
+//    need no redo in double. Needs -ffp-contract=off: Kahan's form and the neighbour's mirror
+//    computation rely on each product being rounded where it is written. t comes from the
+//    triangle's plane and its precomputed unit normal; grazing rays, and nearly collinear
+//    triangles (no normal), redo it in double from the vertices.
 //  - moller (Moller-Trumbore in Embree's form, on precomputed edges and normal): divisions
 //    deferred, signs folded by the determinant's sign. Not watertight.
 // Per-ISA TUs and the baseline scalar kernel (RS_INLINE templates, static out-of-line helpers).
