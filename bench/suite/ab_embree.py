@@ -59,8 +59,8 @@ def main():
             sys.exit(f"ab_embree: no {a.to_ppm} (build the target bench_to_ppm, or pass --untextured)")
         for r in range(a.repeats):
             for name, obj in objs.items():
-                e = embree_suite.run_embree(embree_suite.embree_command(pt, scene_of[name], res, a.threads, depth, frames),
-                                            w * h, errors)
+                cmd = embree_suite.embree_command(pt, scene_of[name], res, a.threads, depth, frames)
+                e = embree_suite.run_embree(cmd, w * h, errors)
                 for b, _ in builds:
                     rd = renderers[b]
                     for m in modes:

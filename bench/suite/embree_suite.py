@@ -95,17 +95,16 @@ def textured_copy(obj, to_ppm, work):
 
 def textured_copies(objs, to_ppm, work, notes, errors):
     """{scene: copy's OBJ or None} (textured_copy) for every scene; None where it failed (its Embree row shows –)."""
-    out = {}
-    for n, obj in objs.items():
-        try:
-            out[n], count = textured_copy(obj, to_ppm, work) if to_ppm else (None, 0)
-            if to_ppm:
-                notes.append(f"section 9: {n}: {count} map_Kd texture(s) converted to PPM for Embree's pathtracer")
-        except (OSError, RuntimeError) as e:
-            out[n] = None
-            errors.append(f"section 9: {n}: PPM copy of the textures failed: {str(e)[-300:]}")
+    out = dict.fromkeys(objs)
     if not to_ppm:
         errors.append("section 9: bench_to_ppm not built: no textured Embree row")
+        return out
+    for n, obj in objs.items():
+        try:
+            out[n], count = textured_copy(obj, to_ppm, work)
+            notes.append(f"section 9: {n}: {count} map_Kd texture(s) converted to PPM for Embree's pathtracer")
+        except (OSError, RuntimeError) as e:
+            errors.append(f"section 9: {n}: PPM copy of the textures failed: {str(e)[-300:]}")
     return out
 
 

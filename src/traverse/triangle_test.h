@@ -180,7 +180,7 @@ RS_INLINE MaskOf<F> watertight_edges(const Tri& tri, const F (&o)[3], F sx, F sy
 /// in that axis order, dd = |d|^2. Returns the hit lanes with t and det (barycentrics of v1,
 /// v2: e.v / det, e.w / det).
 template <class F, class Tri, class Nrm>
-RS_INLINE MaskOf<F> watertight_hit(MaskOf<F> cand, WatertightEdges<F>& e, const Tri& tri, const Nrm& nrm,
+RS_INLINE MaskOf<F> watertight_hit(MaskOf<F> cand, const WatertightEdges<F>& e, const Tri& tri, const Nrm& nrm,
                                    const F (&o)[3], const F (&d)[3], F dd, F tnear, F tfar, F& t, F& det) {
   using M = MaskOf<F>;
   constexpr int W = lanes_of<F>;
